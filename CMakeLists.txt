@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because VTK's exported targets need MPI::MPI_C.
+project(prism3d VERSION 0.1.0 LANGUAGES C CXX)
+
+option(PRISM3D_GUI "Build the studio (ui/ and GL contexts in app/)" ON)
+set(PRISM3D_CUDA "AUTO" CACHE STRING "Build CUDA kernels: AUTO (when a toolkit is found), ON, OFF")
+option(PRISM3D_TESTS "Build the tests" ON)
+option(PRISM3D_SANITIZE "Build with ASan + UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+# x86-64-v3 (AVX2+FMA) runs on every x86-64 machine this project targets; AVX-512 kernels are
+# compiled per function with target attributes and chosen at run time.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=x86-64-v3)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(PRISM3D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Prism3dHelpers)
+include(Prism3dDeps)
+
+add_subdirectory(core)
+if(PRISM3D_GUI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+if(PRISM3D_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,80 @@
+#pragma once
+// The differentiable Gaussian rasterizer interface (METHOD.md §2-§4). The CPU reference
+// (double, brute force) and the fast CPU tile rasterizer implement it; an optional CUDA one will.
+//
+// Conventions (gsplat-compatible): pixel centres at +0.5, eps2d = 0.3, alpha <= 0.99,
+// alpha >= 1/255, transmittance stop 1e-4 (exclusive), near 0.01, 3-sigma radius, 16x16 tiles,
+// front-to-back compositing, C_out = C + T_final * background.
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/render/camera.hpp"
+#include "core/render/gaussians.hpp"
+
+namespace prism3d::render {
+
+struct RenderOptions {
+  int sh_degree = 3;                                  // active SH degree 0..3
+  Eigen::Vector3f background = Eigen::Vector3f::Zero();
+  float near_plane = 0.01f;
+  float far_plane = 1e10f;
+  float eps2d = 0.3f;
+};
+
+// Whatever an implementation keeps from forward for its backward (opaque to callers).
+struct RenderState {
+  virtual ~RenderState() = default;
+};
+
+// Images are row-major; color is HWC with 3 channels.
+struct Render {
+  int width = 0;
+  int height = 0;
+  std::vector<float> color;  // [H][W][3], composited over options.background
+  std::vector<float> alpha;  // [H][W]    1 - T_final
+  std::vector<float> depth;  // [H][W]    expected depth: sum(w_i z_i) / max(alpha, 1e-10)
+  std::shared_ptr<const RenderState> state;
+};
+
+// Upstream gradients of one render; null pointers mean zero.
+struct RenderGradIn {
+  const float* d_color = nullptr;  // [H][W][3]
+  const float* d_alpha = nullptr;  // [H][W]
+  const float* d_depth = nullptr;  // [H][W]
+};
+
+struct BackwardResult {
+  Eigen::Vector3f d_background = Eigen::Vector3f::Zero();
+  // dL/d(delta) for the left perturbation V <- Exp(delta) V of the world-to-camera pose,
+  // delta = (rho, phi); includes the mean, covariance and SH view-direction paths (METHOD §3.3).
+  Eigen::Matrix<double, 6, 1> d_pose = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+// Screen-space statistics for classic densification (ADC), accumulated by backward when given.
+struct ScreenStats {
+  std::vector<float> mean2d_grad_norm;  // [N] sum over calls of |dL/d mean2d| (pixels)
+  std::vector<int> visible_count;       // [N] number of calls where the Gaussian had radius > 0
+  std::vector<float> max_radius;        // [N] max screen radius seen (pixels)
+};
+
+class Rasterizer {
+ public:
+  virtual ~Rasterizer() = default;
+
+  virtual Render forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) = 0;
+
+  // Renders n nearly identical virtual views of one exposure; implementations share culling
+  // and sorting work between them where that is valid.
+  virtual std::vector<Render> forward_batch(const Gaussians& g, std::span<const Camera> cams,
+                                            const RenderOptions& opt);
+
+  // Adds dL/dparameters into `grads` (which must already have g's size) and returns the
+  // background and pose gradients. `stats` may be null.
+  virtual BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
+                                  const Render& fwd, const RenderGradIn& grad_in,
+                                  GaussianGrads& grads, ScreenStats* stats = nullptr) = 0;
+};
+
+}  // namespace prism3d::render

@@ -1,0 +1,54 @@
+#pragma once
+// What the trainer publishes for readers (CLI progress, the studio): an immutable copy of the
+// state every few iterations. Readers hold a shared_ptr<const Snapshot>; nothing in it changes.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/render/camera.hpp"
+#include "core/render/gaussians.hpp"
+
+namespace prism3d::train {
+
+enum class TrainerState { kIdle, kReady, kRunning, kPaused, kStopping, kCompleted, kError };
+const char* to_string(TrainerState s);
+
+struct LossPoint {
+  int iteration = 0;
+  float loss = 0;
+  float psnr_blur = 0;  // PSNR of the re-blurred render vs the blurry input
+  int gaussians = 0;
+  double seconds = 0;   // wall time since start
+  float iters_per_second = 0;
+};
+
+struct ImageTrajectory {
+  std::string name;
+  std::vector<Eigen::Matrix4d> virtual_poses;  // camera-to-world, the n virtual cameras u_k = k/(n-1)
+  std::vector<Eigen::Matrix4d> knots;          // camera-to-world pose of each control knot
+  Eigen::Matrix4d init_pose = Eigen::Matrix4d::Identity();  // T_wc,init
+  std::vector<Eigen::Matrix4d> gt_subframes;   // when gt/subframes.txt exists (camera-to-world)
+  float last_loss = 0;                         // latest loss of this image (per-image table)
+};
+
+struct Snapshot {
+  std::uint64_t version = 0;         // increases with every publish; the UI re-uploads on change
+  std::uint64_t gaussians_version = 0;  // changes only when Gaussians changed
+  TrainerState state = TrainerState::kIdle;
+  std::string error_message;         // set in kError
+  int iteration = 0;
+  int total_iterations = 0;
+  double eta_seconds = 0;
+  int nan_steps_skipped = 0;
+  int sh_degree = 0;
+  std::shared_ptr<const render::Gaussians> gaussians;
+  std::vector<Eigen::Vector3f> sfm_points;      // initial point cloud
+  std::vector<Eigen::Matrix<unsigned char, 3, 1>> sfm_colors;
+  std::vector<ImageTrajectory> trajectories;    // one per training image, in image order
+  render::Camera intrinsics;                    // training resolution intrinsics (R,t unused)
+  std::vector<LossPoint> history;
+};
+
+}  // namespace prism3d::train

@@ -1,0 +1,34 @@
+#pragma once
+// Every parameter of a training run (written to RUN/config.json; defaults from METHOD.md "Decisions").
+#include <cstdint>
+#include <string>
+
+namespace prism3d::train {
+
+struct TrainConfig {
+  std::string scene;              // scene folder
+  std::string out;                // run folder ("" = no outputs, e.g. studio sessions)
+  int iterations = 7000;
+  int downsample = 2;
+  int virtual_views = 15;
+  std::string traj = "bezier";    // bezier | spline | linear | static
+  int control_points = 9;
+  bool recentre = false;
+  std::string densify = "mcmc";   // mcmc | adc
+  int cap_max = 250000;
+  std::string init = "import";    // builtin | colmap | import | gt-oracle
+  bool events = false;
+  bool event_loss = false;
+  int sh_degree = 3;
+  std::uint64_t seed = 0;
+  int threads = 0;                // 0 = all cores
+  int checkpoint_every = 1000;
+  int eval_every = 0;
+  int publish_every = 10;         // snapshot period in iterations
+  double pose_lr = 1e-3;
+  int nvs_pose_steps = 200;
+  std::string bg = "random";      // random | black | white
+  std::string resume;             // run folder to resume from
+};
+
+}  // namespace prism3d::train
