@@ -1,8 +1,30 @@
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+# The GUI commands need ui/ and the GL contexts; without PRISM3D_GUI they are left out.
+set(gui_command_regex "/commands/(view|screenshot)\\.cpp$")
+list(FILTER app_srcs EXCLUDE REGEX "${gui_command_regex}")
 # Commands register themselves statically, so they are linked as objects, not from an archive.
 add_executable(prism3d ${app_srcs})
 target_include_directories(prism3d PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism3d PRIVATE prism3d_core)
 if(TARGET benchmark::benchmark)
   target_link_libraries(prism3d PRIVATE benchmark::benchmark)
+endif()
+
+if(PRISM3D_GUI)
+  # app/context: the only code that creates GL contexts (GLFW window, EGL, OSMesa).
+  set(OpenGL_GL_PREFERENCE GLVND)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  find_package(glfw3 3.3 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  file(GLOB context_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/context/*.cpp)
+  add_library(prism3d_context STATIC ${context_srcs})
+  target_include_directories(prism3d_context PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(prism3d_context PRIVATE /usr/include/imgui)
+  # prism3d_ui first: its glad-built ImGui OpenGL3 backend must win over libimgui.a's.
+  target_link_libraries(prism3d_context PUBLIC prism3d_ui OpenGL::EGL PkgConfig::OSMESA glfw)
+  file(GLOB gui_command_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+  list(FILTER gui_command_srcs INCLUDE REGEX "${gui_command_regex}")
+  target_sources(prism3d PRIVATE ${gui_command_srcs})
+  target_link_libraries(prism3d PRIVATE prism3d_context prism3d_ui)
 endif()

@@ -1,1 +1,69 @@
-# libprism3d_ui (studio): arrives with the studio issue. Nothing is built here yet.
+# libprism3d_ui (the studio): OpenGL 3.3 core + Dear ImGui, drawing into whatever context the
+# app made current. Nothing here creates a context (app/context/ does).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+
+# glad2 loader, generated at configure time into the build tree (never committed).
+# --reproducible makes glad use its bundled gl.xml instead of downloading it.
+set(PRISM3D_GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
+if(NOT EXISTS ${PRISM3D_GLAD_DIR}/src/gl.c)
+  find_program(GLAD_EXECUTABLE glad REQUIRED)
+  execute_process(
+    COMMAND ${GLAD_EXECUTABLE} --quiet --reproducible --api gl:core=4.5 --out-path ${PRISM3D_GLAD_DIR} c
+    RESULT_VARIABLE glad_rc ERROR_VARIABLE glad_err)
+  if(NOT glad_rc EQUAL 0)
+    message(FATAL_ERROR "glad generation failed (${glad_rc}): ${glad_err}")
+  endif()
+endif()
+add_library(prism3d_glad STATIC ${PRISM3D_GLAD_DIR}/src/gl.c)
+target_include_directories(prism3d_glad SYSTEM PUBLIC ${PRISM3D_GLAD_DIR}/include)
+target_compile_options(prism3d_glad PRIVATE -w)
+
+# Shaders: embedded as string literals at build time, so the binary needs no files next to it.
+file(GLOB shader_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
+     ${PROJECT_SOURCE_DIR}/shaders/*.frag ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+set(shaders_cpp ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp)
+add_custom_command(
+  OUTPUT ${shaders_cpp}
+  COMMAND ${CMAKE_COMMAND} -DSHADER_DIR=${PROJECT_SOURCE_DIR}/shaders -DOUTPUT=${shaders_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  COMMENT "Embedding GLSL shaders")
+
+file(GLOB_RECURSE ui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ui_srcs EXCLUDE REGEX "/third_party/")
+# The trainer-backed scene source is its own small library (prism3d_ui_trainer), built only once
+# core/train/trainer.cpp exists, so prism3d_ui and its tests never wait on the training code.
+list(FILTER ui_srcs EXCLUDE REGEX "/scene/trainer_source\\.cpp$")
+set(PRISM3D_HAVE_TRAINER OFF)
+if(EXISTS ${PROJECT_SOURCE_DIR}/core/train/trainer.cpp)
+  set(PRISM3D_HAVE_TRAINER ON)
+endif()
+set(PRISM3D_HAVE_TRAINER ${PRISM3D_HAVE_TRAINER} PARENT_SCOPE)
+# The CPU rasterizer (strip images, look-through renders) is used once it exists.
+set(PRISM3D_HAVE_CPU_RASTERIZER OFF)
+if(EXISTS ${PROJECT_SOURCE_DIR}/core/render/cpu/cpu_rasterizer.hpp)
+  set(PRISM3D_HAVE_CPU_RASTERIZER ON)
+endif()
+
+# ImGui's OpenGL3 backend (vendored, MIT), built against glad instead of its own imgl3w loader,
+# which cannot find functions under OSMesa. Linked before libimgui.a so it wins over the
+# prebuilt member of the archive.
+set(imgui_gl3 ${CMAKE_CURRENT_SOURCE_DIR}/third_party/imgui_impl_opengl3.cpp)
+set_source_files_properties(${imgui_gl3} PROPERTIES COMPILE_OPTIONS "-w;-include;glad/gl.h"
+  COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+
+add_library(prism3d_ui STATIC ${ui_srcs} ${imgui_gl3} ${shaders_cpp})
+target_include_directories(prism3d_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(prism3d_ui PRIVATE /usr/include/imgui/backends)
+target_link_libraries(prism3d_ui PUBLIC prism3d_glad PkgConfig::IMGUI prism3d_render prism3d_io
+  ${OpenCV_LIBS} Threads::Threads)
+if(PRISM3D_HAVE_TRAINER)
+  add_library(prism3d_ui_trainer STATIC ${CMAKE_CURRENT_SOURCE_DIR}/scene/trainer_source.cpp)
+  target_link_libraries(prism3d_ui_trainer PUBLIC prism3d_ui prism3d_train)
+  target_compile_definitions(prism3d_ui_trainer PUBLIC PRISM3D_HAVE_TRAINER=1)
+endif()
+if(PRISM3D_HAVE_CPU_RASTERIZER)
+  target_compile_definitions(prism3d_ui PUBLIC PRISM3D_HAVE_CPU_RASTERIZER=1)
+endif()
+message(STATUS "PRISM3D ui: trainer=${PRISM3D_HAVE_TRAINER} cpu_rasterizer=${PRISM3D_HAVE_CPU_RASTERIZER}")

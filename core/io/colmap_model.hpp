@@ -48,6 +48,13 @@ struct ColmapModel {
 // Reads DIR/{cameras,images,points3D}.{bin,txt} (binary preferred when both exist). Validates
 // counts, ids, camera references and finiteness; throws prism3d::Error naming file and offset/line.
 ColmapModel read_colmap_model(const std::filesystem::path& dir);
+// Explicit format (the files of that format must all exist).
+ColmapModel read_colmap_model_binary(const std::filesystem::path& dir);
+ColmapModel read_colmap_model_text(const std::filesystem::path& dir);
+// True when DIR holds cameras.bin or cameras.txt.
+bool is_colmap_model_dir(const std::filesystem::path& dir);
+// The image with that name, or nullptr.
+const ColmapImage* find_image_by_name(const ColmapModel& model, const std::string& name);
 // Finds the model of a scene folder: SCENE/sparse/0 or SCENE/sparse (VGGSfM); empty path if none.
 std::filesystem::path find_colmap_model_dir(const std::filesystem::path& scene_dir);
 

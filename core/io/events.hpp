@@ -28,7 +28,11 @@ struct Exposure {
 // By extension (.txt or .h5). Validates ordering, polarity and (when known) sensor bounds;
 // an out-of-order or out-of-range event is an error naming the file and the event index.
 EventStream read_events(const std::filesystem::path& path);
+// The checks read_events applies (lengths, finiteness, order, polarity ±1, bounds); `source`
+// names the data in the message.
+void validate_events(const EventStream& events, const std::string& source);
 void write_events_txt(const std::filesystem::path& path, const EventStream& events);
+// events/t is written as int64 microseconds (times are rounded to 1 µs).
 void write_events_h5(const std::filesystem::path& path, const EventStream& events);
 
 std::vector<Exposure> read_exposures(const std::filesystem::path& path);

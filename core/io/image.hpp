@@ -18,6 +18,15 @@ struct Image {
 
 // Throws prism3d::Error naming the file when it is missing, unreadable or corrupt.
 Image read_image(const std::filesystem::path& path);
+// Width and height from the file header (PNG, JPEG; other formats are decoded) without decoding
+// the pixels. Throws like read_image.
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+};
+ImageSize read_image_size(const std::filesystem::path& path);
+// True for the extensions read_image handles (.png, .jpg, .jpeg; any case).
+bool is_image_file(const std::filesystem::path& path);
 // bits: 8 or 16 (PNG only for 16). Values are clamped to [0,1]. Written atomically.
 void write_image(const std::filesystem::path& path, const Image& image, int bits = 8);
 

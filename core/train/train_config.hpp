@@ -32,3 +32,11 @@ struct TrainConfig {
 };
 
 }  // namespace prism3d::train
+
+#include "core/io/json.hpp"
+
+namespace prism3d::train {
+io::Json config_to_json(const TrainConfig& c);
+// Missing keys keep their defaults; wrong types throw prism3d::Error naming the key.
+TrainConfig config_from_json(const io::Json& j);
+}  // namespace prism3d::train

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/train/dataset.hpp"
 #include "core/train/snapshot.hpp"
 #include "core/train/train_config.hpp"
 
@@ -19,6 +20,8 @@ class Trainer {
  public:
   // Loads the scene and initialises (may take a while); state becomes kReady or kError.
   explicit Trainer(TrainConfig config);
+  // With a dataset already in memory (tests, synthetic sessions).
+  Trainer(TrainConfig config, TrainDataset dataset);
   ~Trainer();  // stops and joins the thread
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;

@@ -1,0 +1,84 @@
+// `prism3d demo`: the embedded default job. Synthesises a small motion-blurred scene, trains
+// PRISM3D on it, writes a run folder and prints what deblurring gained.
+#include <cstdio>
+#include <filesystem>
+
+#include "app/command.hpp"
+#include "app/commands/train_options.hpp"
+#include "core/common/error.hpp"
+#include "core/io/json.hpp"
+#include "core/synth/generator.hpp"
+
+namespace prism3d::app {
+namespace {
+namespace fs = std::filesystem;
+
+void print_metrics(const fs::path& run) {
+  io::Json m = io::read_json_file(run / "metrics.json");
+  auto num = [&](const char* group, const char* key) -> double {
+    const io::Json* g = m.find(group);
+    const io::Json* v = g ? g->find(key) : nullptr;
+    return v && v->is_number() ? v->as_number() : NAN;
+  };
+  std::printf("\nPRISM3D demo results (%s)\n", run.string().c_str());
+  std::printf("  deblurring  : PSNR %.2f dB (blurry input %.2f dB), SSIM %.3f (input %.3f)\n",
+              num("deblur", "psnr"), num("deblur", "input_psnr"), num("deblur", "ssim"), num("deblur", "input_ssim"));
+  std::printf("  novel views : PSNR %.2f dB, after test-pose refinement %.2f dB\n", num("novel", "psnr"),
+              num("novel", "psnr_pose_refined"));
+  std::printf("  poses       : relative APE %.4f, rotation error %.3f deg\n", num("poses", "ape_rmse_rel"),
+              num("poses", "rot_err_deg"));
+  std::printf("  time        : %.1f s, %d Gaussians\n", m.number_or("seconds", NAN),
+              static_cast<int>(m.number_or("gaussians", 0)));
+  std::printf("  outputs     : %s/{point_cloud.ply, deblurred/, novel/, trajectories.tum, metrics.json}\n",
+              run.string().c_str());
+}
+
+int demo_main(Args& a) {
+  const fs::path out = a.get_or("out", "out/demo");
+  const bool quiet = a.flag("quiet");
+  a.flag("headless");
+  a.flag("verbose");
+  synth::SynthOptions so;
+  so.out = out / "scene";
+  so.preset = a.get_or("preset", "room");
+  so.views = a.get_int("views", 12);
+  so.subframes = 9;
+  so.levels = {a.get_int("level", 9)};
+  so.test_views = 3;
+  so.width = 240;
+  so.height = 180;
+  so.seed = static_cast<std::uint64_t>(a.get_int("seed", 1));
+  so.points = 3000;
+  if (!quiet) so.progress = [](const std::string& line) { std::fprintf(stderr, "synth: %s\n", line.c_str()); };
+
+  train::TrainConfig tc;
+  tc.iterations = 1500;
+  tc.downsample = 1;
+  tc.checkpoint_every = 500;
+  tc.cap_max = 30000;
+  tc.nvs_pose_steps = 100;
+  // Until the builtin initializer lands, the demo uses the oracle initialisation (gt/sparse
+  // poses and points), clearly labelled in metrics.json as init "gt-oracle".
+  tc.init = "gt-oracle";
+  tc = parse_train_options(a, tc);
+  a.finish();
+
+  if (!quiet) std::fprintf(stderr, "demo: synthesising a blurred '%s' scene into %s\n", so.preset.c_str(), so.out.string().c_str());
+  auto reports = synth::generate(so);
+  if (reports.empty() || reports[0].folders.empty()) throw Error("demo: synth produced no scene");
+  tc.scene = reports[0].folders[0].string();
+  tc.out = (out / "run").string();
+  if (!quiet) std::fprintf(stderr, "demo: training on %s -> %s\n", tc.scene.c_str(), tc.out.c_str());
+  run_training(tc, quiet);
+  print_metrics(tc.out);
+  return 0;
+}
+
+PRISM3D_COMMAND({"demo", "synthesise a blurred scene, train PRISM3D on it, report the gain",
+                 "usage: prism3d demo [--out DIR] [--headless] [--preset room|object|forward] [--level L]\n"
+                 "                    [--views N] [--seed S] [train options, e.g. --iters N]\n"
+                 "Needs an X display for scene synthesis (VTK): scripts/demo.sh uses xvfb-run when there is none.",
+                 demo_main});
+
+}  // namespace
+}  // namespace prism3d::app

@@ -1,0 +1,156 @@
+// `prism3d edi SCENE --out DIR`: event-based deblurring (EDI) of every image of a scene into
+// pseudo-sharp images, with a per-image contrast-threshold report (and metrics when gt/sharp exists).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/command.hpp"
+#include "core/common/error.hpp"
+#include "core/common/progress.hpp"
+#include "core/eval/image_metrics.hpp"
+#include "core/events/edi.hpp"
+#include "core/io/image.hpp"
+#include "core/io/json.hpp"
+
+namespace prism3d::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kUsage =
+    "usage: prism3d edi SCENE --out DIR [--bins 13] [--c auto|scene|VALUE] [--exact|--binned] [--display]\n"
+    "                         [--c-range 0.1,0.5] [--quiet]\n"
+    "  Deblurs every image of SCENE with its events (events/events.h5|txt + events/exposures.txt)\n"
+    "  by the event-based double integral at mid-exposure, and writes DIR/NAME (the names of\n"
+    "  images/) plus DIR/edi.json (per image: c, energy, events; PSNR/SSIM when gt/sharp exists).\n"
+    "  --exact       integrate each pixel's raw events exactly (default)\n"
+    "  --binned      E2NeRF-style: E at the --bins+1 bin boundaries\n"
+    "  --c           contrast threshold; 'auto' (default) estimates it per image by a golden-section\n"
+    "                search of the edge-agreement energy over --c-range; 'scene' estimates per image\n"
+    "                and then uses the median for every image\n"
+    "  --display     apply EDI to the sRGB-encoded values (default: decode to linear light first)\n";
+
+double parse_c(const std::string& v) {
+  try {
+    size_t used = 0;
+    const double c = std::stod(v, &used);
+    if (used != v.size() || !(c > 0) || !std::isfinite(c)) throw std::invalid_argument("bad");
+    return c;
+  } catch (const std::exception&) {
+    throw UsageError("option --c expects 'auto' or a positive number, got '" + v + "'");
+  }
+}
+
+int edi_main(Args& a) {
+  events::EdiOptions opt;
+  const bool exact = a.flag("exact"), binned = a.flag("binned");
+  const bool quiet = a.flag("quiet");
+  opt.srgb = !a.flag("display");
+  if (exact && binned) throw UsageError("--exact and --binned exclude each other");
+  opt.method = binned ? events::EdiMethod::kBinned : events::EdiMethod::kExact;
+  opt.bins = a.get_int("bins", 13);
+  if (opt.bins < 1) throw UsageError("--bins must be >= 1");
+  const std::string c_arg = a.get_or("c", "auto");
+  if (c_arg == "scene")
+    opt.share_c = true;
+  else if (c_arg != "auto")
+    opt.c = parse_c(c_arg);
+  if (auto range = a.get("c-range")) {
+    const auto comma = range->find(',');
+    if (comma == std::string::npos) throw UsageError("--c-range expects LO,HI");
+    opt.c_min = parse_c(range->substr(0, comma));
+    opt.c_max = parse_c(range->substr(comma + 1));
+    if (!(opt.c_max > opt.c_min)) throw UsageError("--c-range: LO must be below HI");
+  }
+  const auto out = a.get("out");
+  const fs::path scene = a.positional(0, "SCENE");
+  a.finish();
+  if (!out) throw UsageError("--out DIR is required");
+  const fs::path out_dir = *out;
+
+  std::unique_ptr<Progress> progress;
+  opt.progress = [&](int done, int total, const std::string& name) {
+    if (!progress) progress = std::make_unique<Progress>("edi", total, quiet);
+    progress->update(done, name);
+  };
+  const events::EdiResult result = events::deblur_scene_with_events(scene, opt);
+  if (progress) progress->finish();
+
+  fs::create_directories(out_dir);
+  io::Json report = io::Json::object();
+  report["scene"] = scene.string();
+  report["method"] = binned ? "binned" : "exact";
+  if (binned) report["bins"] = opt.bins;
+  report["c"] = opt.c ? io::Json(*opt.c) : io::Json(opt.share_c ? "scene" : "auto");
+  report["space"] = opt.srgb ? "linear" : "display";
+  io::Json images = io::Json::array();
+  const fs::path sharp_dir = scene / "gt" / "sharp";
+  double sum_psnr = 0, sum_ssim = 0, sum_in_psnr = 0, sum_in_ssim = 0, sum_c = 0;
+  int n_gt = 0, n_c = 0;
+  for (const auto& img : result.images) {
+    io::write_image(out_dir / img.name, img.image);
+    io::Json e = io::Json::object();
+    e["name"] = img.name;
+    e["c"] = img.c;
+    e["energy"] = img.energy;
+    e["events"] = static_cast<double>(img.events);
+    e["exposure_s"] = img.exposure_s;
+    if (std::isfinite(img.c)) {
+      sum_c += img.c;
+      ++n_c;
+    }
+    if (fs::is_regular_file(sharp_dir / img.name)) {
+      const io::Image gt = io::read_image(sharp_dir / img.name);
+      const io::Image blurry = io::read_image(scene / "images" / img.name);
+      if (gt.width == img.image.width && gt.height == img.image.height) {
+        const int w = gt.width, h = gt.height;
+        const double p = eval::psnr(w, h, img.image.data.data(), gt.data.data());
+        const double s = eval::ssim(w, h, img.image.data.data(), gt.data.data());
+        const double ip = eval::psnr(w, h, blurry.data.data(), gt.data.data());
+        const double is = eval::ssim(w, h, blurry.data.data(), gt.data.data());
+        e["psnr"] = p;
+        e["ssim"] = s;
+        e["input_psnr"] = ip;
+        e["input_ssim"] = is;
+        if (std::isfinite(p) && std::isfinite(ip)) {
+          sum_psnr += p;
+          sum_in_psnr += ip;
+          sum_ssim += s;
+          sum_in_ssim += is;
+          ++n_gt;
+        }
+      }
+    }
+    images.push_back(std::move(e));
+  }
+  report["images"] = std::move(images);
+  io::Json mean = io::Json::object();
+  if (n_c) mean["c"] = sum_c / n_c;
+  if (n_gt) {
+    mean["psnr"] = sum_psnr / n_gt;
+    mean["ssim"] = sum_ssim / n_gt;
+    mean["input_psnr"] = sum_in_psnr / n_gt;
+    mean["input_ssim"] = sum_in_ssim / n_gt;
+  }
+  report["mean"] = std::move(mean);
+  io::write_json_file(out_dir / "edi.json", report);
+  if (!quiet) {
+    std::fprintf(stderr, "edi: %zu images -> %s", result.images.size(), out_dir.string().c_str());
+    if (n_c) std::fprintf(stderr, ", mean c %.3f", sum_c / n_c);
+    if (n_gt)
+      std::fprintf(stderr, ", PSNR %.2f dB (input %.2f), SSIM %.4f (input %.4f)", sum_psnr / n_gt,
+                   sum_in_psnr / n_gt, sum_ssim / n_gt, sum_in_ssim / n_gt);
+    std::fprintf(stderr, "\n");
+  }
+  return 0;
+}
+
+// Registered without PRISM3D_COMMAND: with g++ 12 its documented braced form,
+// `PRISM3D_COMMAND({...})`, expands to `Command{{...}}`, which does not compile (reported).
+const CommandRegistrar edi_registrar(Command{"edi", "event-based deblurring of every image (pseudo-sharp images, EDI)",
+                                             kUsage, edi_main});
+
+}  // namespace
+}  // namespace prism3d::app

@@ -1,0 +1,107 @@
+// `prism3d init`: robust initialization of a scene folder into a COLMAP binary model.
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "app/command.hpp"
+#include "core/common/error.hpp"
+#include "core/io/colmap_model.hpp"
+#include "core/sfm/initialize.hpp"
+
+namespace {
+
+using namespace prism3d;
+
+std::vector<int> parse_offsets(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      const int v = std::stoi(item);
+      if (v <= 0) throw std::invalid_argument("non-positive");
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw app::UsageError("--offsets: expected positive integers separated by commas, got '" + s + "'");
+    }
+  }
+  return out;
+}
+
+int run_init(app::Args& a) {
+  const std::filesystem::path scene = a.positional(0, "SCENE");
+  const auto out = a.get("out");
+  sfm::InitOptions o;
+  o.method = sfm::parse_init_method(a.get_or("method", "builtin"));
+  if (const auto m = a.get("model")) o.import_model = *m;
+  const std::string graph = a.get_or("view-graph", "sequential");
+  if (graph == "sequential")
+    o.view_graph = sfm::ViewGraphMode::kSequential;
+  else if (graph == "unordered")
+    o.view_graph = sfm::ViewGraphMode::kUnordered;
+  else
+    throw app::UsageError("--view-graph: expected sequential or unordered, got '" + graph + "'");
+  if (const auto s = a.get("offsets")) o.sequence_offsets = parse_offsets(*s);
+  o.max_side = a.get_int("max-side", o.max_side);
+  o.query_frames = a.get_int("query-frames", o.query_frames);
+  o.grid_spacing = a.get_int("grid", o.grid_spacing);
+  o.fb_threshold_px = a.get_double("fb-threshold", o.fb_threshold_px);
+  o.dis_preset = a.get_int("dis-preset", o.dis_preset);
+  o.focal_px = a.get_double("focal", 0);
+  const std::string cam = a.get_or("camera", "pinhole");
+  if (cam == "pinhole")
+    o.camera_model = math::CameraModel::kPinhole;
+  else if (cam == "simple_radial")
+    o.camera_model = math::CameraModel::kSimpleRadial;
+  else
+    throw app::UsageError("--camera: expected pinhole or simple_radial, got '" + cam + "'");
+  o.refine_focal = !a.flag("fix-focal");
+  if (const auto c = a.get("colmap")) o.colmap_binary = *c;
+  o.colmap_sequential = a.flag("sequential-matcher");
+  o.keep_workspace = a.flag("keep-workspace");
+  o.threads = a.get_int("threads", o.threads);
+  o.quiet = a.flag("quiet");
+  a.flag("verbose");
+  const bool text = a.flag("text");
+  if (a.flag("events"))
+    throw Error("--events: event-based initialization (EDI images first) is not available yet; run `prism3d edi` "
+                "and initialize from its images");
+  a.finish();
+  if (!out) throw app::UsageError("--out SPARSE is required");
+  if (o.max_side < 32) throw app::UsageError("--max-side must be at least 32");
+  if (o.grid_spacing < 2) throw app::UsageError("--grid must be at least 2");
+
+  const sfm::InitResult r = sfm::initialize(scene, o);
+  if (text)
+    io::write_colmap_model_text(r.model, *out);
+  else
+    io::write_colmap_model_binary(r.model, *out);
+  std::printf(
+      "{\"scene\": \"%s\", \"method\": \"%s\", \"registered\": %d, \"images\": %d, \"points\": %zu, "
+      "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"seconds\": %.2f, \"out\": \"%s\"}\n",
+      scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
+      r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.seconds, out->c_str());
+  return r.stats.registered_images >= 2 ? 0 : 1;
+}
+
+}  // namespace
+
+PRISM3D_COMMAND({"init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model",
+                 "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
+                 "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
+                 "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
+                 "           colmap    COLMAP 3.8 CLI on CPU (feature_extractor, matcher, mapper)\n"
+                 "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
+                 "                     intrinsics rescaled to the image size\n"
+                 "builtin options:\n"
+                 "  --view-graph sequential|unordered  name-order sequence (default) or photo set\n"
+                 "  --offsets 1,2,4     sequence pairs (k, k+d)\n"
+                 "  --max-side 640      working resolution (px)\n"
+                 "  --grid 10           query grid spacing (px at working resolution)\n"
+                 "  --query-frames 3    --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
+                 "  --focal F           focal length in px (default: EXIF, else 1.2*max(W,H))\n"
+                 "  --fix-focal         do not refine the focal length\n"
+                 "  --camera pinhole|simple_radial\n"
+                 "colmap options: --colmap PATH (default /usr/bin/colmap) --sequential-matcher --keep-workspace\n"
+                 "common: --text (write text instead of binary) --threads N --quiet",
+                 run_init});

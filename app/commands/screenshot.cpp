@@ -1,0 +1,73 @@
+// `prism3d screenshot`: a headless (EGL/OSMesa) picture of the studio or of its viewport.
+#include <chrono>
+#include <cstdio>
+
+#include "app/command.hpp"
+#include "app/context/gl_context.hpp"
+#include "app/context/open_scene.hpp"
+#include "core/common/error.hpp"
+#include "core/io/image.hpp"
+#include "ui/studio.hpp"
+
+namespace prism3d::app {
+namespace {
+
+int find_image(const train::Snapshot& snap, const std::string& name) {
+  for (size_t k = 0; k < snap.trajectories.size(); ++k)
+    if (snap.trajectories[k].name == name) return int(k);
+  char* end = nullptr;
+  const long k = std::strtol(name.c_str(), &end, 10);
+  if (end && *end == '\0' && k >= 0 && k < long(snap.trajectories.size())) return int(k);
+  throw Error("--image: no training view named '" + name + "' (" + std::to_string(snap.trajectories.size()) +
+              " views in this scene)");
+}
+
+ui::RenderMode parse_mode(const std::string& m) {
+  if (m == "colour" || m == "color") return ui::RenderMode::kColor;
+  if (m == "depth") return ui::RenderMode::kDepth;
+  if (m == "alpha") return ui::RenderMode::kAlpha;
+  if (m == "centres" || m == "centers") return ui::RenderMode::kCenters;
+  throw Error("--mode: expected colour, depth, alpha or centres, got '" + m + "'");
+}
+
+int run_screenshot(Args& a) {
+  const std::string in = a.positional(0, "RUN, SCENE or PLY");
+  const auto out = a.get("out");
+  const Backend backend = parse_backend(a.get_or("backend", "auto"));
+  const std::string panel = a.get_or("panel", "viewport");
+  const auto [w, h] = parse_size(a.get_or("size", panel == "studio" ? "1280x800" : "800x600"));
+  const auto image = a.get("image");
+  const double u = a.get_double("u", 0.5);
+  const ui::RenderMode mode = parse_mode(a.get_or("mode", "colour"));
+  const bool quiet = a.flag("quiet");
+  a.finish();
+  if (!out) throw UsageError("--out PNG is required");
+  if (panel != "viewport" && panel != "studio") throw UsageError("--panel: expected viewport or studio");
+  if (u < 0 || u > 1) throw Error("--u: expected a value in [0,1]");
+
+  auto context = create_offscreen_context(backend);
+  context->make_current();
+  auto source = open_scene_source(in);
+  const int selected = image ? find_image(*source->snapshot(), *image) : -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const io::Image img = panel == "studio" ? ui::render_studio_image(source, w, h, 3, selected, float(u))
+                                          : ui::render_viewport_image(*source, w, h, selected, float(u), mode);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  io::write_image(*out, img);
+  if (!quiet)
+    std::printf("wrote %s (%dx%d, %s, %s, %.0f ms)\n", out->c_str(), w, h, panel.c_str(),
+                (context->description() + ": " + current_gl_description()).c_str(), ms);
+  return 0;
+}
+
+}  // namespace
+
+PRISM3D_COMMAND({"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport",
+                 "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
+                 "         [--panel viewport|studio] [--size WxH] [--image NAME --u 0.5]\n"
+                 "         [--mode colour|depth|alpha|centres] [--quiet]\n"
+                 "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
+                 "  training view at exposure time u. studio: the whole UI (default 1280x800).",
+                 run_screenshot});
+
+}  // namespace prism3d::app

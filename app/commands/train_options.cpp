@@ -1,0 +1,72 @@
+#include "app/commands/train_options.hpp"
+
+#include <filesystem>
+
+namespace prism3d::app {
+
+namespace {
+void require_one_of(const std::string& opt, const std::string& v, std::initializer_list<const char*> ok) {
+  for (const char* o : ok)
+    if (v == o) return;
+  std::string list;
+  for (const char* o : ok) list += std::string(list.empty() ? "" : " | ") + o;
+  throw UsageError("--" + opt + ": unknown value '" + v + "' (" + list + ")");
+}
+}  // namespace
+
+train::TrainConfig parse_train_options(Args& a, train::TrainConfig c) {
+  c.out = a.get_or("out", c.out);
+  c.iterations = a.get_int("iters", c.iterations);
+  c.downsample = a.get_int("downsample", c.downsample);
+  c.virtual_views = a.get_int("virtual-views", c.virtual_views);
+  c.traj = a.get_or("traj", c.traj);
+  require_one_of("traj", c.traj, {"bezier", "spline", "linear", "static"});
+  c.control_points = a.get_int("control-points", c.control_points);
+  c.recentre = a.flag("recentre") || c.recentre;
+  c.densify = a.get_or("densify", c.densify);
+  require_one_of("densify", c.densify, {"mcmc", "adc"});
+  c.cap_max = a.get_int("cap-max", c.cap_max);
+  c.init = a.get_or("init", c.init);
+  require_one_of("init", c.init, {"builtin", "colmap", "import", "gt-oracle"});
+  c.events = a.flag("events") || c.events;
+  c.event_loss = a.flag("event-loss") || c.event_loss;
+  c.sh_degree = a.get_int("sh-degree", c.sh_degree);
+  c.seed = static_cast<std::uint64_t>(a.get_int("seed", static_cast<int>(c.seed)));
+  c.threads = a.get_int("threads", c.threads);
+  c.checkpoint_every = a.get_int("checkpoint-every", c.checkpoint_every);
+  c.eval_every = a.get_int("eval-every", c.eval_every);
+  c.pose_lr = a.get_double("pose-lr", c.pose_lr);
+  c.nvs_pose_steps = a.get_int("nvs-pose-steps", c.nvs_pose_steps);
+  c.bg = a.get_or("bg", c.bg);
+  require_one_of("bg", c.bg, {"random", "black", "white"});
+  c.resume = a.get_or("resume", c.resume);
+  if (!c.resume.empty() && c.out.empty()) c.out = c.resume;
+  if (c.events || c.event_loss)
+    throw UsageError("--events / --event-loss need the events pipeline (PRISM3D-E), which this build does not have yet");
+  return c;
+}
+
+std::string train_options_help() {
+  return
+      "  --out RUN             run folder (config.json, checkpoint.p3d, point_cloud.ply, metrics.json, ...)\n"
+      "  --iters N             iterations (7000)\n"
+      "  --downsample F        image downsampling factor (2)\n"
+      "  --virtual-views N     sharp renders averaged per blurry image (15)\n"
+      "  --traj KIND           bezier | spline | linear | static (bezier)\n"
+      "  --control-points N    Bezier knots (9)\n"
+      "  --recentre            pin mid-exposure to the initial pose\n"
+      "  --densify KIND        mcmc | adc (mcmc)\n"
+      "  --cap-max N           MCMC Gaussian cap (250000)\n"
+      "  --init METHOD         import (SCENE/sparse) | gt-oracle (gt/sparse, oracle baseline) (import)\n"
+      "  --sh-degree D         0..3 (3)\n"
+      "  --seed S              RNG seed (0)\n"
+      "  --threads N           rasterizer threads (0 = all cores)\n"
+      "  --checkpoint-every N  checkpoint period (1000)\n"
+      "  --pose-lr LR          trajectory Adam lr, decays x0.01 (1e-3)\n"
+      "  --nvs-pose-steps N    test-pose refinement steps at evaluation (200)\n"
+      "  --bg MODE             random | black | white (random)\n"
+      "  --resume RUN          continue RUN from its checkpoint (same settings)\n"
+      "  --quiet, --verbose";
+}
+
+}  // namespace prism3d::app

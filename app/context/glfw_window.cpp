@@ -1,0 +1,87 @@
+#include "app/context/glfw_window.hpp"
+
+#include <glad/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+
+#include <cstdio>
+
+#include "app/context/gl_context.hpp"
+#include "core/common/error.hpp"
+
+namespace prism3d::app {
+namespace {
+
+std::string g_last_glfw_error;  // GLFW reports errors through a C callback only
+
+void on_glfw_error(int code, const char* text) {
+  g_last_glfw_error = "GLFW error " + std::to_string(code) + ": " + (text ? text : "");
+}
+
+}  // namespace
+
+GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) throw Error("window: cannot initialise GLFW (" + g_last_glfw_error + ")");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (!window_) {
+    const std::string why = g_last_glfw_error;
+    glfwTerminate();
+    throw Error("window: cannot open a GL 3.3 core window (" + why + ")");
+  }
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(1);
+  if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) {
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+    throw Error("window: could not load OpenGL functions");
+  }
+}
+
+GlfwWindow::~GlfwWindow() {
+  shutdown_imgui();
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+void GlfwWindow::init_imgui() {
+  ImGui_ImplGlfw_InitForOpenGL(window_, true);
+  imgui_ = true;
+}
+
+void GlfwWindow::shutdown_imgui() {
+  // The platform backend needs the ImGui context; if it is already gone, only skip the cleanup.
+  if (imgui_ && ImGui::GetCurrentContext()) ImGui_ImplGlfw_Shutdown();
+  imgui_ = false;
+}
+
+bool GlfwWindow::should_close() const { return glfwWindowShouldClose(window_); }
+void GlfwWindow::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
+
+void GlfwWindow::begin_frame() {
+  glfwPollEvents();
+  if (imgui_) ImGui_ImplGlfw_NewFrame();
+}
+
+void GlfwWindow::swap() { glfwSwapBuffers(window_); }
+
+int GlfwWindow::framebuffer_width() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return w;
+}
+int GlfwWindow::framebuffer_height() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return h;
+}
+
+std::string GlfwWindow::description() const { return "window (" + current_gl_description() + ")"; }
+
+}  // namespace prism3d::app

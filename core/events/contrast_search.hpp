@@ -1,0 +1,75 @@
+#pragma once
+// Contrast-threshold estimation for EDI (METHOD.md §10.3): energies of the latent image L_c that
+// are low when its edges agree with the events around the reference time, and a golden-section
+// search of the minimum over an interval of c.
+//   kEdgeAgreement (§10.3 literally): phi = w * mean|grad L_c| - mean edges(L_c) * edges(M), M the
+//     signed events with exp(-|t - t_ref| / decay) weights.
+//   kEventCorrelation (default): phi = -NCC(|grad L_c|, M+), M+ the unsigned event density with
+//     a short decay (a fraction of the exposure). Events near t_ref fire exactly where the edges
+//     are at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
+//     scale-free, so the monotone growth of |grad L_c| with c does not bias it (measured: the
+//     literal energy is nearly flat in c on the synthetic tests, see the events report).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/events/binning.hpp"
+
+namespace prism3d::events {
+
+// Sobel gradient magnitude, replicated border, [y][x]. The kernel is divided by 8 so that a unit
+// step gives magnitude 1 (keeps the weight w independent of the kernel scaling).
+std::vector<float> sobel_magnitude(const std::vector<float>& image, int width, int height);
+
+// Binary edges: the magnitude min-max normalised over the valid pixels (mask != 0, or all when
+// mask is empty), thresholded at mean + (1 - mean) / 3. Invalid pixels are never edges.
+std::vector<std::uint8_t> edge_map(const std::vector<float>& magnitude, const std::vector<std::uint8_t>& mask);
+
+// Event image M: per pixel sum of p * exp(-|t - t_ref| / decay_s) over the gathered events
+// (p = 1 for every event when `unsigned_events`).
+std::vector<float> event_image(const PixelEvents& events, double t_ref, double decay_s, bool unsigned_events = false);
+
+// Normalised cross-correlation of a and b over the pixels with mask != 0 (0 when one is flat).
+double normalised_cross_correlation(const std::vector<float>& a, const std::vector<float>& b,
+                                    const std::vector<std::uint8_t>& mask);
+
+enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement };
+
+struct ContrastEnergyTerms {
+  double tv = 0;         // mean |grad L| over valid pixels
+  double agreement = 0;  // kEdgeAgreement: fraction of valid pixels that are edges in L and M;
+                         // kEventCorrelation: NCC(|grad L|, M+)
+  double energy = 0;     // kEdgeAgreement: tv_weight * tv - agreement; else -agreement
+};
+
+// The energy of one latent grey image against fixed event edges. Sums are divided by the number
+// of valid pixels (the argmin is unchanged; values become comparable across image sizes).
+// Valid pixels: mask != 0 and not on the 1-pixel border (Sobel there sees the replicated edge).
+class ContrastEnergy {
+ public:
+  // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation.
+  ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask,
+                 double tv_weight, ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
+  ContrastEnergyTerms evaluate(const std::vector<float>& latent_grey) const;
+  const std::vector<std::uint8_t>& event_edges() const { return event_edges_; }
+
+ private:
+  int width_, height_;
+  std::vector<std::uint8_t> mask_;
+  std::vector<float> event_img_;
+  std::vector<std::uint8_t> event_edges_;
+  double tv_weight_;
+  ContrastEnergyKind kind_;
+};
+
+struct SearchResult {
+  double x = 0;        // best evaluated point
+  double value = 0;    // f(x)
+  int evaluations = 0;
+};
+// Golden-section search for a minimum of f on [lo, hi] with `evaluations` calls of f (>= 2); the
+// best point seen is returned (the energy is not convex, so the last bracket need not hold it).
+SearchResult golden_section_minimise(const std::function<double(double)>& f, double lo, double hi,
+                                     int evaluations);
+
+}  // namespace prism3d::events

@@ -1,0 +1,180 @@
+#include "core/events/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/common/error.hpp"
+
+namespace prism3d::events {
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// A standard normal that is a pure function of its key (Box-Muller on two hashed uniforms).
+double hashed_normal(std::uint64_t key) {
+  const std::uint64_t a = splitmix64(key);
+  const std::uint64_t b = splitmix64(a ^ 0xD1B54A32D192ED03ull);
+  const double u1 = (static_cast<double>(a >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  const double u2 = static_cast<double>(b >> 11) * (1.0 / 9007199254740992.0);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+float srgb_to_linear(float c) {
+  c = std::clamp(c, 0.0f, 1.0f);
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+std::vector<float> log_lum(const io::Image& im, double eps, bool decode) {
+  std::vector<float> out(static_cast<size_t>(im.width) * im.height);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const float* p = im.data.data() + 3 * i;
+    float r = p[0], g = p[1], b = p[2];
+    if (decode) {
+      r = srgb_to_linear(r);
+      g = srgb_to_linear(g);
+      b = srgb_to_linear(b);
+    }
+    const double y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    out[i] = static_cast<float>(std::log(eps + std::max(0.0, y)));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<float> log_luminance(const io::Image& srgb, double log_eps) {
+  return log_lum(srgb, log_eps, true);
+}
+std::vector<float> log_luminance_linear(const io::Image& linear_rgb, double log_eps) {
+  return log_lum(linear_rgb, log_eps, false);
+}
+
+double max_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  double m = 0;
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i) m = std::max(m, static_cast<double>(std::fabs(a[i] - b[i])));
+  return m;
+}
+
+EventSimulator::EventSimulator(int width, int height, const EsimConfig& config, std::uint64_t seed)
+    : width_(width), height_(height), config_(config), seed_(seed) {
+  if (width <= 0 || height <= 0 || width > 65535 || height > 65535)
+    throw Error("event simulator: sensor size must be in 1..65535, got " + std::to_string(width) +
+                "x" + std::to_string(height));
+  if (config.c_pos <= 0 || config.c_neg <= 0)
+    throw Error("event simulator: contrast thresholds must be positive");
+  const size_t n = static_cast<size_t>(width) * height;
+  c_pos_.resize(n);
+  c_neg_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint64_t k = splitmix64(seed_ ^ 0x5EED5EED5EEDull) + 2 * i;
+    c_pos_[i] = std::max(config.min_threshold, config.c_pos + config.sigma_mismatch * hashed_normal(k));
+    c_neg_[i] =
+        std::max(config.min_threshold, config.c_neg + config.sigma_mismatch * hashed_normal(k + 1));
+  }
+  next_pos_.resize(n);
+  next_neg_.resize(n);
+  draws_.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    next_pos_[i] = draw_threshold(i, true);
+    next_neg_[i] = draw_threshold(i, false);
+  }
+  last_event_t_.assign(n, -std::numeric_limits<double>::infinity());
+  ref_.assign(n, 0.0);
+}
+
+double EventSimulator::draw_threshold(std::size_t pixel, bool positive) {
+  const double base = positive ? c_pos_[pixel] : c_neg_[pixel];
+  if (config_.sigma_noise <= 0) return base;
+  const std::uint64_t key =
+      splitmix64(seed_ ^ 0xA5A5A5A5A5A5A5A5ull) ^ (static_cast<std::uint64_t>(pixel) << 32) ^ draws_[pixel]++;
+  return std::max(config_.min_threshold, base + config_.sigma_noise * hashed_normal(key));
+}
+
+void EventSimulator::reset(const std::vector<float>& log_frame, double t) {
+  if (log_frame.size() != ref_.size())
+    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) +
+                " pixels, expected " + std::to_string(ref_.size()));
+  if (started_ && t < last_time_)
+    throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
+  last_frame_ = log_frame;
+  for (size_t i = 0; i < ref_.size(); ++i) ref_[i] = log_frame[i];
+  last_time_ = t;
+  started_ = true;
+}
+
+void EventSimulator::add_frame(const std::vector<float>& log_frame, double t) {
+  if (!started_) {
+    reset(log_frame, t);
+    return;
+  }
+  if (log_frame.size() != ref_.size())
+    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) +
+                " pixels, expected " + std::to_string(ref_.size()));
+  if (t < last_time_)
+    throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
+  const double t0 = last_time_, dt = t - t0;
+  struct Ev {
+    double t;
+    std::uint32_t pixel;
+    std::int8_t p;
+  };
+  std::vector<Ev> batch;
+  for (size_t i = 0; i < ref_.size(); ++i) {
+    const double l0 = last_frame_[i], l1 = log_frame[i];
+    if (l1 == l0) continue;
+    auto emit = [&](double level, std::int8_t pol) {
+      // Linear interpolation in log space between the two frames.
+      const double te = dt > 0 ? t0 + (level - l0) / (l1 - l0) * dt : t;
+      if (te - last_event_t_[i] >= config_.refractory_s ||
+          last_event_t_[i] == -std::numeric_limits<double>::infinity()) {
+        batch.push_back({std::clamp(te, t0, t), static_cast<std::uint32_t>(i), pol});
+        last_event_t_[i] = te;
+      }
+    };
+    // The reference moves to each crossed level even when the refractory period drops the event.
+    if (l1 > l0) {
+      while (ref_[i] + next_pos_[i] <= l1) {
+        ref_[i] += next_pos_[i];
+        next_pos_[i] = draw_threshold(i, true);
+        if (ref_[i] > l0) emit(ref_[i], +1);
+      }
+    } else {
+      while (ref_[i] - next_neg_[i] >= l1) {
+        ref_[i] -= next_neg_[i];
+        next_neg_[i] = draw_threshold(i, false);
+        if (ref_[i] < l0) emit(ref_[i], -1);
+      }
+    }
+  }
+  std::stable_sort(batch.begin(), batch.end(), [](const Ev& a, const Ev& b) { return a.t < b.t; });
+  t_.reserve(t_.size() + batch.size());
+  for (const Ev& e : batch) {
+    t_.push_back(e.t);
+    x_.push_back(static_cast<std::uint16_t>(e.pixel % width_));
+    y_.push_back(static_cast<std::uint16_t>(e.pixel / width_));
+    p_.push_back(e.p);
+  }
+  last_frame_ = log_frame;
+  last_time_ = t;
+}
+
+io::EventStream EventSimulator::take_events() {
+  io::EventStream s;
+  s.width = width_;
+  s.height = height_;
+  s.t.swap(t_);
+  s.x.swap(x_);
+  s.y.swap(y_);
+  s.p.swap(p_);
+  return s;
+}
+
+}  // namespace prism3d::events

@@ -1,0 +1,218 @@
+// DSEC-like events.h5 through the HDF5 C API: events/{t,x,y,p}, optional t_offset, and
+// width/height attributes on the events group.
+#include <hdf5.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "core/common/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/events.hpp"
+
+namespace prism3d::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Owns one HDF5 identifier.
+class H5Id {
+ public:
+  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~H5Id() {
+    if (id_ >= 0) close_(id_);
+  }
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void silence_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+struct DatasetInfo {
+  std::uint64_t n = 0;
+  H5T_class_t cls = H5T_NO_CLASS;
+  size_t type_size = 0;
+  bool is_signed = false;
+};
+
+DatasetInfo inspect(hid_t ds, const std::string& where, bool scalar_ok) {
+  DatasetInfo info;
+  H5Id space(H5Dget_space(ds), H5Sclose);
+  H5Id type(H5Dget_type(ds), H5Tclose);
+  if (!space.ok() || !type.ok()) throw Error(where + ": cannot read the dataset's shape or type");
+  const int nd = H5Sget_simple_extent_ndims(space.get());
+  if (nd == 0 && scalar_ok) {
+    info.n = 1;
+  } else if (nd == 1) {
+    hsize_t dim = 0;
+    H5Sget_simple_extent_dims(space.get(), &dim, nullptr);
+    info.n = dim;
+  } else {
+    throw Error(where + ": expected a one-dimensional dataset, got " + std::to_string(nd) + " dimensions");
+  }
+  info.cls = H5Tget_class(type.get());
+  info.type_size = H5Tget_size(type.get());
+  if (info.cls != H5T_INTEGER) throw Error(where + ": expected an integer dataset");
+  info.is_signed = H5Tget_sign(type.get()) == H5T_SGN_2;
+  // A contiguous dataset must have the bytes its shape claims (guards a corrupt header from
+  // making us allocate far more than the file holds).
+  H5Id plist(H5Dget_create_plist(ds), H5Pclose);
+  if (plist.ok() && H5Pget_layout(plist.get()) == H5D_CONTIGUOUS && info.n > 0) {
+    const hsize_t stored = H5Dget_storage_size(ds);
+    if (stored / info.type_size < info.n)
+      throw Error(where + ": dataset claims " + std::to_string(info.n) + " elements but stores only " +
+                  std::to_string(stored) + " bytes");
+  }
+  return info;
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t group, const char* name, hid_t mem_type, const std::string& file,
+                            DatasetInfo* info_out = nullptr) {
+  const std::string where = file + ": dataset events/" + name;
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0) throw Error(where + " not found");
+  H5Id ds(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  if (!ds.ok()) throw Error(where + ": cannot open");
+  const DatasetInfo info = inspect(ds.get(), where, false);
+  if (info_out) *info_out = info;
+  std::vector<T> out(info.n);
+  if (info.n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw Error(where + ": read failed (corrupt file?)");
+  return out;
+}
+
+std::optional<std::int64_t> read_scalar_i64(hid_t loc, const char* name, const std::string& where) {
+  if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) return std::nullopt;
+  H5Id ds(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose);
+  if (!ds.ok()) throw Error(where + ": cannot open");
+  const DatasetInfo info = inspect(ds.get(), where, true);
+  if (info.n != 1) throw Error(where + ": expected a single value");
+  std::int64_t v = 0;
+  if (H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+    throw Error(where + ": read failed");
+  return v;
+}
+
+int read_int_attr(hid_t obj, const char* name, const std::string& where) {
+  if (H5Aexists(obj, name) <= 0) return 0;
+  H5Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  std::int64_t v = 0;
+  if (!a.ok() || H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0)
+    throw Error(where + ": cannot read attribute '" + name + "' as an integer");
+  if (v < 0 || v > 65536) throw Error(where + ": attribute '" + std::string(name) + "' = " + std::to_string(v) + " is not a sensor size");
+  return static_cast<int>(v);
+}
+
+std::vector<std::uint16_t> read_coords(hid_t group, const char* name, const std::string& file) {
+  // Read wide and check the range, so that no value is silently clipped by HDF5's conversion.
+  const auto wide = read_dataset<std::int64_t>(group, name, H5T_NATIVE_INT64, file);
+  std::vector<std::uint16_t> out(wide.size());
+  for (size_t i = 0; i < wide.size(); ++i) {
+    if (wide[i] < 0 || wide[i] > 65535)
+      throw Error(file + ": event " + std::to_string(i) + ": " + name + " = " + std::to_string(wide[i]) +
+                  " is not a pixel coordinate");
+    out[i] = static_cast<std::uint16_t>(wide[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+EventStream read_events_h5(const fs::path& path) {
+  silence_hdf5();
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw Error(file + ": file not found");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(file + ": not an HDF5 file (bad signature)");
+  H5Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!f.ok()) throw Error(file + ": cannot open HDF5 file");
+  if (H5Lexists(f.get(), "events", H5P_DEFAULT) <= 0) throw Error(file + ": expected a group 'events'");
+  H5Id g(H5Gopen2(f.get(), "events", H5P_DEFAULT), H5Gclose);
+  if (!g.ok()) throw Error(file + ": cannot open group 'events'");
+
+  EventStream ev;
+  ev.width = read_int_attr(g.get(), "width", file + ": group events");
+  ev.height = read_int_attr(g.get(), "height", file + ": group events");
+  DatasetInfo tinfo;
+  const auto t_us = read_dataset<std::int64_t>(g.get(), "t", H5T_NATIVE_INT64, file, &tinfo);
+  if (tinfo.type_size > 8 || (!tinfo.is_signed && tinfo.type_size == 8))
+    throw Error(file + ": dataset events/t: expected int64 or uint32 microseconds");
+  ev.x = read_coords(g.get(), "x", file);
+  ev.y = read_coords(g.get(), "y", file);
+  DatasetInfo pinfo;
+  const auto p = read_dataset<std::int64_t>(g.get(), "p", H5T_NATIVE_INT64, file, &pinfo);
+  const size_t n = t_us.size();
+  if (ev.x.size() != n || ev.y.size() != n || p.size() != n)
+    throw Error(file + ": events/t, x, y and p differ in length (" + std::to_string(n) + ", " +
+                std::to_string(ev.x.size()) + ", " + std::to_string(ev.y.size()) + ", " + std::to_string(p.size()) + ")");
+  std::int64_t offset = 0;
+  if (auto o = read_scalar_i64(f.get(), "t_offset", file + ": dataset t_offset")) offset = *o;
+  else if (auto o2 = read_scalar_i64(g.get(), "t_offset", file + ": dataset events/t_offset")) offset = *o2;
+
+  ev.t.resize(n);
+  ev.p.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    // Division (not * 1e-6) gives the double nearest to the decimal value in seconds.
+    ev.t[i] = static_cast<double>(t_us[i] + offset) / 1e6;
+    if (p[i] == 1) ev.p[i] = 1;
+    else if (p[i] == 0 || p[i] == -1) ev.p[i] = -1;
+    else throw Error(file + ": event " + std::to_string(i) + ": polarity " + std::to_string(p[i]) + " (expected 0/1 or -1/+1)");
+  }
+  validate_events(ev, file);
+  return ev;
+}
+
+void write_events_h5(const fs::path& path, const EventStream& ev) {
+  silence_hdf5();
+  validate_events(ev, path.string());
+  const std::string file = path.string();
+  const size_t n = ev.size();
+  std::vector<std::int64_t> t(n);
+  std::vector<std::uint8_t> p(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double us = std::round(ev.t[i] * 1e6);
+    if (std::abs(us) > 9.0e18) throw Error(file + ": cannot write event " + std::to_string(i) + ": time out of range");
+    t[i] = static_cast<std::int64_t>(us);
+    p[i] = ev.p[i] > 0 ? 1 : 0;
+  }
+  write_file_atomic_via(path, [&](const fs::path& temp) {
+    H5Id f(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!f.ok()) throw Error(file + ": cannot create HDF5 file " + temp.string());
+    H5Id g(H5Gcreate2(f.get(), "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) throw Error(file + ": cannot create group 'events'");
+    const hsize_t dim = n;
+    auto put = [&](const char* name, hid_t file_type, hid_t mem_type, const void* data) {
+      H5Id space(H5Screate_simple(1, &dim, nullptr), H5Sclose);
+      H5Id ds(H5Dcreate2(g.get(), name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (!ds.ok() || (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+        throw Error(file + ": cannot write dataset events/" + name);
+    };
+    put("t", H5T_STD_I64LE, H5T_NATIVE_INT64, t.data());
+    put("x", H5T_STD_U16LE, H5T_NATIVE_UINT16, ev.x.data());
+    put("y", H5T_STD_U16LE, H5T_NATIVE_UINT16, ev.y.data());
+    put("p", H5T_STD_U8LE, H5T_NATIVE_UINT8, p.data());
+    for (auto [name, value] : {std::pair{"width", ev.width}, std::pair{"height", ev.height}}) {
+      if (value <= 0) continue;
+      H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+      H5Id a(H5Acreate2(g.get(), name, H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+      const std::int32_t v = value;
+      if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_INT32, &v) < 0)
+        throw Error(file + ": cannot write attribute events/" + name);
+    }
+    if (H5Fflush(f.get(), H5F_SCOPE_GLOBAL) < 0) throw Error(file + ": HDF5 flush failed");
+  });
+}
+
+}  // namespace prism3d::io

@@ -1,0 +1,147 @@
+// Image files through OpenCV: decoded to float RGB, encoded in memory and written atomically.
+#include "core/io/image.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/byte_reader.hpp"
+
+namespace prism3d::io {
+namespace fs = std::filesystem;
+
+namespace {
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+unsigned be16(const unsigned char* p) { return (unsigned(p[0]) << 8) | p[1]; }
+unsigned be32(const unsigned char* p) { return (be16(p) << 16) | be16(p + 2); }
+}  // namespace
+
+bool is_image_file(const fs::path& path) {
+  const std::string e = lower_ext(path);
+  return e == ".png" || e == ".jpg" || e == ".jpeg";
+}
+
+Image read_image(const fs::path& path) {
+  const std::string bytes = read_file_bytes(path);  // names the file when missing
+  cv::Mat m;
+  try {
+    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw Error(path.string() + ": cannot decode image (" + e.what() + ")");
+  }
+  if (m.empty()) throw Error(path.string() + ": cannot decode image (corrupt or unsupported format)");
+  double scale = 1.0;
+  switch (m.depth()) {
+    case CV_8U: scale = 1.0 / 255.0; break;
+    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_32F: scale = 1.0; break;
+    default: throw Error(path.string() + ": unsupported pixel depth (expected 8 or 16 bit)");
+  }
+  cv::Mat rgb;
+  switch (m.channels()) {
+    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
+    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
+    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
+    default: throw Error(path.string() + ": unsupported channel count " + std::to_string(m.channels()));
+  }
+  Image img;
+  img.width = rgb.cols;
+  img.height = rgb.rows;
+  img.data.resize(static_cast<size_t>(img.width) * img.height * 3);
+  cv::Mat dst(img.height, img.width, CV_32FC3, img.data.data());
+  rgb.convertTo(dst, CV_32F, scale);
+  return img;
+}
+
+ImageSize read_image_size(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::error_code ec;
+    throw Error(path.string() + (fs::exists(path, ec) ? ": cannot open image" : ": image not found"));
+  }
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof(h));
+  const auto got = in.gcount();
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (got >= 24 && std::equal(kPng, kPng + 8, h)) {
+    if (std::string(reinterpret_cast<char*>(h + 12), 4) != "IHDR")
+      throw Error(path.string() + ": byte offset 12: expected the PNG IHDR chunk");
+    const unsigned w = be32(h + 16), hh = be32(h + 20);
+    if (w == 0 || hh == 0 || w > (1u << 30) || hh > (1u << 30))
+      throw Error(path.string() + ": byte offset 16: invalid PNG size");
+    return {int(w), int(hh)};
+  }
+  if (got >= 2 && h[0] == 0xFF && h[1] == 0xD8) {
+    // Walk the JPEG markers to the first start-of-frame.
+    in.clear();
+    in.seekg(2);
+    for (;;) {
+      unsigned char mk[4];
+      const auto at = static_cast<long long>(in.tellg());
+      if (!in.read(reinterpret_cast<char*>(mk), 4)) break;
+      if (mk[0] != 0xFF) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": expected a JPEG marker");
+      const unsigned marker = mk[1];
+      const unsigned len = be16(mk + 2);
+      if (marker == 0xFF) {  // fill byte
+        in.seekg(at + 1);
+        continue;
+      }
+      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+      if (sof) {
+        unsigned char f[5];
+        if (!in.read(reinterpret_cast<char*>(f), 5)) break;
+        const unsigned hh = be16(f + 1), w = be16(f + 3);
+        if (w == 0 || hh == 0) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG size");
+        return {int(w), int(hh)};
+      }
+      if (len < 2) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG segment length");
+      in.seekg(at + 2 + len);
+    }
+    throw Error(path.string() + ": truncated JPEG: no start-of-frame marker found");
+  }
+  const Image img = read_image(path);
+  return {img.width, img.height};
+}
+
+void write_image(const fs::path& path, const Image& image, int bits) {
+  const std::string ext = lower_ext(path);
+  const bool png = ext == ".png";
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (!png && !jpeg) throw Error(path.string() + ": cannot write image: expected a .png, .jpg or .jpeg name");
+  if (bits != 8 && bits != 16) throw Error(path.string() + ": cannot write image: bits must be 8 or 16");
+  if (bits == 16 && !png) throw Error(path.string() + ": cannot write image: 16 bits need PNG");
+  if (image.width <= 0 || image.height <= 0 ||
+      image.data.size() != static_cast<size_t>(image.width) * image.height * 3)
+    throw Error(path.string() + ": cannot write image: size does not match its data");
+  const cv::Mat rgb(image.height, image.width, CV_32FC3, const_cast<float*>(image.data.data()));
+  cv::Mat clamped;
+  cv::min(cv::max(rgb, 0.0), 1.0, clamped);
+  cv::Mat bgr;
+  cv::cvtColor(clamped, bgr, cv::COLOR_RGB2BGR);
+  cv::Mat out;
+  // convertTo rounds to nearest and saturates.
+  bgr.convertTo(out, bits == 16 ? CV_16U : CV_8U, bits == 16 ? 65535.0 : 255.0);
+  std::vector<unsigned char> buf;
+  std::vector<int> params;
+  if (jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
+  bool ok = false;
+  try {
+    ok = cv::imencode(ext, out, buf, params);
+  } catch (const cv::Exception& e) {
+    throw Error(path.string() + ": cannot encode image (" + e.what() + ")");
+  }
+  if (!ok) throw Error(path.string() + ": cannot encode image");
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+}  // namespace prism3d::io

@@ -1,0 +1,71 @@
+// Trajectory base (sampling, recentring, backward) and the factory.
+#include "core/math/trajectory.hpp"
+
+#include <string>
+
+#include "core/common/error.hpp"
+#include "core/math/trajectory_kinds.hpp"
+
+namespace prism3d::math {
+
+Trajectory::Trajectory(const Eigen::Matrix4d& T_wc_init, int num_knots, bool recentre)
+    : T_wc_init_(T_wc_init), num_knots_(num_knots), recentre_(recentre), params_(6 * num_knots, 0.0) {}
+
+Eigen::Matrix4d Trajectory::pose(double u) const {
+  const Eigen::Matrix4d D = delta(u);
+  if (!recentre_) return T_wc_init_ * D;
+  return T_wc_init_ * se3_inverse<double>(delta(0.5)) * D;
+}
+
+std::vector<double> Trajectory::sample_times(int n) {
+  if (n <= 0) return {};
+  if (n == 1) return {0.5};
+  std::vector<double> u(n);
+  for (int k = 0; k < n; ++k) u[k] = static_cast<double>(k) / (n - 1);
+  return u;
+}
+
+std::vector<Eigen::Matrix4d> Trajectory::poses(int n) const {
+  std::vector<Eigen::Matrix4d> out;
+  for (double u : sample_times(n)) out.push_back(pose(u));
+  return out;
+}
+
+PoseJacobian Trajectory::pose_jacobian(double u) const {
+  PoseJacobian J = delta_jacobian(u);
+  if (!recentre_ || num_params() == 0) return J;
+  // T = T0 Δ(½)⁻¹ Δ(u): a right perturbation ε_h of Δ(½) moves T by −Ad(Δ(u)⁻¹Δ(½)) ε_h.
+  const Eigen::Matrix4d rel = se3_inverse<double>(delta(u)) * delta(0.5);
+  J -= se3_adjoint<double>(rel) * delta_jacobian(0.5);
+  return J;
+}
+
+std::vector<double> Trajectory::backward(std::span<const double> u, std::span<const Vector6d> dL_deps) const {
+  if (u.size() != dL_deps.size())
+    throw Error("Trajectory::backward: " + std::to_string(u.size()) + " times but " +
+                std::to_string(dL_deps.size()) + " pose gradients");
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(num_params());
+  if (num_params() > 0)
+    for (std::size_t k = 0; k < u.size(); ++k) g += pose_jacobian(u[k]).transpose() * dL_deps[k];
+  return std::vector<double>(g.data(), g.data() + g.size());
+}
+
+void Trajectory::init_random(std::mt19937& rng, double sigma) {
+  std::normal_distribution<double> n(0.0, sigma);
+  for (double& p : params_) p = n(rng);
+}
+
+std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
+                                            const Eigen::Matrix4d& T_wc_init, bool recentre) {
+  if (kind == "static") return std::make_unique<StaticTrajectory>(T_wc_init);
+  if (kind == "linear") return std::make_unique<LinearTrajectory>(T_wc_init, recentre);
+  if (kind == "spline" || kind == "cubic_bspline") return std::make_unique<CubicBsplineTrajectory>(T_wc_init, recentre);
+  if (kind == "bezier") {
+    if (control_points < 1 || control_points > 64)
+      throw Error("trajectory 'bezier': control points must be in [1, 64], got " + std::to_string(control_points));
+    return std::make_unique<BezierTrajectory>(T_wc_init, control_points, recentre);
+  }
+  throw Error("unknown trajectory kind '" + std::string(kind) + "' (expected static, linear, spline or bezier)");
+}
+
+}  // namespace prism3d::math

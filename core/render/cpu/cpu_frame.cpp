@@ -1,0 +1,209 @@
+// Projection, depth sort and tile binning of the fast CPU rasterizer.
+//
+// Binning is exact with respect to the compositing rule: a Gaussian is listed in a tile when
+// the tile lies in its 3-sigma tile rectangle (METHOD §2.2) AND some pixel centre of the tile
+// can reach alpha >= 1/255, i.e. sigma <= ln(255 o); tiles where that cannot happen would only
+// contribute skipped Gaussians. Sorting once globally by (depth, index) and filling tiles in
+// that order gives depth-sorted tile lists without a per-tile sort.
+#include "core/render/cpu/cpu_frame.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace prism3d::render::cpu {
+namespace {
+
+// Stable LSD radix sort of ids by a positive float key (bit patterns sort like the values).
+void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint32_t>& tmp,
+                       const std::vector<uint32_t>& key_of_id) {
+  tmp.resize(ids.size());
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  for (int shift = 0; shift < 32; shift += kBits) {
+    uint32_t count[kBuckets + 1] = {};
+    for (uint32_t id : ids) ++count[((key_of_id[id] >> shift) & (kBuckets - 1)) + 1];
+    for (int b = 0; b < kBuckets; ++b) count[b + 1] += count[b];
+    for (uint32_t id : ids) tmp[count[(key_of_id[id] >> shift) & (kBuckets - 1)]++] = id;
+    ids.swap(tmp);
+  }
+}
+
+// Lowest sigma over the pixel-centre rectangle [x0,x1]x[y0,y1] of a splat with conic (a,b,c):
+// zero inside, otherwise the minimum over the four edges (a 1-D quadratic on each).
+float min_sigma_on_rect(const Splat& s, float x0, float x1, float y0, float y1) {
+  const float mx = s.mx, my = s.my;
+  if (mx >= x0 && mx <= x1 && my >= y0 && my <= y1) return 0.f;
+  auto sig = [&](float px, float py) {
+    const float dx = mx - px, dy = my - py;
+    return 0.5f * (s.a * dx * dx + s.c * dy * dy) + s.b * dx * dy;
+  };
+  float best = 3.4e38f;
+  for (float py : {y0, y1}) {  // horizontal edges: minimise over px
+    const float dy = my - py;
+    float dx = -s.b * dy / s.a;  // argmin of 0.5 a dx^2 + b dx dy
+    const float px = std::clamp(mx - dx, x0, x1);
+    best = std::min(best, sig(px, py));
+  }
+  for (float px : {x0, x1}) {
+    const float dx = mx - px;
+    float dy = -s.b * dx / s.c;
+    const float py = std::clamp(my - dy, y0, y1);
+    best = std::min(best, sig(px, py));
+  }
+  return best;
+}
+
+using TileSpan = CpuFrame::TileSpan;
+
+// A conservative screen-radius bound from the largest scale alone, so that most Gaussians
+// outside the view are rejected before their covariance is formed. Uses
+// lambda_max(Sigma2D) <= tr(Sigma2D) <= s_max^2 |J|_F^2 + 2 eps2d and the 0.1 floor.
+bool surely_outside(const Gaussians& g, std::size_t i, const splat::Cam<float>& c,
+                    float near_plane, float eps2d) {
+  const float* m = &g.means[3 * i];
+  const float px = c.R(0, 0) * m[0] + c.R(0, 1) * m[1] + c.R(0, 2) * m[2] + c.t[0];
+  const float py = c.R(1, 0) * m[0] + c.R(1, 1) * m[1] + c.R(1, 2) * m[2] + c.t[1];
+  const float pz = c.R(2, 0) * m[0] + c.R(2, 1) * m[1] + c.R(2, 2) * m[2] + c.t[2];
+  if (!(pz >= near_plane * 0.999f)) return true;  // margin: project() decides exactly
+  const float* ls = &g.log_scales[3 * i];
+  const float s_max = std::exp(std::max(ls[0], std::max(ls[1], ls[2])));
+  const float tan_fx = 0.5f * c.width / c.fx, tan_fy = 0.5f * c.height / c.fy;
+  const float lx = std::max((c.width - c.cx) / c.fx, c.cx / c.fx) + 0.3f * tan_fx;
+  const float ly = std::max((c.height - c.cy) / c.fy, c.cy / c.fy) + 0.3f * tan_fy;
+  const float tx = std::min(std::abs(px / pz), lx), ty = std::min(std::abs(py / pz), ly);
+  const float j2 = (c.fx * c.fx * (1 + tx * tx) + c.fy * c.fy * (1 + ty * ty)) / (pz * pz);
+  const float r = 3.f * std::sqrt(s_max * s_max * j2 + 2.f * eps2d + 0.33f) * 1.01f + 2.f;
+  const float mx = c.fx * px / pz + c.cx, my = c.fy * py / pz + c.cy;
+  return mx + r <= 0 || mx - r >= c.width || my + r <= 0 || my - r >= c.height;
+}
+
+}  // namespace
+
+void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt, int threads,
+                 CpuFrame& f) {
+  const std::size_t n = g.size();
+  f.camera = cam;
+  f.options = opt;
+  f.tiles_x = (cam.width + splat::kTile - 1) / splat::kTile;
+  f.tiles_y = (cam.height + splat::kTile - 1) / splat::kTile;
+  f.splats.resize(n);
+  f.visible.assign(n, 0);
+  f.radius.assign(n, 0.f);
+  f.depth_key.resize(n);
+  f.span.resize(n);
+  f.binned.assign(n, 0);
+  auto& depth_key = f.depth_key;
+  auto& span = f.span;
+  auto& binned = f.binned;
+  const auto c = splat::cast_camera<float>(cam);
+  const float log255 = std::log(255.f);
+
+#pragma omp parallel for num_threads(threads) schedule(static, 512)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (surely_outside(g, i, c, opt.near_plane, opt.eps2d)) continue;
+    const auto pr = splat::project<float>(g, i, c, opt.near_plane, opt.far_plane, opt.eps2d);
+    if (!pr.visible) continue;
+    f.visible[i] = 1;
+    f.radius[i] = pr.radius;
+    const float o = pr.opacity;
+    const float tau = std::log(o) + log255;  // sigma <= tau  <=>  o e^-sigma >= 1/255
+    if (!(tau > 0.f)) continue;
+    Splat& s = f.splats[i];
+    s.mx = pr.mean2d[0], s.my = pr.mean2d[1];
+    s.a = pr.conic[0], s.b = pr.conic[1], s.c = pr.conic[2];
+    s.opacity = o;
+    const auto col = splat::sh_color_raw<float>(g, i, opt.sh_degree, c.center);
+    s.r = std::max(col[0], 0.f), s.g = std::max(col[1], 0.f), s.bl = std::max(col[2], 0.f);
+    s.z = pr.p.z();
+    // Extents of {sigma <= tau}: sqrt(2 tau Sigma_yy), with a margin for rounding.
+    s.ext_y = std::sqrt(2.f * tau * pr.cov2d(1, 1)) * 1.001f + 0.01f;
+    const float ext_x = std::sqrt(2.f * tau * pr.cov2d(0, 0)) * 1.001f + 0.01f;
+    TileSpan sp;
+    sp.tx0 = std::max(pr.tile_min[0], int(std::ceil((s.mx - ext_x - 15.5f) / 16.f)));
+    sp.tx1 = std::min(pr.tile_max[0], int(std::floor((s.mx + ext_x - 0.5f) / 16.f)) + 1);
+    sp.ty0 = std::max(pr.tile_min[1], int(std::ceil((s.my - s.ext_y - 15.5f) / 16.f)));
+    sp.ty1 = std::min(pr.tile_max[1], int(std::floor((s.my + s.ext_y - 0.5f) / 16.f)) + 1);
+    if (sp.tx0 >= sp.tx1 || sp.ty0 >= sp.ty1) continue;
+    span[i] = sp;
+    s.pad[0] = tau;
+    uint32_t bits;
+    std::memcpy(&bits, &s.z, 4);
+    depth_key[i] = bits;
+    binned[i] = 1;
+  }
+
+  auto& order = f.order;
+  order.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (binned[i]) order.push_back(uint32_t(i));
+  radix_sort_by_key(order, f.sort_tmp, depth_key);
+
+  // The tiles of one splat, in raster order, that pass the exact ellipse test.
+  const int W = cam.width, H = cam.height;
+  auto for_each_tile = [&](uint32_t id, auto&& fn) {
+    const Splat& s = f.splats[id];
+    const TileSpan& sp = span[id];
+    const float tau = s.pad[0] * 1.0001f + 1e-4f;
+    const bool single = sp.tx1 - sp.tx0 == 1 && sp.ty1 - sp.ty0 == 1;
+    for (int ty = sp.ty0; ty < sp.ty1; ++ty)
+      for (int tx = sp.tx0; tx < sp.tx1; ++tx) {
+        if (!single) {
+          const float x0 = tx * 16 + 0.5f, x1 = std::min(tx * 16 + 15, W - 1) + 0.5f;
+          const float y0 = ty * 16 + 0.5f, y1 = std::min(ty * 16 + 15, H - 1) + 0.5f;
+          if (min_sigma_on_rect(s, x0, x1, y0, y1) > tau) continue;
+        }
+        fn(ty * f.tiles_x + tx);
+      }
+  };
+
+  // Binning in contiguous chunks of the depth order: per-chunk tile counts give every chunk its
+  // own write cursors, so the lists come out in depth order whatever the number of chunks.
+  const int n_tiles = f.tiles_x * f.tiles_y;
+  const int n_chunks = std::max(1, threads);
+  const std::size_t n_order = order.size();
+  auto chunk_begin = [&](int k) { return n_order * std::size_t(k) / std::size_t(n_chunks); };
+  f.chunk_counts.assign(std::size_t(n_chunks) * n_tiles, 0);
+  f.g_offsets.assign(n + 1, 0);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int k = 0; k < n_chunks; ++k) {
+    uint32_t* cnt = f.chunk_counts.data() + std::size_t(k) * n_tiles;
+    for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
+      const uint32_t id = order[o];
+      uint32_t ng = 0;
+      for_each_tile(id, [&](int t) { ++cnt[t], ++ng; });
+      f.g_offsets[id + 1] = ng;
+    }
+  }
+  f.tile_offsets.assign(n_tiles + 1, 0);
+  for (int t = 0; t < n_tiles; ++t) {
+    uint32_t run = f.tile_offsets[t];
+    for (int k = 0; k < n_chunks; ++k) {
+      uint32_t& cnt = f.chunk_counts[std::size_t(k) * n_tiles + t];
+      const uint32_t c = cnt;
+      cnt = run;  // becomes the chunk's cursor
+      run += c;
+    }
+    f.tile_offsets[t + 1] = run;
+  }
+  for (std::size_t i = 0; i < n; ++i) f.g_offsets[i + 1] += f.g_offsets[i];
+  const uint32_t n_isect = f.tile_offsets[n_tiles];
+  f.tile_list.resize(n_isect);
+  f.g_slots.resize(n_isect);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int k = 0; k < n_chunks; ++k) {
+    uint32_t* cursor = f.chunk_counts.data() + std::size_t(k) * n_tiles;
+    for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
+      const uint32_t id = order[o];
+      uint32_t j = f.g_offsets[id];
+      for_each_tile(id, [&](int t) {
+        const uint32_t slot = cursor[t]++;
+        f.tile_list[slot] = id;
+        f.g_slots[j++] = slot;
+      });
+    }
+  }
+}
+
+}  // namespace prism3d::render::cpu

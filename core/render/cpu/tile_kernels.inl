@@ -1,0 +1,255 @@
+// Per-tile forward and backward compositing (METHOD §2.3, §3.1), written once against a small
+// SIMD trait `V` (lanes of one tile row) and instantiated for AVX2 and AVX-512 by the two
+// tile_kernels_*.cpp files. Included inside an anonymous namespace; needs tile_job.hpp.
+//
+// Loop order: Gaussian outer, pixel chunks inner, so per-Gaussian setup is paid once per tile
+// and only the rows its alpha >= 1/255 region can reach are visited. The per-pixel state lives
+// in small stack arrays (L1). Backward recomputes alpha exactly as forward does (same
+// instructions), walking the list back to front and un-compositing T by division.
+
+constexpr float kMaxAlphaF = 0.99f;
+constexpr float kMinAlphaF = 1.0f / 255.0f;
+constexpr float kTStopF = 1e-4f;
+constexpr float kMinDepthAlphaF = 1e-10f;
+constexpr int kPrefetch = 8;
+
+template <class V>
+struct RowRange {
+  int r0, r1;  // inclusive, r0 > r1 when empty
+};
+
+template <class V>
+inline RowRange<V> rows_of(const Splat& s, const TileJob& job) {
+  const float lo = s.my - s.ext_y - float(job.y0) - 0.5f;
+  const float hi = s.my + s.ext_y - float(job.y0) - 0.5f;
+  RowRange<V> r;
+  r.r0 = lo <= 0.f ? 0 : int(__builtin_ceilf(lo));
+  r.r1 = hi >= float(job.h - 1) ? job.h - 1 : int(__builtin_floorf(hi));
+  if (hi < 0.f) r.r1 = -1;
+  return r;
+}
+
+// The chunks [c0, c1) of one row that the region sigma <= tau reaches: on the row, sigma is a
+// quadratic in dx whose roots bound the pixel centres (a small margin keeps it conservative).
+struct ChunkRange {
+  int c0, c1;
+};
+
+template <int kL>
+inline ChunkRange row_chunks(const Splat& s, float dyf, const TileJob& job) {
+  constexpr int kCpr = 16 / kL;
+  const float tau = s.pad[0] * 1.0001f + 1e-4f;
+  const float disc = dyf * dyf * (s.b * s.b - s.a * s.c) + 2.f * s.a * tau;
+  if (disc < 0.f) return {0, 0};
+  const float half = __builtin_sqrtf(disc) / s.a;
+  const float centre = s.mx + s.b * dyf / s.a;
+  const float margin = 0.01f + 1e-4f * (half + __builtin_fabsf(centre - s.mx));
+  const float lo = centre - half - margin - float(job.x0) - 0.5f;  // in tile pixel units
+  const float hi = centre + half + margin - float(job.x0) - 0.5f;
+  if (hi < 0.f || lo > float(job.w - 1)) return {0, 0};
+  if (kCpr == 1) return {0, 1};
+  int c0 = lo <= 0.f ? 0 : int(lo) / kL;
+  int c1 = hi >= 15.f ? kCpr : int(hi) / kL + 1;
+  return {c0, c1};
+}
+
+template <class V>
+void forward_tile_impl(const TileJob& job, const TileImages& img) {
+  using F = typename V::F;
+  using M = typename V::M;
+  constexpr int L = V::L, kCpr = 16 / L, kChunks = 256 / L;
+  alignas(64) float t_buf[256], cr[256], cg[256], cb[256], dz[256], last[256];
+  M active[kChunks];
+  bool done[kChunks];
+  int n_done = 0;
+  F pxs[kCpr];
+  for (int c = 0; c < kCpr; ++c)
+    pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
+  for (int ci = 0; ci < kChunks; ++ci) {
+    const int row = ci / kCpr, col0 = (ci % kCpr) * L;
+    const int valid = row < job.h ? (job.w - col0 < 0 ? 0 : (job.w - col0 > L ? L : job.w - col0)) : 0;
+    active[ci] = V::first_lanes(valid);
+    done[ci] = valid == 0;
+    n_done += done[ci];
+    V::store(t_buf + ci * L, V::set1(1.f));
+    V::store(cr + ci * L, V::zero());
+    V::store(cg + ci * L, V::zero());
+    V::store(cb + ci * L, V::zero());
+    V::store(dz + ci * L, V::zero());
+    V::store(last + ci * L, V::zero());
+  }
+  const F max_alpha = V::set1(kMaxAlphaF), min_alpha = V::set1(kMinAlphaF);
+  const F t_stop = V::set1(kTStopF), one = V::set1(1.f), zero = V::zero();
+  for (int k = 0; k < job.count && n_done < kChunks; ++k) {
+    // Records are visited in depth order, i.e. scattered in memory: fetch ahead.
+    if (k + kPrefetch < job.count) __builtin_prefetch(&job.splats[job.list[k + kPrefetch]]);
+    const Splat& s = job.splats[job.list[k]];
+    const RowRange<V> rr = rows_of<V>(s, job);
+    if (rr.r0 > rr.r1) continue;
+    const F mx = V::set1(s.mx), a2 = V::set1(0.5f * s.a), op = V::set1(s.opacity);
+    const F colr = V::set1(s.r), colg = V::set1(s.g), colb = V::set1(s.bl), z = V::set1(s.z);
+    const F kv = V::set1(float(k + 1));
+    for (int row = rr.r0; row <= rr.r1; ++row) {
+      const float dyf = s.my - (float(job.y0 + row) + 0.5f);
+      const ChunkRange cr_ = row_chunks<L>(s, dyf, job);
+      if (cr_.c0 >= cr_.c1) continue;
+      const F bdy = V::set1(s.b * dyf), cdy = V::set1(0.5f * s.c * dyf * dyf);
+      for (int cc = cr_.c0; cc < cr_.c1; ++cc) {
+        const int ci = row * kCpr + cc;
+        if (done[ci]) continue;
+        const F dx = V::sub(mx, pxs[cc]);
+        const F sigma = V::fmadd(V::fmadd(a2, dx, bdy), dx, cdy);
+        const F alpha = V::min(max_alpha, V::mul(op, V::exp_neg(sigma)));
+        const M m = V::and_(active[ci], V::and_(V::ge(sigma, zero), V::ge(alpha, min_alpha)));
+        if (!V::any(m)) continue;
+        float* tp = t_buf + ci * L;
+        const F tv = V::load(tp);
+        const F tn = V::mul(tv, V::sub(one, alpha));
+        const M stop = V::and_(m, V::le(tn, t_stop));
+        const M add = V::andnot(m, stop);
+        const F w = V::mul(alpha, tv);
+        V::store(cr + ci * L, V::madd_m(V::load(cr + ci * L), add, V::mul(w, colr)));
+        V::store(cg + ci * L, V::madd_m(V::load(cg + ci * L), add, V::mul(w, colg)));
+        V::store(cb + ci * L, V::madd_m(V::load(cb + ci * L), add, V::mul(w, colb)));
+        V::store(dz + ci * L, V::madd_m(V::load(dz + ci * L), add, V::mul(w, z)));
+        V::store(tp, V::select(add, tn, tv));
+        V::store(last + ci * L, V::select(add, kv, V::load(last + ci * L)));
+        if (V::any(stop)) {
+          active[ci] = V::andnot(active[ci], stop);
+          if (!V::any(active[ci])) done[ci] = true, ++n_done;
+        }
+      }
+    }
+  }
+  for (int row = 0; row < job.h; ++row)
+    for (int x = 0; x < job.w; ++x) {
+      const int i = row * 16 + x;
+      const long pix = long(job.y0 + row) * img.width + job.x0 + x;
+      const float t = t_buf[i];
+      img.color[3 * pix] = cr[i] + t * job.bg[0];
+      img.color[3 * pix + 1] = cg[i] + t * job.bg[1];
+      img.color[3 * pix + 2] = cb[i] + t * job.bg[2];
+      const float a = 1.f - t;
+      img.alpha[pix] = a;
+      img.depth[pix] = dz[i] / (a > kMinDepthAlphaF ? a : kMinDepthAlphaF);
+      img.t_final[pix] = t;
+      img.n_contrib[pix] = int32_t(last[i]);
+    }
+}
+
+template <class V>
+void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGradIn& gin,
+                        TileGradOut& out) {
+  using F = typename V::F;
+  using M = typename V::M;
+  constexpr int L = V::L, kCpr = 16 / L, kChunks = 256 / L;
+  alignas(64) float t_buf[256], sr[256], sg[256], sb[256], sz[256], last[256];
+  alignas(64) float gr[256], gg[256], gb[256], gn[256], tfa[256];
+  float chunk_last[kChunks];
+  int k_max = 0;
+  double bg0 = 0, bg1 = 0, bg2 = 0;
+  for (int i = 0; i < 256; ++i) {
+    const int row = i / 16, x = i % 16;
+    t_buf[i] = 1.f, last[i] = 0.f, gr[i] = gg[i] = gb[i] = gn[i] = tfa[i] = 0.f;
+    sr[i] = sg[i] = sb[i] = sz[i] = 0.f;
+    if (row >= job.h || x >= job.w) continue;
+    const long pix = long(job.y0 + row) * img.width + job.x0 + x;
+    const float tf = img.t_final[pix];
+    const int nc = img.n_contrib[pix];
+    t_buf[i] = tf, last[i] = float(nc);
+    k_max = nc > k_max ? nc : k_max;
+    const float c0 = gin.d_color ? gin.d_color[3 * pix] : 0.f;
+    const float c1 = gin.d_color ? gin.d_color[3 * pix + 1] : 0.f;
+    const float c2 = gin.d_color ? gin.d_color[3 * pix + 2] : 0.f;
+    const float ga = gin.d_alpha ? gin.d_alpha[pix] : 0.f;
+    const float gd = gin.d_depth ? gin.d_depth[pix] : 0.f;
+    const float a_out = 1.f - tf;
+    gr[i] = c0, gg[i] = c1, gb[i] = c2;
+    gn[i] = gd / (a_out > kMinDepthAlphaF ? a_out : kMinDepthAlphaF);
+    float g_a = ga - (job.bg[0] * c0 + job.bg[1] * c1 + job.bg[2] * c2);
+    if (a_out > kMinDepthAlphaF) g_a -= gd * gin.depth[pix] / a_out;
+    tfa[i] = tf * g_a;
+    bg0 += double(tf) * c0, bg1 += double(tf) * c1, bg2 += double(tf) * c2;
+  }
+  out.d_bg[0] = bg0, out.d_bg[1] = bg1, out.d_bg[2] = bg2;
+  for (int ci = 0; ci < kChunks; ++ci) {
+    float mxl = 0.f;
+    for (int l = 0; l < L; ++l) mxl = last[ci * L + l] > mxl ? last[ci * L + l] : mxl;
+    chunk_last[ci] = mxl;
+  }
+  F pxs[kCpr];
+  for (int c = 0; c < kCpr; ++c)
+    pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
+  const F max_alpha = V::set1(kMaxAlphaF), min_alpha = V::set1(kMinAlphaF);
+  const F one = V::set1(1.f), zero = V::zero(), half = V::set1(0.5f);
+  for (int k = job.count - 1; k >= k_max; --k)
+    for (int j = 0; j < kSlotFloats; ++j) out.slots[k * kSlotFloats + j] = 0.f;
+  for (int k = k_max - 1; k >= 0; --k) {
+    float* slot = out.slots + k * kSlotFloats;
+    if (k >= kPrefetch) __builtin_prefetch(&job.splats[job.list[k - kPrefetch]]);
+    const Splat& s = job.splats[job.list[k]];
+    const RowRange<V> rr = rows_of<V>(s, job);
+    F acc_mx = zero, acc_my = zero, acc_a = zero, acc_b = zero, acc_c = zero, acc_o = zero;
+    F acc_r = zero, acc_g = zero, acc_bl = zero, acc_z = zero;
+    const F mx = V::set1(s.mx), a2 = V::set1(0.5f * s.a), op = V::set1(s.opacity);
+    const F ca = V::set1(s.a), cbv = V::set1(s.b), ccv = V::set1(s.c);
+    const F colr = V::set1(s.r), colg = V::set1(s.g), colb = V::set1(s.bl), z = V::set1(s.z);
+    const F kv = V::set1(float(k));
+    const float kf = float(k);
+    for (int row = rr.r0; row <= rr.r1; ++row) {
+      const float dyf = s.my - (float(job.y0 + row) + 0.5f);
+      const ChunkRange cr_ = row_chunks<L>(s, dyf, job);
+      if (cr_.c0 >= cr_.c1) continue;
+      const F dy = V::set1(dyf);
+      const F bdy = V::set1(s.b * dyf), cdy = V::set1(0.5f * s.c * dyf * dyf);
+      for (int cc = cr_.c0; cc < cr_.c1; ++cc) {
+        const int ci = row * kCpr + cc;
+        if (!(kf < chunk_last[ci])) continue;
+        const int o = ci * L;
+        const F dx = V::sub(mx, pxs[cc]);
+        const F sigma = V::fmadd(V::fmadd(a2, dx, bdy), dx, cdy);
+        const F vis = V::exp_neg(sigma);
+        const F ov = V::mul(op, vis);
+        const F alpha = V::min(max_alpha, ov);
+        const M m = V::and_(V::lt(kv, V::load(last + o)),
+                            V::and_(V::ge(sigma, zero), V::ge(alpha, min_alpha)));
+        if (!V::any(m)) continue;
+        const F inv = V::div(one, V::sub(one, alpha));
+        const F tv = V::select(m, V::mul(V::load(t_buf + o), inv), V::load(t_buf + o));
+        V::store(t_buf + o, tv);
+        const F w = V::mul(alpha, tv);
+        const F g_r = V::load(gr + o), g_g = V::load(gg + o), g_b = V::load(gb + o);
+        const F g_n = V::load(gn + o);
+        acc_r = V::madd_m(acc_r, m, V::mul(w, g_r));
+        acc_g = V::madd_m(acc_g, m, V::mul(w, g_g));
+        acc_bl = V::madd_m(acc_bl, m, V::mul(w, g_b));
+        acc_z = V::madd_m(acc_z, m, V::mul(w, g_n));
+        const F s_r = V::load(sr + o), s_g = V::load(sg + o), s_b = V::load(sb + o);
+        const F s_z = V::load(sz + o);
+        F d_alpha = V::mul(V::load(tfa + o), inv);
+        d_alpha = V::fmadd(V::sub(V::mul(colr, tv), V::mul(s_r, inv)), g_r, d_alpha);
+        d_alpha = V::fmadd(V::sub(V::mul(colg, tv), V::mul(s_g, inv)), g_g, d_alpha);
+        d_alpha = V::fmadd(V::sub(V::mul(colb, tv), V::mul(s_b, inv)), g_b, d_alpha);
+        d_alpha = V::fmadd(V::sub(V::mul(z, tv), V::mul(s_z, inv)), g_n, d_alpha);
+        V::store(sr + o, V::madd_m(s_r, m, V::mul(colr, w)));
+        V::store(sg + o, V::madd_m(s_g, m, V::mul(colg, w)));
+        V::store(sb + o, V::madd_m(s_b, m, V::mul(colb, w)));
+        V::store(sz + o, V::madd_m(s_z, m, V::mul(z, w)));
+        const M mu = V::and_(m, V::le(ov, max_alpha));
+        acc_o = V::madd_m(acc_o, mu, V::mul(vis, d_alpha));
+        const F d_sigma = V::select(mu, V::mul(V::sub(zero, ov), d_alpha), zero);
+        acc_mx = V::fmadd(d_sigma, V::fmadd(ca, dx, V::mul(cbv, dy)), acc_mx);
+        acc_my = V::fmadd(d_sigma, V::fmadd(cbv, dx, V::mul(ccv, dy)), acc_my);
+        const F hds = V::mul(half, d_sigma);
+        acc_a = V::fmadd(V::mul(dx, dx), hds, acc_a);
+        acc_b = V::fmadd(V::mul(dx, dy), d_sigma, acc_b);
+        acc_c = V::fmadd(V::mul(dy, dy), hds, acc_c);
+      }
+    }
+    slot[0] = V::reduce(acc_mx), slot[1] = V::reduce(acc_my);
+    slot[2] = V::reduce(acc_a), slot[3] = V::reduce(acc_b), slot[4] = V::reduce(acc_c);
+    slot[5] = V::reduce(acc_o);
+    slot[6] = V::reduce(acc_r), slot[7] = V::reduce(acc_g), slot[8] = V::reduce(acc_bl);
+    slot[9] = V::reduce(acc_z);
+  }
+}

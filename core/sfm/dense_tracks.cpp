@@ -1,0 +1,165 @@
+// Dense-flow tracks: DIS flow along view-graph edges, chained from query frames, FB-checked.
+#include "core/sfm/dense_tracks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <queue>
+
+namespace prism3d::sfm {
+namespace {
+
+// Flow fields are kept as 16-bit fixed point (1/32 px) so that long sequences at 640 px fit in
+// memory; the quantisation (≤ 0.016 px) is far below the flow error itself.
+constexpr float kFlowScale = 32.0f;
+
+cv::Mat compute_flow(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat flow;
+  dis.calc(a, b, flow);
+  cv::Mat packed;
+  flow.convertTo(packed, CV_16SC2, kFlowScale);
+  return packed;
+}
+
+// Bilinear flow at p (pixel-index convention); p must be inside [0, W-1] x [0, H-1].
+cv::Point2f sample_flow(const cv::Mat& flow, const cv::Point2f& p) {
+  const int x0 = std::min(static_cast<int>(p.x), flow.cols - 2);
+  const int y0 = std::min(static_cast<int>(p.y), flow.rows - 2);
+  const float ax = p.x - x0, ay = p.y - y0;
+  const auto* r0 = flow.ptr<cv::Vec2s>(y0);
+  const auto* r1 = flow.ptr<cv::Vec2s>(y0 + 1);
+  cv::Point2f out;
+  for (int c = 0; c < 2; ++c) {
+    const float v = (1 - ay) * ((1 - ax) * r0[x0][c] + ax * r0[x0 + 1][c]) +
+                    ay * ((1 - ax) * r1[x0][c] + ax * r1[x0 + 1][c]);
+    (c == 0 ? out.x : out.y) = v / kFlowScale;
+  }
+  return out;
+}
+
+bool inside(const cv::Mat& m, const cv::Point2f& p) {
+  return p.x >= 0 && p.y >= 0 && p.x <= m.cols - 1 && p.y <= m.rows - 1;
+}
+
+// Grid points of the query frame, skipping cells whose mean gradient is too weak for flow.
+std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions& o) {
+  cv::Mat gx, gy, mag;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8);
+  cv::magnitude(gx, gy, mag);
+  const int s = std::max(2, o.grid_spacing);
+  struct Cell {
+    cv::Point2f centre;
+    double gradient;
+  };
+  std::vector<Cell> cells;
+  for (int y = 0; y + s <= grey.rows; y += s)
+    for (int x = 0; x + s <= grey.cols; x += s)
+      cells.push_back({cv::Point2f(x + 0.5f * (s - 1), y + 0.5f * (s - 1)), cv::mean(mag(cv::Rect(x, y, s, s)))[0]});
+  if (cells.empty()) return {};
+  std::vector<double> g;
+  for (const auto& c : cells) g.push_back(c.gradient);
+  std::nth_element(g.begin(), g.begin() + g.size() / 2, g.end());
+  const double threshold = std::max(o.min_cell_gradient, o.relative_cell_gradient * g[g.size() / 2]);
+  std::vector<cv::Point2f> pts;
+  for (const auto& c : cells)
+    if (c.gradient >= threshold) pts.push_back(c.centre);
+  return pts;
+}
+
+}  // namespace
+
+double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, const cv::Point2f& p,
+                              cv::Point2f* moved) {
+  const cv::Point2f q = p + sample_flow(forward, p);
+  if (!inside(backward, q)) return std::numeric_limits<double>::infinity();
+  const cv::Point2f back = q + sample_flow(backward, q);
+  if (moved) *moved = q;
+  return std::hypot(back.x - p.x, back.y - p.y);
+}
+
+TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
+                           const TrackingOptions& options) {
+  TrackingResult result;
+  const int n = static_cast<int>(grey.size());
+  if (n < 2) return result;
+  auto dis = cv::DISOpticalFlow::create(options.dis_preset);
+  std::map<std::pair<int, int>, cv::Mat> flows;  // (from, to) -> flow
+  std::vector<std::vector<int>> adjacent(n);
+  for (auto [a, b] : edges) {
+    if (a == b || a < 0 || b < 0 || a >= n || b >= n || flows.count({a, b})) continue;
+    flows[{a, b}] = compute_flow(*dis, grey[a], grey[b]);
+    flows[{b, a}] = compute_flow(*dis, grey[b], grey[a]);
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+    result.flows += 2;
+  }
+
+  const int q_count = std::clamp(options.query_frames, 1, n);
+  const float inf = std::numeric_limits<float>::infinity();
+  double fb_sum = 0;
+  long fb_count = 0;
+  for (int k = 0; k < q_count; ++k) {
+    const int q = std::clamp(static_cast<int>(std::lround((k + 0.5) * n / q_count - 0.5)), 0, n - 1);
+    const std::vector<cv::Point2f> seeds = query_points(grey[q], options);
+    const size_t m = seeds.size();
+    std::vector<std::vector<cv::Point2f>> pos(n, std::vector<cv::Point2f>(m));
+    std::vector<std::vector<float>> err(n, std::vector<float>(m, inf));  // accumulated FB error
+    pos[q] = seeds;
+    std::fill(err[q].begin(), err[q].end(), 0.0f);
+    // Breadth-first over the view graph: each frame takes, per point, the best chain through any
+    // frame already reached. Errors of a chain add like a random walk.
+    std::vector<int> order{q};
+    std::vector<bool> reached(n, false);
+    reached[q] = true;
+    for (size_t head = 0; head < order.size(); ++head)
+      for (int j : adjacent[order[head]])
+        if (!reached[j]) {
+          reached[j] = true;
+          order.push_back(j);
+        }
+    for (size_t oi = 1; oi < order.size(); ++oi) {
+      const int j = order[oi];
+      for (int i : adjacent[j]) {
+        if (!reached[i] || std::find(order.begin(), order.begin() + oi, i) == order.begin() + oi) continue;
+        const cv::Mat& fwd = flows.at({i, j});
+        const cv::Mat& bwd = flows.at({j, i});
+        for (size_t p = 0; p < m; ++p) {
+          if (!std::isfinite(err[i][p])) continue;
+          cv::Point2f moved;
+          const double fb = forward_backward_error(fwd, bwd, pos[i][p], &moved);
+          if (!(fb <= options.fb_threshold)) continue;
+          const float acc = static_cast<float>(std::sqrt(double(err[i][p]) * err[i][p] + fb * fb));
+          if (acc <= 1.5 * options.fb_threshold && acc < err[j][p]) {
+            err[j][p] = acc;
+            pos[j][p] = moved;
+          }
+        }
+      }
+    }
+    for (size_t p = 0; p < m; ++p) {
+      SfmTrack track;
+      for (int f = 0; f < n; ++f)
+        if (std::isfinite(err[f][p])) {
+          SfmObservation o;
+          o.image = f;
+          o.xy = Eigen::Vector2d(pos[f][p].x + 0.5, pos[f][p].y + 0.5);  // -> COLMAP convention
+          o.fb_error = err[f][p];
+          track.obs.push_back(o);
+        }
+      if (static_cast<int>(track.obs.size()) < std::max(2, options.min_track_length)) continue;
+      for (const auto& o : track.obs) {
+        fb_sum += o.fb_error;
+        ++fb_count;
+      }
+      result.tracks.push_back(std::move(track));
+    }
+  }
+  result.mean_fb_error = fb_count ? fb_sum / fb_count : 0;
+  return result;
+}
+
+}  // namespace prism3d::sfm

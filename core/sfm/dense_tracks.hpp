@@ -1,0 +1,41 @@
+#pragma once
+// Multi-frame tracks from dense optical flow (DIS) instead of corners: blur removes corners but
+// keeps the low-frequency structure that flow follows. Query points on a grid of a few query
+// frames are carried along the edges of a view graph; forward-backward consistency of every hop
+// is the per-observation confidence (the role of VGGSfM's track variance).
+#include <opencv2/core.hpp>
+#include <utility>
+#include <vector>
+
+#include "core/sfm/sfm_state.hpp"
+
+namespace prism3d::sfm {
+
+struct TrackingOptions {
+  int query_frames = 3;          // spread over the images in order
+  int grid_spacing = 10;         // px at working resolution
+  double fb_threshold = 1.0;     // px; larger forward-backward error drops the observation
+  double min_cell_gradient = 1.5;       // grey levels/px (0..255 scale): textureless cells are skipped
+  double relative_cell_gradient = 0.2;  // ... and cells below this fraction of the median cell
+  int dis_preset = 2;            // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
+                                 // strongly foreshortened surfaces such as floors)
+  int min_track_length = 2;
+};
+
+struct TrackingResult {
+  std::vector<SfmTrack> tracks;  // pixel coords in COLMAP convention at working resolution
+  int flows = 0;                 // flow fields computed (two per edge)
+  double mean_fb_error = 0;      // over kept observations
+};
+
+// grey: 8-bit single-channel images of one size (working resolution). edges: undirected image
+// pairs along which flow is computed; tracks can cross several edges.
+TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
+                           const TrackingOptions& options);
+
+// Forward-backward error of a flow pair at point p (px, OpenCV pixel-index convention); +inf when
+// p + forward(p) leaves the image.
+double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, const cv::Point2f& p,
+                              cv::Point2f* moved = nullptr);
+
+}  // namespace prism3d::sfm

@@ -1,0 +1,46 @@
+#pragma once
+// Incremental reconstruction from tracks: best initial pair (inliers x median triangulation
+// angle), essential matrix + cheirality, PnP-RANSAC registration, triangulation, and rounds of
+// bundle adjustment with reprojection filtering (4 px, then 2 px) until stable.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/sfm/bundle_adjustment.hpp"
+#include "core/sfm/sfm_state.hpp"
+
+namespace prism3d::sfm {
+
+struct IncrementalOptions {
+  double min_init_angle_deg = 3.0;  // preferred median angle of the initial pair
+  double min_tri_angle_deg = 1.5;
+  double essential_px = 1.0;        // RANSAC threshold of the essential matrix
+  double pnp_px = 4.0;
+  int min_pnp_inliers = 15;
+  int min_init_inliers = 30;
+  std::vector<double> filter_px{4.0, 2.0};
+  int max_refine_rounds = 4;
+  BundleOptions bundle;
+  std::function<void(const std::string&)> log;  // progress lines; may be empty
+};
+
+struct IncrementalReport {
+  int init_a = -1, init_b = -1;
+  int init_inliers = 0;
+  double init_median_angle_deg = 0;
+  int registered = 0;
+  int points = 0;
+  int observations = 0;
+  double mean_error_px = 0;
+  double rms_error_px = 0;
+};
+
+// state.camera and state.tracks must be filled; poses are sized to the image count. Throws
+// prism3d::Error when no initial pair can be found.
+IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOptions& options);
+
+// Drops observations with reprojection error above max_px and points left with fewer than two
+// observations or a largest ray angle below min_angle_deg. Returns the observations dropped.
+int filter_reprojection(SfmState& state, double max_px, double min_angle_deg);
+
+}  // namespace prism3d::sfm

@@ -1,0 +1,302 @@
+// Dispatch of the initialization methods and the builtin dense-flow SfM driver.
+#include "core/sfm/initialize.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.hpp"
+#include "core/io/scene.hpp"
+#include "core/math/so3.hpp"
+#include "core/sfm/colmap_runner.hpp"
+#include "core/sfm/dense_tracks.hpp"
+#include "core/sfm/exif.hpp"
+#include "core/sfm/geometry.hpp"
+#include "core/sfm/import_model.hpp"
+#include "core/sfm/incremental.hpp"
+#include "core/sfm/view_graph.hpp"
+
+namespace prism3d::sfm {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+ public:
+  StageTimer(InitStats& stats, bool quiet) : stats_(stats), quiet_(quiet), start_(Clock::now()), last_(start_) {}
+  void log(const std::string& line) const {
+    if (!quiet_) std::fprintf(stderr, "[init %6.1fs] %s\n", seconds_since(start_), line.c_str());
+  }
+  void stage(const std::string& name, const std::string& detail) {
+    const double s = seconds_since(last_);
+    stats_.timings.emplace_back(name, s);
+    last_ = Clock::now();
+    log(name + ": " + detail + " (" + format(s) + " s)");
+  }
+  double total() const { return seconds_since(start_); }
+
+ private:
+  static double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  static std::string format(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", s);
+    return buf;
+  }
+  InitStats& stats_;
+  bool quiet_;
+  Clock::time_point start_, last_;
+};
+
+struct WorkingImages {
+  std::vector<cv::Mat> grey;    // CV_8U
+  std::vector<cv::Mat> colour;  // CV_8UC3, RGB
+  double sx = 1, sy = 1;        // full = working * s
+};
+
+WorkingImages to_working(const std::vector<io::Image>& images, int max_side) {
+  WorkingImages w;
+  const int W = images.front().width, H = images.front().height;
+  const double s = std::max(1.0, static_cast<double>(std::max(W, H)) / std::max(16, max_side));
+  const cv::Size size(std::max(16, static_cast<int>(std::lround(W / s))), std::max(16, static_cast<int>(std::lround(H / s))));
+  w.sx = static_cast<double>(W) / size.width;
+  w.sy = static_cast<double>(H) / size.height;
+  for (const auto& img : images) {
+    if (img.width != W || img.height != H)
+      throw Error("builtin SfM: all images must have one size (" + std::to_string(W) + "x" + std::to_string(H) +
+                  "), got " + std::to_string(img.width) + "x" + std::to_string(img.height));
+    cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data()));
+    cv::Mat small, rgb8, grey;
+    if (size.width != W || size.height != H)
+      cv::resize(rgb, small, size, 0, 0, cv::INTER_AREA);
+    else
+      small = rgb;
+    small.convertTo(rgb8, CV_8UC3, 255.0);
+    cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
+    w.grey.push_back(grey);
+    w.colour.push_back(rgb8);
+  }
+  return w;
+}
+
+std::array<std::uint8_t, 3> track_colour(const SfmTrack& track, const SfmState& state, const WorkingImages& w) {
+  double sum[3] = {0, 0, 0};
+  int n = 0;
+  for (const auto& o : track.obs) {
+    if (!o.inlier || !state.poses[o.image].registered) continue;
+    const cv::Mat& img = w.colour[o.image];
+    const int x = std::clamp(static_cast<int>(o.xy.x()), 0, img.cols - 1);
+    const int y = std::clamp(static_cast<int>(o.xy.y()), 0, img.rows - 1);
+    const cv::Vec3b c = img.at<cv::Vec3b>(y, x);
+    for (int k = 0; k < 3; ++k) sum[k] += c[k];
+    ++n;
+  }
+  std::array<std::uint8_t, 3> rgb{0, 0, 0};
+  for (int k = 0; k < 3 && n; ++k) rgb[k] = static_cast<std::uint8_t>(std::lround(sum[k] / n));
+  return rgb;
+}
+
+io::ColmapModel to_colmap(const SfmState& state, const WorkingImages& w, const std::vector<std::string>& names,
+                          int full_w, int full_h, math::CameraModel model) {
+  io::ColmapModel out;
+  math::CameraIntrinsics cam;
+  cam.camera_id = 1;
+  cam.width = static_cast<std::uint64_t>(full_w);
+  cam.height = static_cast<std::uint64_t>(full_h);
+  if (model == math::CameraModel::kSimpleRadial) {
+    cam.model = model;
+    cam.params = {state.camera.f * 0.5 * (w.sx + w.sy), full_w / 2.0, full_h / 2.0, state.camera.k1};
+  } else {
+    cam.model = math::CameraModel::kPinhole;
+    cam.params = {state.camera.f * w.sx, state.camera.f * w.sy, full_w / 2.0, full_h / 2.0};
+  }
+  out.cameras[1] = cam;
+  for (size_t i = 0; i < state.poses.size(); ++i) {
+    if (!state.poses[i].registered) continue;
+    io::ColmapImage img;
+    img.image_id = static_cast<std::uint32_t>(i + 1);
+    img.camera_id = 1;
+    img.name = names[i];
+    img.qvec = math::rotation_to_quaternion<double>(pose_rotation(state.poses[i]));
+    img.tvec = state.poses[i].translation;
+    out.images[img.image_id] = std::move(img);
+  }
+  std::uint64_t next_id = 1;
+  for (const auto& track : state.tracks) {
+    if (!track.has_point) continue;
+    io::ColmapPoint3D p;
+    p.point3d_id = next_id++;
+    p.xyz = track.xyz;
+    p.rgb = track_colour(track, state, w);
+    double err = 0;
+    for (const auto& o : track.obs) {
+      if (!o.inlier || !state.poses[o.image].registered) continue;
+      io::ColmapImage& img = out.images.at(static_cast<std::uint32_t>(o.image + 1));
+      p.track.push_back({img.image_id, static_cast<std::uint32_t>(img.xys.size())});
+      img.xys.emplace_back(o.xy.x() * w.sx, o.xy.y() * w.sy);
+      img.point3d_ids.push_back(static_cast<std::int64_t>(p.point3d_id));
+      err += reprojection_error(state, track, o) * 0.5 * (w.sx + w.sy);
+    }
+    p.error = p.track.empty() ? 0 : err / p.track.size();
+    out.points[p.point3d_id] = std::move(p);
+  }
+  return out;
+}
+
+void fill_model_stats(InitResult& r) {
+  r.stats.registered_images = static_cast<int>(r.model.images.size());
+  r.stats.points = r.model.points.size();
+  double sum = 0;
+  size_t n = 0;
+  for (const auto& [id, p] : r.model.points) {
+    sum += p.error * p.track.size();
+    n += p.track.size();
+  }
+  r.stats.mean_reprojection_error_px = n ? sum / n : 0;
+  if (!r.model.cameras.empty()) r.stats.focal_px = r.model.cameras.begin()->second.params.at(0);
+}
+
+}  // namespace
+
+InitMethod parse_init_method(const std::string& name) {
+  if (name == "builtin") return InitMethod::kBuiltin;
+  if (name == "colmap") return InitMethod::kColmap;
+  if (name == "import") return InitMethod::kImport;
+  throw Error("--method: expected builtin, colmap or import, got '" + name + "'");
+}
+
+std::vector<fs::path> scene_image_paths(const fs::path& scene) {
+  auto paths = io::list_images(scene / "images");
+  if (paths.empty()) paths = io::list_images(scene);
+  if (paths.empty()) throw Error(scene.string() + ": no PNG/JPEG images in images/ or in the folder itself");
+  return paths;
+}
+
+InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                              const InitOptions& options) {
+  InitResult result;
+  result.stats.method = "builtin";
+  result.stats.total_images = static_cast<int>(images.size());
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
+  StageTimer timer(result.stats, options.quiet);
+  cv::setNumThreads(std::max(1, options.threads));
+  const int W = images.front().width, H = images.front().height;
+  const WorkingImages work = to_working(images, options.max_side);
+  timer.stage("prepare", std::to_string(images.size()) + " images at " + std::to_string(work.grey[0].cols) + "x" +
+                             std::to_string(work.grey[0].rows));
+
+  std::vector<std::pair<int, int>> edges;
+  const int n = static_cast<int>(images.size());
+  if (options.view_graph == ViewGraphMode::kSequential) {
+    edges = sequential_pairs(n, options.sequence_offsets);
+  } else {
+    edges = similarity_pairs(thumbnail_similarity(work.grey), options.unordered_neighbours);
+  }
+  TrackingOptions topt;
+  topt.query_frames = options.query_frames;
+  topt.grid_spacing = options.grid_spacing;
+  topt.fb_threshold = options.fb_threshold_px;
+  topt.dis_preset = options.dis_preset;
+  TrackingResult tracking = track_dense(work.grey, edges, topt);
+  result.stats.tracks = static_cast<int>(tracking.tracks.size());
+  result.stats.mean_fb_error_px = tracking.mean_fb_error;
+  timer.stage("tracking", std::to_string(edges.size()) + " pairs, " + std::to_string(tracking.flows) + " flows, " +
+                              std::to_string(tracking.tracks.size()) + " tracks, mean FB error " +
+                              std::to_string(tracking.mean_fb_error) + " px");
+
+  SfmState state;
+  state.camera.width = work.grey[0].cols;
+  state.camera.height = work.grey[0].rows;
+  state.camera.cx = state.camera.width / 2.0;
+  state.camera.cy = state.camera.height / 2.0;
+  const double focal_full = options.focal_px > 0 ? options.focal_px : 1.2 * std::max(W, H);
+  state.camera.f = focal_full / (0.5 * (work.sx + work.sy));
+  state.poses.resize(n);
+  state.tracks = std::move(tracking.tracks);
+
+  IncrementalOptions iopt;
+  iopt.min_tri_angle_deg = options.min_tri_angle_deg;
+  iopt.bundle.refine_focal = options.refine_focal;
+  iopt.bundle.refine_distortion = options.camera_model == math::CameraModel::kSimpleRadial;
+  iopt.bundle.threads = options.threads;
+  iopt.log = [&](const std::string& line) { timer.log(line); };
+  const IncrementalReport rep = reconstruct_incremental(state, iopt);
+  timer.stage("reconstruction", std::to_string(rep.registered) + "/" + std::to_string(n) + " images, " +
+                                    std::to_string(rep.points) + " points, mean error " +
+                                    std::to_string(rep.mean_error_px) + " px (working resolution)");
+
+  result.model = to_colmap(state, work, names, W, H, options.camera_model);
+  fill_model_stats(result);
+  result.stats.seconds = timer.total();
+  return result;
+}
+
+InitResult initialize(const fs::path& scene, const InitOptions& options) {
+  const auto start = Clock::now();
+  InitResult result;
+  switch (options.method) {
+    case InitMethod::kBuiltin: {
+      const auto paths = scene_image_paths(scene);
+      std::vector<io::Image> images;
+      std::vector<std::string> names;
+      for (const auto& p : paths) {
+        images.push_back(io::read_image(p));
+        names.push_back(p.filename().string());
+      }
+      InitOptions o = options;
+      if (o.focal_px <= 0) {
+        const auto f = focal_from_exif(paths.front(), images.front().width, images.front().height);
+        if (f) {
+          o.focal_px = *f;
+          if (!options.quiet) std::fprintf(stderr, "[init] focal %.1f px from EXIF\n", *f);
+        }
+      }
+      result = initialize_builtin(images, names, o);
+      break;
+    }
+    case InitMethod::kColmap: {
+      const auto paths = scene_image_paths(scene);
+      ColmapRunOptions c;
+      c.binary = options.colmap_binary;
+      c.sequential = options.colmap_sequential;
+      c.keep_workspace = options.keep_workspace;
+      c.threads = options.threads;
+      StageTimer timer(result.stats, options.quiet);
+      c.log = [&](const std::string& line) { timer.log(line); };
+      result.model = run_colmap(paths.front().parent_path(), c);
+      result.stats.method = "colmap";
+      result.stats.total_images = static_cast<int>(paths.size());
+      fill_model_stats(result);
+      timer.stage("colmap", std::to_string(result.stats.registered_images) + "/" +
+                                std::to_string(result.stats.total_images) + " images registered");
+      break;
+    }
+    case InitMethod::kImport: {
+      const auto paths = scene_image_paths(scene);
+      const fs::path dir = options.import_model.empty() ? io::find_colmap_model_dir(scene) : options.import_model;
+      if (dir.empty() || !io::is_colmap_model_dir(dir))
+        throw Error("import: no COLMAP model in " + (dir.empty() ? (scene / "sparse").string() : dir.string()) +
+                    " (give one with --model DIR)");
+      result.model = io::read_colmap_model(dir);
+      const ImportReport rep = fit_model_to_images(result.model, paths.front().parent_path());
+      result.stats.method = "import";
+      result.stats.total_images = static_cast<int>(paths.size());
+      fill_model_stats(result);
+      result.stats.registered_images = rep.images_matched;
+      if (!options.quiet)
+        std::fprintf(stderr, "[init] imported %s: %d images matched, %d camera(s) rescaled\n", dir.c_str(),
+                     rep.images_matched, rep.cameras_rescaled);
+      break;
+    }
+  }
+  result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace prism3d::sfm

@@ -1,0 +1,78 @@
+#pragma once
+// Robust initialization (camera poses, intrinsics, coloured sparse points) of a scene folder:
+// the builtin dense-flow SfM that survives heavy blur, a COLMAP 3.8 CLI run as the baseline, or
+// a user model (VGGSfM/COLMAP) imported and rescaled to the images. Used by `prism3d init` and
+// by the trainer's `--init`.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/io/colmap_model.hpp"
+#include "core/io/image.hpp"
+#include "core/math/camera_models.hpp"
+
+namespace prism3d::sfm {
+
+enum class InitMethod { kBuiltin, kColmap, kImport };
+enum class ViewGraphMode { kSequential, kUnordered };
+
+struct InitOptions {
+  InitMethod method = InitMethod::kBuiltin;
+  // builtin
+  ViewGraphMode view_graph = ViewGraphMode::kSequential;  // sequences: name order
+  std::vector<int> sequence_offsets{1, 2, 4};             // pairs (k, k+d)
+  int unordered_neighbours = 5;                           // most similar images per image
+  int max_side = 640;               // working resolution (px, longest side)
+  int query_frames = 3;
+  int grid_spacing = 10;            // px at working resolution
+  double fb_threshold_px = 1.0;     // at working resolution
+  int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
+  double focal_px = 0;              // full resolution; 0: EXIF, else 1.2 * max(W, H)
+  bool refine_focal = true;
+  math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
+  double min_tri_angle_deg = 1.5;
+  // colmap
+  std::filesystem::path colmap_binary = "/usr/bin/colmap";
+  bool colmap_sequential = false;   // sequential_matcher instead of exhaustive_matcher
+  bool keep_workspace = false;
+  // import
+  std::filesystem::path import_model;  // empty: SCENE/sparse/0 or SCENE/sparse
+  // all
+  int threads = 2;
+  bool quiet = false;               // no progress lines on stderr
+};
+
+struct InitStats {
+  std::string method;
+  int total_images = 0;
+  int registered_images = 0;
+  size_t points = 0;
+  double mean_reprojection_error_px = 0;  // full resolution
+  double focal_px = 0;                    // estimated focal (full resolution)
+  int tracks = 0;                         // builtin: dense tracks kept
+  double mean_fb_error_px = 0;            // builtin: at working resolution
+  std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
+  double seconds = 0;
+};
+
+struct InitResult {
+  io::ColmapModel model;  // registered images only; image ids = 1 + index in name order
+  InitStats stats;
+};
+
+// Runs options.method on SCENE (a scene folder with images/, or a plain folder of images).
+InitResult initialize(const std::filesystem::path& scene, const InitOptions& options);
+
+// The builtin SfM on images already in memory (names in view order), e.g. for tests.
+InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                              const InitOptions& options);
+
+// The images SCENE/images (or SCENE itself when it holds images directly), name order.
+std::vector<std::filesystem::path> scene_image_paths(const std::filesystem::path& scene);
+
+// "builtin" | "colmap" | "import"; throws prism3d::Error otherwise.
+InitMethod parse_init_method(const std::string& name);
+
+}  // namespace prism3d::sfm

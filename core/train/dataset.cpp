@@ -1,0 +1,228 @@
+#include "core/train/dataset.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "core/common/error.hpp"
+
+namespace prism3d::train {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_image_file(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+std::vector<fs::path> list_images(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": no such image folder");
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && is_image_file(e.path())) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw Error(dir.string() + ": contains no PNG/JPEG images");
+  return out;
+}
+
+render::Camera pinhole_from(const math::CameraIntrinsics& c, const fs::path& where) {
+  render::Camera cam;
+  cam.width = static_cast<int>(c.width);
+  cam.height = static_cast<int>(c.height);
+  switch (c.model) {
+    case math::CameraModel::kSimplePinhole:
+      cam.fx = cam.fy = c.params[0];
+      cam.cx = c.params[1];
+      cam.cy = c.params[2];
+      break;
+    case math::CameraModel::kPinhole:
+      cam.fx = c.params[0];
+      cam.fy = c.params[1];
+      cam.cx = c.params[2];
+      cam.cy = c.params[3];
+      break;
+    default:
+      throw Error(where.string() + ": camera " + std::to_string(c.camera_id) + " uses model " +
+                  std::string(math::camera_model_info(c.model).name) +
+                  "; training needs PINHOLE or SIMPLE_PINHOLE (undistort the images first)");
+  }
+  return cam;
+}
+
+render::Camera scaled(render::Camera cam, int factor, int width, int height) {
+  // Area downsampling by an integer factor keeps pixel-centre geometry: x' = x / factor.
+  cam.fx /= factor;
+  cam.fy /= factor;
+  cam.cx /= factor;
+  cam.cy /= factor;
+  cam.width = width;
+  cam.height = height;
+  return cam;
+}
+
+std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> read_subframes(
+    const fs::path& file, const std::vector<TrainView>& views) {
+  std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> out(views.size());
+  std::ifstream f(file);
+  if (!f) return out;
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < views.size(); ++i) index[views[i].name] = i;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::string name;
+    double u, tx, ty, tz, qx, qy, qz, qw;
+    if (!(ss >> name >> u >> tx >> ty >> tz >> qx >> qy >> qz >> qw))
+      throw Error(file.string() + ":" + std::to_string(lineno) +
+                  ": expected `NAME u tx ty tz qx qy qz qw`");
+    auto it = index.find(name);
+    if (it == index.end()) continue;
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.block<3, 3>(0, 0) = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    T.block<3, 1>(0, 3) = Eigen::Vector3d(tx, ty, tz);
+    out[it->second].emplace_back(u, T);
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& q, const Eigen::Vector3d& t) {
+  Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.block<3, 3>(0, 0) = R.transpose();
+  T.block<3, 1>(0, 3) = -R.transpose() * t;
+  return T;
+}
+
+render::Camera camera_from_c2w(const render::Camera& intr, const Eigen::Matrix4d& T_wc) {
+  render::Camera cam = intr;
+  cam.R = T_wc.block<3, 3>(0, 0).transpose();
+  cam.t = -cam.R * T_wc.block<3, 1>(0, 3);
+  return cam;
+}
+
+io::Image downsample_image(const io::Image& image, int factor) {
+  if (factor <= 1) return image;
+  cv::Mat src(image.height, image.width, CV_32FC3, const_cast<float*>(image.data.data()));
+  cv::Mat dst;
+  cv::resize(src, dst, cv::Size(image.width / factor, image.height / factor), 0, 0, cv::INTER_AREA);
+  io::Image out;
+  out.width = dst.cols;
+  out.height = dst.rows;
+  out.data.assign(dst.ptr<float>(), dst.ptr<float>() + static_cast<size_t>(dst.total()) * 3);
+  return out;
+}
+
+TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample) {
+  if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
+  if (downsample < 1) throw Error("--downsample must be >= 1");
+  TrainDataset ds;
+  ds.scene = scene;
+  ds.downsample = downsample;
+  ds.init_method = init;
+
+  fs::path model_dir;
+  if (init == "import") {
+    model_dir = io::find_colmap_model_dir(scene);
+    if (model_dir.empty())
+      throw Error(scene.string() + ": --init import needs a COLMAP/VGGSfM model in sparse/0 or sparse/");
+  } else if (init == "gt-oracle") {
+    model_dir = scene / "gt" / "sparse";
+    if (!fs::is_directory(model_dir))
+      throw Error(scene.string() + ": --init gt-oracle needs gt/sparse (ground-truth model)");
+  } else if (init == "builtin" || init == "colmap") {
+    throw Error("--init " + init + " is not available in this build yet; use --init import or gt-oracle");
+  } else {
+    throw Error("--init: unknown method '" + init + "' (import | gt-oracle)");
+  }
+  ds.init_model = io::read_colmap_model(model_dir);
+  const auto& model = ds.init_model;
+  if (model.cameras.empty()) throw Error(model_dir.string() + ": model has no cameras");
+
+  std::map<std::string, const io::ColmapImage*> by_name;
+  for (const auto& [id, im] : model.images) by_name[im.name] = &im;
+
+  std::optional<render::Camera> full_cam;
+  for (const auto& path : list_images(scene / "images")) {
+    const std::string name = path.filename().string();
+    auto it = by_name.find(name);
+    if (it == by_name.end()) continue;  // not registered by the initialiser: not trained on
+    const io::ColmapImage& im = *it->second;
+    auto cam_it = model.cameras.find(im.camera_id);
+    if (cam_it == model.cameras.end())
+      throw Error(model_dir.string() + ": image " + name + " names missing camera " +
+                  std::to_string(im.camera_id));
+    render::Camera cam = pinhole_from(cam_it->second, model_dir);
+    if (full_cam && (full_cam->width != cam.width || std::abs(full_cam->fx - cam.fx) > 1e-6 * cam.fx))
+      throw Error(model_dir.string() + ": images use different intrinsics; one shared camera is supported");
+    full_cam = cam;
+    TrainView v;
+    v.name = name;
+    io::Image img = io::read_image(path);
+    if (img.width != cam.width || img.height != cam.height)
+      throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" +
+                  std::to_string(img.height) + " but its camera says " + std::to_string(cam.width) +
+                  "x" + std::to_string(cam.height));
+    v.image = downsample_image(img, downsample);
+    v.T_wc_init = c2w_from_colmap(im.qvec, im.tvec);
+    fs::path sharp = scene / "gt" / "sharp" / name;
+    if (fs::exists(sharp)) v.gt_sharp = sharp;
+    ds.views.push_back(std::move(v));
+  }
+  if (ds.views.empty())
+    throw Error(model_dir.string() + ": the model names none of the images in " +
+                (scene / "images").string());
+  ds.camera = scaled(*full_cam, downsample, ds.views[0].image.width, ds.views[0].image.height);
+
+  for (const auto& [id, p] : model.points) {
+    ds.points.push_back(p.xyz);
+    ds.colors.push_back(p.rgb);
+  }
+
+  // Ground truth, for evaluation only.
+  fs::path gt_sparse = scene / "gt" / "sparse";
+  if (fs::is_directory(gt_sparse)) {
+    io::ColmapModel gt = init == "gt-oracle" ? model : io::read_colmap_model(gt_sparse);
+    std::map<std::string, const io::ColmapImage*> gt_by_name;
+    for (const auto& [id, im] : gt.images) gt_by_name[im.name] = &im;
+    ds.gt.has_poses = true;
+    for (const auto& v : ds.views) {
+      auto it = gt_by_name.find(v.name);
+      if (it == gt_by_name.end()) {
+        ds.gt.has_poses = false;
+        break;
+      }
+      ds.gt.T_wc.push_back(c2w_from_colmap(it->second->qvec, it->second->tvec));
+    }
+    if (!ds.gt.has_poses) ds.gt.T_wc.clear();
+  }
+  ds.gt.subframes = read_subframes(scene / "gt" / "subframes.txt", ds.views);
+  fs::path test_sparse = scene / "gt" / "test" / "sparse";
+  if (fs::is_directory(test_sparse) && fs::is_directory(scene / "gt" / "test" / "images")) {
+    io::ColmapModel test = io::read_colmap_model(test_sparse);
+    std::vector<const io::ColmapImage*> ims;
+    for (const auto& [id, im] : test.images) ims.push_back(&im);
+    std::sort(ims.begin(), ims.end(), [](auto* a, auto* b) { return a->name < b->name; });
+    for (const auto* im : ims) {
+      fs::path p = scene / "gt" / "test" / "images" / im->name;
+      if (!fs::exists(p)) throw Error(test_sparse.string() + ": test image " + im->name + " not found in " + p.parent_path().string());
+      render::Camera tc = pinhole_from(test.cameras.at(im->camera_id), test_sparse);
+      ds.gt.test_camera = scaled(tc, downsample, tc.width / downsample, tc.height / downsample);
+      ds.gt.test_names.push_back(im->name);
+      ds.gt.test_images.push_back(p);
+      ds.gt.test_T_wc.push_back(c2w_from_colmap(im->qvec, im->tvec));
+    }
+  }
+  return ds;
+}
+
+}  // namespace prism3d::train

@@ -1,0 +1,59 @@
+#pragma once
+// The training data of one run: blurry images at training resolution, the pinhole intrinsics,
+// the initial camera-to-world pose of every image, the initial point cloud, and (for evaluation
+// only) what gt/ holds. Built from a scene folder and an initialisation method.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/io/colmap_model.hpp"
+#include "core/io/image.hpp"
+#include "core/render/camera.hpp"
+
+namespace prism3d::train {
+
+struct TrainView {
+  std::string name;
+  io::Image image;                 // blurry input at training resolution
+  Eigen::Matrix4d T_wc_init = Eigen::Matrix4d::Identity();
+  std::filesystem::path gt_sharp;  // empty when absent
+};
+
+struct GroundTruth {
+  bool has_poses = false;
+  std::vector<Eigen::Matrix4d> T_wc;          // per training view (same order), mid-exposure
+  std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> subframes;  // per view (u, c2w)
+  std::vector<std::string> test_names;
+  std::vector<std::filesystem::path> test_images;
+  std::vector<Eigen::Matrix4d> test_T_wc;
+  render::Camera test_camera;                 // intrinsics of the test views at training scale
+};
+
+struct TrainDataset {
+  std::filesystem::path scene;
+  render::Camera camera;  // intrinsics at training resolution (R, t unused)
+  int downsample = 1;
+  std::vector<TrainView> views;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint8_t, 3>> colors;
+  std::string init_method;  // what produced poses and points ("import", "gt-oracle", ...)
+  io::ColmapModel init_model;  // the initial model as loaded (written to RUN/sparse)
+  GroundTruth gt;
+};
+
+// init: "import" (SCENE/sparse[/0]) or "gt-oracle" (gt/sparse: the oracle baseline that reads
+// ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error naming the file.
+TrainDataset load_train_dataset(const std::filesystem::path& scene, const std::string& init,
+                                int downsample);
+
+// Camera-to-world from a COLMAP world-to-camera (qvec w,x,y,z; tvec) and back.
+Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& qvec, const Eigen::Vector3d& tvec);
+render::Camera camera_from_c2w(const render::Camera& intrinsics, const Eigen::Matrix4d& T_wc);
+// Box-filter downsampling by an integer factor (INTER_AREA), the way images_2/ are made.
+io::Image downsample_image(const io::Image& image, int factor);
+
+}  // namespace prism3d::train

@@ -1,0 +1,182 @@
+// TrainingSession: edits, snapshots and checkpoints (everything but the iteration itself).
+#include <algorithm>
+#include <sstream>
+
+#include "core/common/error.hpp"
+#include "core/math/se3.hpp"
+#include "core/train/adc.hpp"
+#include "core/train/checkpoint.hpp"
+#include "core/train/training_session.hpp"
+
+namespace prism3d::train {
+
+namespace {
+
+const char* kGroupNames[kGaussianParamCount] = {"means", "quats", "log_scales", "opacity_logits", "sh0", "sh_rest"};
+
+std::vector<float>* gaussian_array(render::Gaussians& g, int i) {
+  std::vector<float>* a[kGaussianParamCount] = {&g.means, &g.quats, &g.log_scales, &g.opacity_logits, &g.sh0, &g.sh_rest};
+  return a[i];
+}
+
+}  // namespace
+
+void TrainingSession::delete_gaussians(const std::vector<int>& indices) {
+  std::vector<std::uint8_t> mask(gaussians_.size(), 0);
+  for (int i : indices)
+    if (i >= 0 && static_cast<size_t>(i) < mask.size()) mask[i] = 1;
+  remove_gaussian_rows(gaussians_, mask);
+  adam_->remove_rows(mask);
+  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  ++gaussians_version_;
+}
+
+void TrainingSession::crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  std::vector<int> outside;
+  for (size_t i = 0; i < gaussians_.size(); ++i) {
+    Eigen::Vector3f p(gaussians_.means[3 * i], gaussians_.means[3 * i + 1], gaussians_.means[3 * i + 2]);
+    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) outside.push_back(static_cast<int>(i));
+  }
+  delete_gaussians(outside);
+}
+
+void TrainingSession::reset_trajectory(int image) {
+  if (image < 0 || static_cast<size_t>(image) >= trajectories_.size()) return;
+  std::mt19937 r(static_cast<std::uint32_t>(image + 1));
+  trajectories_[image]->init_random(r, 1e-5);
+  traj_adam_[image].reset_all();
+}
+
+void TrainingSession::set_parameter(const std::string& name, double value) {
+  if (name == "pose_lr") {
+    config_.pose_lr = value;
+  } else if (name == "iterations") {
+    config_.iterations = std::max(iteration_, static_cast<int>(value));
+  } else if (name == "virtual_views") {
+    config_.virtual_views = std::max(1, static_cast<int>(value));
+  } else if (name == "sh_degree") {
+    config_.sh_degree = std::clamp(static_cast<int>(value), 0, 3);
+  } else {
+    throw Error("unknown trainer parameter '" + name + "' (pose_lr, iterations, virtual_views, sh_degree)");
+  }
+}
+
+std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, bool include_gaussians) const {
+  auto s = std::make_shared<Snapshot>();
+  s->state = state;
+  s->iteration = iteration_;
+  s->total_iterations = config_.iterations;
+  s->nan_steps_skipped = nan_skipped_;
+  s->sh_degree = active_sh_degree();
+  s->gaussians_version = gaussians_version_;
+  if (include_gaussians) s->gaussians = std::make_shared<const render::Gaussians>(gaussians_);
+  double rate = iteration_ > 0 ? iteration_ / std::max(1e-9, seconds_) : 0;
+  s->eta_seconds = rate > 0 ? (config_.iterations - iteration_) / rate : 0;
+  for (size_t i = 0; i < dataset_.points.size(); ++i) {
+    s->sfm_points.push_back(dataset_.points[i].cast<float>());
+    s->sfm_colors.emplace_back(dataset_.colors[i][0], dataset_.colors[i][1], dataset_.colors[i][2]);
+  }
+  for (size_t k = 0; k < trajectories_.size(); ++k) {
+    ImageTrajectory t;
+    t.name = dataset_.views[k].name;
+    t.virtual_poses = trajectories_[k]->poses(config_.virtual_views);
+    t.init_pose = trajectories_[k]->reference_pose();
+    const auto& p = trajectories_[k]->params();
+    for (size_t j = 0; j + 6 <= p.size(); j += 6) {
+      math::Vector6d xi;
+      for (int d = 0; d < 6; ++d) xi[d] = p[j + d];
+      t.knots.push_back(t.init_pose * math::se3_exp<double>(xi));
+    }
+    if (k < dataset_.gt.subframes.size())
+      for (const auto& [u, T] : dataset_.gt.subframes[k]) t.gt_subframes.push_back(T);
+    t.last_loss = image_loss_[k];
+    s->trajectories.push_back(std::move(t));
+  }
+  s->intrinsics = dataset_.camera;
+  s->history = history_;
+  return s;
+}
+
+void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
+  CheckpointArchive a;
+  auto& g = const_cast<render::Gaussians&>(gaussians_);
+  for (int i = 0; i < kGaussianParamCount; ++i) {
+    a.f32[std::string("gaussians/") + kGroupNames[i]] = *gaussian_array(g, i);
+    const AdamGroup& grp = adam_->group(static_cast<GaussianParam>(i));
+    a.f32[std::string("adam/") + kGroupNames[i] + "/m"].assign(grp.first_moment().begin(), grp.first_moment().end());
+    a.f32[std::string("adam/") + kGroupNames[i] + "/v"].assign(grp.second_moment().begin(), grp.second_moment().end());
+    a.i64[std::string("adam/") + kGroupNames[i] + "/step"] = {grp.step_count()};
+  }
+  for (size_t k = 0; k < trajectories_.size(); ++k) {
+    const std::string key = "traj/" + std::to_string(k);
+    a.f64[key + "/params"] = trajectories_[k]->params();
+    a.f32[key + "/m"].assign(traj_adam_[k].first_moment().begin(), traj_adam_[k].first_moment().end());
+    a.f32[key + "/v"].assign(traj_adam_[k].second_moment().begin(), traj_adam_[k].second_moment().end());
+    a.i64[key + "/step"] = {traj_adam_[k].step_count()};
+  }
+  std::vector<float> hist;
+  for (const auto& h : history_) {
+    hist.insert(hist.end(), {static_cast<float>(h.iteration), h.loss, h.psnr_blur, static_cast<float>(h.gaussians),
+                             static_cast<float>(h.seconds), h.iters_per_second});
+  }
+  a.f32["history"] = hist;
+  a.f32["image_loss"] = image_loss_;
+  a.i64["state"] = {iteration_, nan_skipped_, static_cast<std::int64_t>(trajectories_.size()),
+                    static_cast<std::int64_t>(order_.size())};
+  a.i64["order"].assign(order_.begin(), order_.end());
+  a.f64["seconds"] = {seconds_};
+  a.bytes["rng"] = rng_.save_state();
+  a.bytes["traj_kind"] = config_.traj;
+  a.bytes["densify"] = config_.densify;
+  write_checkpoint(path, a);
+}
+
+void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
+  CheckpointArchive a = read_checkpoint(path);
+  auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
+  if (a.get_bytes("traj_kind") != config_.traj || a.get_bytes("densify") != config_.densify)
+    fail("was written with --traj " + a.get_bytes("traj_kind") + " --densify " + a.get_bytes("densify") +
+         "; resume with the same settings");
+  const auto& state = a.get_i64("state");
+  if (state.size() != 4) fail("entry 'state' has the wrong size");
+  if (static_cast<size_t>(state[2]) != trajectories_.size())
+    fail("holds " + std::to_string(state[2]) + " trajectories but the scene has " +
+         std::to_string(trajectories_.size()) + " training images");
+  const size_t n = a.get_f32("gaussians/opacity_logits").size();
+  render::Gaussians g;
+  g.resize(n);
+  for (int i = 0; i < kGaussianParamCount; ++i) {
+    const auto& v = a.get_f32(std::string("gaussians/") + kGroupNames[i]);
+    if (v.size() != gaussian_array(g, i)->size()) fail(std::string("entry gaussians/") + kGroupNames[i] + " has the wrong size");
+    *gaussian_array(g, i) = v;
+  }
+  gaussians_ = std::move(g);
+  init_common();
+  for (int i = 0; i < kGaussianParamCount; ++i) {
+    const std::string key = std::string("adam/") + kGroupNames[i];
+    adam_->group(static_cast<GaussianParam>(i)).set_state(a.get_i64(key + "/step").at(0), a.get_f32(key + "/m"), a.get_f32(key + "/v"));
+  }
+  for (size_t k = 0; k < trajectories_.size(); ++k) {
+    const std::string key = "traj/" + std::to_string(k);
+    const auto& p = a.get_f64(key + "/params");
+    if (p.size() != trajectories_[k]->params().size()) fail(key + " has the wrong number of parameters");
+    trajectories_[k]->params() = p;
+    traj_adam_[k].set_state(a.get_i64(key + "/step").at(0), a.get_f32(key + "/m"), a.get_f32(key + "/v"));
+  }
+  const auto& hist = a.get_f32("history");
+  history_.clear();
+  for (size_t i = 0; i + 6 <= hist.size(); i += 6)
+    history_.push_back(LossPoint{static_cast<int>(hist[i]), hist[i + 1], hist[i + 2], static_cast<int>(hist[i + 3]),
+                                 hist[i + 4], hist[i + 5]});
+  image_loss_ = a.get_f32("image_loss");
+  image_loss_.resize(trajectories_.size());
+  iteration_ = static_cast<int>(state[0]);
+  nan_skipped_ = static_cast<int>(state[1]);
+  const auto& order = a.get_i64("order");
+  order_.assign(order.begin(), order.end());
+  seconds_ = a.get_f64("seconds").at(0);
+  if (!rng_.load_state(a.get_bytes("rng"))) fail("entry 'rng' is not a valid generator state");
+  ++gaussians_version_;
+}
+
+}  // namespace prism3d::train

@@ -1,0 +1,232 @@
+#include "core/train/training_session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "core/common/error.hpp"
+#include "core/eval/image_metrics.hpp"
+#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/train/adc.hpp"
+#include "core/train/blur_model.hpp"
+#include "core/train/init_gaussians.hpp"
+#include "core/train/lr_schedule.hpp"
+#include "core/train/mcmc.hpp"
+
+namespace prism3d::train {
+namespace {
+
+constexpr float kOpacityReg = 0.01f;
+constexpr float kScaleReg = 0.01f;
+constexpr double kFinalLrFactor = 0.01;  // means and pose lr decay x0.01 over the run
+
+bool all_finite(const std::vector<float>& v) {
+  for (float x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+bool grads_finite(const render::GaussianGrads& g) {
+  return all_finite(g.means) && all_finite(g.quats) && all_finite(g.log_scales) &&
+         all_finite(g.opacity_logits) && all_finite(g.sh0) && all_finite(g.sh_rest);
+}
+
+// Keeps `cap` of the initial points, chosen uniformly: MCMC never prunes, so an initial cloud
+// above cap_max would otherwise exceed the cap for the whole run (gsplat issue #516).
+void subsample_points(std::vector<Eigen::Vector3d>& pts, std::vector<std::array<std::uint8_t, 3>>& rgb,
+                      size_t cap, Rng& rng) {
+  if (pts.size() <= cap) return;
+  std::vector<size_t> idx(pts.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  for (size_t i = 0; i < cap; ++i) std::swap(idx[i], idx[i + rng.next_u64() % (idx.size() - i)]);
+  idx.resize(cap);
+  std::sort(idx.begin(), idx.end());
+  std::vector<Eigen::Vector3d> p2;
+  std::vector<std::array<std::uint8_t, 3>> c2;
+  for (size_t i : idx) {
+    p2.push_back(pts[i]);
+    c2.push_back(rgb[i]);
+  }
+  pts.swap(p2);
+  rgb.swap(c2);
+}
+
+}  // namespace
+
+TrainingSession::TrainingSession(TrainConfig config)
+    : TrainingSession(config, load_train_dataset(config.scene,
+                                                 config.init, config.downsample)) {}
+
+TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
+    : config_(std::move(config)), dataset_(std::move(dataset)), rng_(config_.seed) {
+  if (config_.iterations < 0) throw Error("--iters must be >= 0");
+  if (config_.virtual_views < 1) throw Error("--virtual-views must be >= 1");
+  if (config_.sh_degree < 0 || config_.sh_degree > 3) throw Error("--sh-degree must be 0..3");
+  if (config_.densify != "mcmc" && config_.densify != "adc")
+    throw Error("--densify: unknown strategy '" + config_.densify + "' (mcmc | adc)");
+  bg_mode_ = parse_background_mode(config_.bg);
+  std::vector<Eigen::Vector3d> centres;
+  for (const auto& v : dataset_.views) centres.push_back(v.T_wc_init.block<3, 1>(0, 3));
+  scene_scale_ = scene_scale(centres);
+  if (!(scene_scale_ > 1e-9)) scene_scale_ = 1.0;
+  init_fresh();
+  if (!config_.resume.empty()) load_checkpoint(std::filesystem::path(config_.resume) / "checkpoint.p3d");
+}
+
+TrainingSession::~TrainingSession() = default;
+
+void TrainingSession::init_fresh() {
+  const bool mcmc = config_.densify == "mcmc";
+  InitOptions io;
+  io.init_opacity = mcmc ? 0.5f : 0.1f;  // gsplat MCMC preset vs classic 3DGS
+  io.init_scale = mcmc ? 0.1f : 1.0f;
+  auto pts = dataset_.points;
+  auto rgb = dataset_.colors;
+  subsample_points(pts, rgb, static_cast<size_t>(config_.cap_max), rng_);
+  if (pts.empty()) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : dataset_.views) centre += v.T_wc_init.block<3, 1>(0, 3);
+    centre /= static_cast<double>(dataset_.views.size());
+    size_t n = std::min<size_t>(100000, config_.cap_max);
+    gaussians_ = random_gaussians(n, centre, 3.0 * scene_scale_, rng_, io);
+  } else {
+    gaussians_ = gaussians_from_points(pts, rgb, io);
+  }
+  trajectories_.clear();
+  std::mt19937 traj_rng(static_cast<std::uint32_t>(config_.seed * 2654435761u + 17));
+  for (const auto& v : dataset_.views) {
+    auto t = math::make_trajectory(config_.traj, config_.control_points, v.T_wc_init, config_.recentre);
+    t->init_random(traj_rng, 1e-5);
+    trajectories_.push_back(std::move(t));
+  }
+  init_common();
+}
+
+void TrainingSession::init_common() {
+  adam_ = std::make_unique<GaussianAdam>(gaussians_.size(), GaussianLearningRates{},
+                                         static_cast<float>(scene_scale_));
+  traj_adam_.clear();
+  for (const auto& t : trajectories_) {
+    AdamConfig c;
+    c.lr = static_cast<float>(config_.pose_lr);
+    c.eps = 1e-15f;
+    traj_adam_.emplace_back(6, c);
+    traj_adam_.back().resize_rows(t->num_params() / 6);
+  }
+  if (config_.densify == "mcmc") {
+    McmcOptions o;
+    o.cap_max = static_cast<size_t>(config_.cap_max);
+    // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500.
+    o.refine_stop = std::max(0, config_.iterations - 1000);
+    strategy_ = std::make_unique<McmcStrategy>(o);
+  } else {
+    strategy_ = std::make_unique<AdcStrategy>();
+    reset_screen_stats(screen_stats_, gaussians_.size());
+  }
+  rasterizer_ = render::make_cpu_rasterizer(config_.threads);
+  image_loss_.assign(dataset_.views.size(), 0.0f);
+}
+
+int TrainingSession::active_sh_degree() const {
+  return std::min(iteration_ / 1000, config_.sh_degree);
+}
+
+void TrainingSession::update_learning_rates() {
+  const int T = std::max(1, config_.iterations);
+  ExponentialLr means{1.6e-4 * scene_scale_, kFinalLrFactor, T};
+  adam_->set_lr(GaussianParam::kMeans, static_cast<float>(means.at(iteration_)));
+  ExponentialLr pose{config_.pose_lr, kFinalLrFactor, T};
+  for (auto& a : traj_adam_) a.set_lr(static_cast<float>(pose.at(iteration_)));
+}
+
+render::Camera TrainingSession::view_camera(int image, double u) const {
+  return camera_from_c2w(dataset_.camera, trajectories_.at(image)->pose(u));
+}
+
+std::vector<render::Camera> TrainingSession::virtual_cameras(int image) const {
+  std::vector<render::Camera> cams;
+  for (const auto& T : trajectories_.at(image)->poses(config_.virtual_views))
+    cams.push_back(camera_from_c2w(dataset_.camera, T));
+  return cams;
+}
+
+void TrainingSession::step_trajectory(int image, const std::vector<double>& grad) {
+  auto& params = trajectories_[image]->params();
+  if (params.empty()) return;
+  std::vector<float> p(params.begin(), params.end());
+  std::vector<float> gr(grad.begin(), grad.end());
+  traj_adam_[image].step(p, gr);
+  for (size_t i = 0; i < params.size(); ++i) params[i] = p[i];
+}
+
+IterationStats TrainingSession::run_iteration() {
+  auto t0 = std::chrono::steady_clock::now();
+  IterationStats st;
+  st.iteration = iteration_;
+  const int n_images = static_cast<int>(dataset_.views.size());
+  if (iteration_ % n_images == 0 || order_.size() != static_cast<size_t>(n_images)) {
+    order_.resize(n_images);
+    for (int i = 0; i < n_images; ++i) order_[i] = i;
+    for (int i = n_images - 1; i > 0; --i) std::swap(order_[i], order_[rng_.next_u64() % (i + 1)]);
+  }
+  const int k = order_[iteration_ % n_images];
+  st.image = k;
+  update_learning_rates();
+
+  render::RenderOptions opt;
+  opt.sh_degree = active_sh_degree();
+  opt.background = training_background(bg_mode_, rng_);
+  const auto cams = virtual_cameras(k);
+  const TrainView& view = dataset_.views[k];
+  BlurRender fwd = render_blurred(*rasterizer_, gaussians_, cams, opt);
+  PhotometricLossResult loss = loss_.compute(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data());
+  grads_.resize(gaussians_.size());
+  grads_.set_zero();
+  double total = loss.value;
+  if (config_.densify == "mcmc") total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
+  render::ScreenStats* stats = config_.densify == "adc" ? &screen_stats_ : nullptr;
+  BlurBackward bb = backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats);
+  std::vector<math::Vector6d> deps;
+  for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));
+  const auto us = math::Trajectory::sample_times(config_.virtual_views);
+  std::vector<double> tgrad = trajectories_[k]->backward(us, deps);
+
+  bool finite = std::isfinite(total) && grads_finite(grads_);
+  for (double x : tgrad) finite = finite && std::isfinite(x);
+  st.loss = total;
+  st.psnr_blur = eval::psnr(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data());
+  if (!finite) {
+    // Nothing was applied yet: dropping the gradients undoes the step entirely.
+    ++nan_skipped_;
+    st.skipped_nonfinite = true;
+  } else {
+    adam_->step(gaussians_, grads_);
+    step_trajectory(k, tgrad);
+    StrategyContext ctx;
+    ctx.means_lr = adam_->lr(GaussianParam::kMeans);
+    ctx.scene_scale = static_cast<float>(scene_scale_);
+    ctx.total_iterations = config_.iterations;
+    ctx.rng = &rng_;
+    ctx.screen_stats = stats;
+    ctx.virtual_views = config_.virtual_views;
+    ctx.image_width = fwd.width;
+    ctx.image_height = fwd.height;
+    st.strategy = strategy_->step(iteration_, gaussians_, *adam_, ctx);
+    ++gaussians_version_;
+  }
+  image_loss_[k] = static_cast<float>(loss.value);
+  ++iteration_;
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  LossPoint lp;
+  lp.iteration = iteration_;
+  lp.loss = static_cast<float>(total);
+  lp.psnr_blur = static_cast<float>(st.psnr_blur);
+  lp.gaussians = static_cast<int>(gaussians_.size());
+  lp.seconds = seconds_;
+  lp.iters_per_second = static_cast<float>(iteration_ / std::max(1e-9, seconds_));
+  history_.push_back(lp);
+  return st;
+}
+
+}  // namespace prism3d::train

@@ -1,0 +1,97 @@
+#pragma once
+// One PRISM3D optimisation, synchronously: the Gaussians, one exposure trajectory per image,
+// their optimisers, the densification strategy and the RNG. The Trainer runs it on a thread;
+// tests and benchmarks call it directly. Not thread-safe by itself.
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "core/math/trajectory.hpp"
+#include "core/render/rasterizer.hpp"
+#include "core/train/adam.hpp"
+#include "core/train/background.hpp"
+#include "core/train/dataset.hpp"
+#include "core/train/loss.hpp"
+#include "core/train/rng.hpp"
+#include "core/train/snapshot.hpp"
+#include "core/train/strategy.hpp"
+#include "core/train/train_config.hpp"
+
+namespace prism3d::train {
+
+struct IterationStats {
+  int iteration = 0;
+  int image = 0;
+  double loss = 0;
+  double psnr_blur = 0;
+  bool skipped_nonfinite = false;
+  StrategyStepResult strategy;
+};
+
+class TrainingSession {
+ public:
+  // Loads the dataset and initialises Gaussians and trajectories (or resumes from
+  // config.resume/checkpoint.p3d). Throws prism3d::Error on bad input.
+  explicit TrainingSession(TrainConfig config);
+  // From an already loaded dataset (tests, benchmarks).
+  TrainingSession(TrainConfig config, TrainDataset dataset);
+  ~TrainingSession();
+
+  IterationStats run_iteration();
+  int iteration() const { return iteration_; }
+  bool finished() const { return iteration_ >= config_.iterations; }
+  const TrainConfig& config() const { return config_; }
+  const TrainDataset& dataset() const { return dataset_; }
+  const render::Gaussians& gaussians() const { return gaussians_; }
+  const std::vector<std::unique_ptr<math::Trajectory>>& trajectories() const { return trajectories_; }
+  render::Rasterizer& rasterizer() { return *rasterizer_; }
+  int nan_steps_skipped() const { return nan_skipped_; }
+  int active_sh_degree() const;
+  double seconds() const { return seconds_; }
+  const std::vector<LossPoint>& history() const { return history_; }
+
+  // Edits (applied between iterations by whoever owns the session).
+  void delete_gaussians(const std::vector<int>& indices);
+  void crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+  void reset_trajectory(int image);
+  void set_parameter(const std::string& name, double value);
+
+  // Camera of image k at exposure time u (for previews and outputs).
+  render::Camera view_camera(int image, double u) const;
+  std::vector<render::Camera> virtual_cameras(int image) const;
+
+  std::shared_ptr<Snapshot> make_snapshot(TrainerState state, bool include_gaussians) const;
+
+  void save_checkpoint(const std::filesystem::path& path) const;
+  void load_checkpoint(const std::filesystem::path& path);
+
+ private:
+  void init_fresh();
+  void init_common();
+  void update_learning_rates();
+  void step_trajectory(int image, const std::vector<double>& grad);
+
+  TrainConfig config_;
+  TrainDataset dataset_;
+  render::Gaussians gaussians_;
+  render::GaussianGrads grads_;
+  std::unique_ptr<GaussianAdam> adam_;
+  std::vector<std::unique_ptr<math::Trajectory>> trajectories_;
+  std::vector<AdamGroup> traj_adam_;
+  std::unique_ptr<Strategy> strategy_;
+  std::unique_ptr<render::Rasterizer> rasterizer_;
+  render::ScreenStats screen_stats_;
+  PhotometricLoss loss_;
+  Rng rng_;
+  BackgroundMode bg_mode_ = BackgroundMode::kRandom;
+  std::vector<int> order_;     // image order of the current epoch
+  std::vector<float> image_loss_;
+  std::vector<LossPoint> history_;
+  double scene_scale_ = 1;
+  int iteration_ = 0;
+  int nan_skipped_ = 0;
+  double seconds_ = 0;         // accumulated training wall time (survives resume)
+  std::uint64_t gaussians_version_ = 1;
+};
+
+}  // namespace prism3d::train

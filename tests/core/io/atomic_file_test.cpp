@@ -1,0 +1,82 @@
+// Atomic writes: content lands complete, no temporary is left, and a failed write keeps the old
+// file.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/io/atomic_file.hpp"
+#include "io_test_util.hpp"
+
+namespace prism3d::io {
+namespace {
+namespace fs = std::filesystem;
+using test::ScratchDir;
+
+size_t count_entries(const fs::path& d) {
+  size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++n;
+  return n;
+}
+
+TEST(AtomicFile, WritesAndReplacesWithoutLeftovers) {
+  ScratchDir dir;
+  write_file_atomic(dir / "a.txt", "first");
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "first");
+  write_file_atomic(dir / "a.txt", [](std::ostream& o) { o << "second " << 2; });
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "second 2");
+  write_file_atomic(dir / "a.txt", std::string_view());
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "");
+  EXPECT_EQ(count_entries(dir.path()), 1u);
+  write_file_atomic(dir / "sub" / "dir" / "b.bin", std::string("\0\1\2", 3));
+  EXPECT_EQ(fs::file_size(dir / "sub" / "dir" / "b.bin"), 3u);
+}
+
+TEST(AtomicFile, FailingWriterKeepsTheOldFile) {
+  ScratchDir dir;
+  write_file_atomic(dir / "a.txt", "old");
+  EXPECT_THROW(write_file_atomic(dir / "a.txt", [](std::ostream& o) {
+                 o << "partial";
+                 throw Error("writer failed");
+               }),
+               Error);
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
+  EXPECT_THROW(write_file_atomic_via(dir / "a.txt", [](const fs::path& tmp) {
+                 test::write_text(tmp, "partial");
+                 throw Error("library failed");
+               }),
+               Error);
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
+  EXPECT_EQ(count_entries(dir.path()), 1u);
+}
+
+TEST(AtomicFile, UnwritableDirectoryIsAnErrorNamingThePath) {
+  ScratchDir dir;
+  // A parent that is a regular file cannot hold files, for root too.
+  test::write_text(dir / "plain", "x");
+  test::expect_error([&] { write_file_atomic(dir / "plain" / "a.txt", "data"); }, {"plain/a.txt", "cannot"});
+  // The target itself is a directory: rename fails, the temporary is removed.
+  fs::create_directories(dir / "isdir" / "child");
+  test::expect_error([&] { write_file_atomic(dir / "isdir", "data"); }, {"isdir", "rename"});
+  EXPECT_EQ(count_entries(dir.path()), 2u);
+}
+
+TEST(AtomicFile, ReadOnlyDirectoryKeepsTheOldFile) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: permissions are not enforced (covered by the regular-file parent test)";
+  ScratchDir dir;
+  fs::create_directories(dir / "ro");
+  write_file_atomic(dir / "ro" / "a.txt", "old");
+  ::chmod((dir / "ro").c_str(), 0555);
+  test::expect_error([&] { write_file_atomic(dir / "ro" / "a.txt", "new"); }, {"ro/a.txt", "temporary"});
+  ::chmod((dir / "ro").c_str(), 0755);
+  EXPECT_EQ(test::read_text(dir / "ro" / "a.txt"), "old");
+}
+
+TEST(AtomicFile, WriterThatProducesNoFileIsAnError) {
+  ScratchDir dir;
+  write_file_atomic(dir / "a.txt", "old");
+  EXPECT_THROW(write_file_atomic_via(dir / "a.txt", [](const fs::path&) {}), Error);  // no file produced
+  EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
+}
+
+}  // namespace
+}  // namespace prism3d::io

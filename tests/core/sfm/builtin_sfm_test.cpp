@@ -1,0 +1,152 @@
+// End-to-end tests of the builtin dense-flow SfM on synthetic room sequences (sharp, blurred,
+// shuffled/unordered): registration, Sim(3)-aligned camera-centre error, reprojection error,
+// and a model that reads back.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <numeric>
+#include <random>
+
+#include "core/common/error.hpp"
+#include "core/eval/pose_error.hpp"
+#include "core/io/colmap_model.hpp"
+#include "core/math/so3.hpp"
+#include "core/sfm/initialize.hpp"
+#include "synthetic_room.hpp"
+
+namespace prism3d::sfm {
+namespace {
+
+constexpr int kW = 160, kH = 120, kViews = 8;
+constexpr double kFocal = 170;
+
+struct Sequence {
+  std::vector<io::Image> images;
+  std::vector<std::string> names;
+  std::vector<test::PinholeView> views;
+};
+
+Sequence make_sequence(bool blurred) {
+  Sequence s;
+  test::SyntheticRoom room;
+  s.views = test::sweep_views(kViews);
+  for (int k = 0; k < kViews; ++k) {
+    const auto exposure = blurred ? test::blurred_exposure(s.views[k], 0.25, 7) : std::vector<test::PinholeView>{s.views[k]};
+    s.images.push_back(room.render(exposure, kW, kH, kFocal, blurred ? 2 : 3));
+    s.names.push_back("img_" + std::to_string(k) + ".png");
+  }
+  return s;
+}
+
+const Sequence& sharp() {
+  static const Sequence s = make_sequence(false);
+  return s;
+}
+const Sequence& blurred() {
+  static const Sequence s = make_sequence(true);
+  return s;
+}
+
+Eigen::Matrix4d c2w(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R.transpose();
+  T.topRightCorner<3, 1>() = -R.transpose() * t;
+  return T;
+}
+
+// Relative APE (RMSE / radius of the GT centres) of the registered images.
+eval::ApeResult ape_of(const io::ColmapModel& model, const std::vector<std::string>& names,
+                       const std::vector<test::PinholeView>& views) {
+  std::vector<Eigen::Matrix4d> est, gt;
+  for (const auto& [id, img] : model.images) {
+    const auto it = std::find(names.begin(), names.end(), img.name);
+    if (it == names.end()) continue;
+    const auto& v = views[it - names.begin()];
+    est.push_back(c2w(math::quaternion_to_rotation<double>(img.qvec), img.tvec));
+    gt.push_back(c2w(v.R, v.t));
+  }
+  return eval::compute_ape(est, gt, eval::AlignMode::kSim3);
+}
+
+InitOptions quiet_options() {
+  InitOptions o;
+  o.quiet = true;
+  o.grid_spacing = 8;
+  return o;
+}
+
+TEST(BuiltinSfm, SharpSequenceRegistersAllWithSmallPoseError) {
+  const auto& s = sharp();
+  const InitResult r = initialize_builtin(s.images, s.names, quiet_options());
+  EXPECT_EQ(r.stats.registered_images, kViews);
+  EXPECT_GT(r.stats.points, 200u);
+  EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
+  const auto ape = ape_of(r.model, s.names, s.views);
+  EXPECT_LT(ape.relative_rmse, 0.02) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
+  EXPECT_LT(ape.rotation_deg.max, 1.0);
+  EXPECT_NEAR(r.stats.focal_px, kFocal, 0.05 * kFocal);
+  // Point colours come from the images: the room is never black.
+  int dark = 0;
+  for (const auto& [id, p] : r.model.points) dark += p.rgb[0] + p.rgb[1] + p.rgb[2] < 10;
+  EXPECT_LT(dark, static_cast<int>(r.model.points.size()) / 20);
+  // COLMAP pixel convention: every observation lies inside the image.
+  for (const auto& [id, img] : r.model.images)
+    for (const auto& xy : img.xys) {
+      EXPECT_GE(xy.x(), 0);
+      EXPECT_LE(xy.x(), kW);
+      EXPECT_GE(xy.y(), 0);
+      EXPECT_LE(xy.y(), kH);
+    }
+  const auto dir = std::filesystem::temp_directory_path() / "prism3d_sfm_builtin_model";
+  std::filesystem::remove_all(dir);
+  io::write_colmap_model_binary(r.model, dir);
+  const io::ColmapModel back = io::read_colmap_model(dir);
+  EXPECT_EQ(back.images.size(), r.model.images.size());
+  EXPECT_EQ(back.points.size(), r.model.points.size());
+  EXPECT_EQ(back.cameras.at(1).model, math::CameraModel::kPinhole);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BuiltinSfm, MotionBlurredSequenceStillRegisters) {
+  const auto& s = blurred();
+  const InitResult r = initialize_builtin(s.images, s.names, quiet_options());
+  EXPECT_EQ(r.stats.registered_images, kViews);
+  EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
+  const auto ape = ape_of(r.model, s.names, s.views);
+  EXPECT_LT(ape.relative_rmse, 0.05) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
+}
+
+TEST(BuiltinSfm, UnorderedShuffledImagesWithSimpleRadial) {
+  const auto& s = sharp();
+  std::vector<int> order(kViews);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(7));
+  std::vector<io::Image> images;
+  std::vector<std::string> names;
+  for (int i : order) {
+    images.push_back(s.images[i]);
+    names.push_back(s.names[i]);
+  }
+  InitOptions o = quiet_options();
+  o.view_graph = ViewGraphMode::kUnordered;
+  o.camera_model = math::CameraModel::kSimpleRadial;
+  const InitResult r = initialize_builtin(images, names, o);
+  EXPECT_EQ(r.stats.registered_images, kViews);
+  EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
+  EXPECT_EQ(r.model.cameras.at(1).model, math::CameraModel::kSimpleRadial);
+  EXPECT_LT(std::abs(r.model.cameras.at(1).params[3]), 0.05);  // no distortion in the renders
+  const auto ape = ape_of(r.model, s.names, s.views);
+  EXPECT_LT(ape.relative_rmse, 0.03) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
+}
+
+TEST(BuiltinSfm, RejectsTooFewOrUnrelatedImages) {
+  const auto& s = sharp();
+  EXPECT_THROW(initialize_builtin({s.images[0]}, {"a.png"}, quiet_options()), Error);
+  io::Image flat = s.images[0];
+  std::fill(flat.data.begin(), flat.data.end(), 0.5f);
+  EXPECT_THROW(initialize_builtin({flat, flat, flat}, {"a.png", "b.png", "c.png"}, quiet_options()), Error);
+}
+
+}  // namespace
+}  // namespace prism3d::sfm

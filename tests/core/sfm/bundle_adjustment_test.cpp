@@ -1,0 +1,126 @@
+// Bundle adjustment and geometry helpers on synthetic points and cameras with known answer.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/math/so3.hpp"
+#include "core/sfm/bundle_adjustment.hpp"
+#include "core/sfm/geometry.hpp"
+#include "core/sfm/incremental.hpp"
+
+namespace prism3d::sfm {
+namespace {
+
+SfmState make_truth(std::mt19937& rng, int cameras, int points) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  SfmState s;
+  s.camera = SfmCamera{300, 160, 120, 0, 320, 240};
+  for (int c = 0; c < cameras; ++c) {
+    SfmPose p;
+    p.rotation = Eigen::Vector3d(0.05 * U(rng), 0.2 * (c - cameras / 2.0) / cameras, 0.03 * U(rng));
+    const Eigen::Vector3d centre(0.8 * (c - cameras / 2.0) / cameras * 2, 0.1 * U(rng), 0.1 * U(rng));
+    p.translation = -math::so3_exp<double>(p.rotation) * centre;
+    p.registered = true;
+    s.poses.push_back(p);
+  }
+  for (int i = 0; i < points; ++i) {
+    SfmTrack t;
+    t.xyz = Eigen::Vector3d(2 * U(rng), 1.5 * U(rng), 5 + U(rng));
+    t.has_point = true;
+    for (int c = 0; c < cameras; ++c) {
+      const auto px = project(s.camera, s.poses[c], t.xyz);
+      if (!px) continue;
+      SfmObservation o;
+      o.image = c;
+      o.xy = *px;
+      t.obs.push_back(o);
+    }
+    s.tracks.push_back(t);
+  }
+  s.gauge_image = 0;
+  s.scale_image = cameras - 1;
+  return s;
+}
+
+TEST(BundleAdjustment, RecoversPosesPointsAndFocalFromNoisyStart) {
+  std::mt19937 rng(3);
+  const SfmState truth = make_truth(rng, 6, 300);
+  SfmState noisy = truth;
+  std::normal_distribution<double> N(0, 1);
+  for (auto& t : noisy.tracks) {
+    for (auto& o : t.obs) o.xy += 0.3 * Eigen::Vector2d(N(rng), N(rng));  // pixel noise
+    t.xyz += 0.05 * Eigen::Vector3d(N(rng), N(rng), N(rng));
+  }
+  for (int c = 1; c < 6; ++c) {
+    noisy.poses[c].rotation += 0.01 * Eigen::Vector3d(N(rng), N(rng), N(rng));
+    if (c != 5) noisy.poses[c].translation += 0.03 * Eigen::Vector3d(N(rng), N(rng), N(rng));
+  }
+  noisy.camera.f = 330;  // 10 % off
+  // Gauge: camera 0 fixed; camera 5 keeps its largest translation coordinate (the scale).
+  BundleOptions o;
+  const BundleReport r = bundle_adjust(noisy, o);
+  EXPECT_GT(r.initial_rms_px, 5.0);
+  EXPECT_LT(r.final_rms_px, 0.4);  // ≈ the 0.3 px noise (√2·0.3 per 2-D residual is ~0.42 total)
+  EXPECT_NEAR(noisy.camera.f, 300, 3);
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_LT((camera_centre(noisy.poses[c]) - camera_centre(truth.poses[c])).norm(), 0.02) << c;
+    EXPECT_LT((noisy.poses[c].rotation - truth.poses[c].rotation).norm(), 2e-3) << c;
+  }
+  // Depth noise of a point at 5 m: z² σ / (f b) ≈ 0.03 m for 0.3 px and a 0.8 m baseline.
+  std::vector<double> err;
+  for (size_t i = 0; i < truth.tracks.size(); ++i) err.push_back((noisy.tracks[i].xyz - truth.tracks[i].xyz).norm());
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() / 2], 0.04);
+  EXPECT_LT(err.back(), 0.3);
+}
+
+TEST(BundleAdjustment, RobustLossAndFilterRemoveGrossOutliers) {
+  std::mt19937 rng(5);
+  SfmState s = make_truth(rng, 5, 200);
+  int corrupted = 0;
+  for (size_t i = 0; i < s.tracks.size(); i += 10) {
+    s.tracks[i].obs[1].xy += Eigen::Vector2d(25, -18);
+    ++corrupted;
+  }
+  bundle_adjust(s, BundleOptions{});
+  const int dropped = filter_reprojection(s, 2.0, 0.0);
+  EXPECT_GE(dropped, corrupted);
+  EXPECT_LE(dropped, corrupted + 5);
+  const BundleReport r = bundle_adjust(s, BundleOptions{});
+  EXPECT_LT(r.final_rms_px, 0.05);
+}
+
+TEST(Geometry, DltTriangulationAndDistortionRoundTrip) {
+  SfmCamera cam{200, 80, 60, -0.08, 160, 120};
+  SfmPose a, b;
+  a.registered = b.registered = true;
+  b.rotation = Eigen::Vector3d(0, 0.1, 0);
+  b.translation = Eigen::Vector3d(-0.5, 0, 0.05);
+  const Eigen::Vector3d X(0.3, -0.2, 4);
+  SfmState s;
+  s.camera = cam;
+  s.poses = {a, b};
+  SfmTrack t;
+  for (int i = 0; i < 2; ++i) {
+    SfmObservation o;
+    o.image = i;
+    o.xy = *project(cam, s.poses[i], X);
+    t.obs.push_back(o);
+  }
+  ASSERT_TRUE(triangulate_track(s, t, TriangulationCheck{1.0 * M_PI / 180, 0.01}));
+  EXPECT_LT((t.xyz - X).norm(), 1e-6);
+  // pixel -> normalised inverts the radial distortion of project().
+  const Eigen::Vector2d n = pixel_to_normalized(cam, t.obs[0].xy);
+  EXPECT_NEAR(n.x(), X.x() / X.z(), 1e-9);
+  EXPECT_NEAR(n.y(), X.y() / X.z(), 1e-9);
+  // Too small an angle is rejected: a point far away.
+  SfmTrack far = t;
+  const Eigen::Vector3d Xf(0.3, -0.2, 400);
+  for (int i = 0; i < 2; ++i) far.obs[i].xy = *project(cam, s.poses[i], Xf);
+  far.has_point = false;
+  EXPECT_FALSE(triangulate_track(s, far, TriangulationCheck{1.5 * M_PI / 180, 1.0}));
+}
+
+}  // namespace
+}  // namespace prism3d::sfm

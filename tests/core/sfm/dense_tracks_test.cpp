@@ -1,0 +1,94 @@
+// Dense-flow tracks against the exact projections of a rendered synthetic room, and the view
+// graphs for sequences and unordered sets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+#include "core/sfm/dense_tracks.hpp"
+#include "core/sfm/view_graph.hpp"
+#include "synthetic_room.hpp"
+
+namespace prism3d::sfm {
+namespace {
+
+cv::Mat to_grey(const io::Image& img) {
+  cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data())), rgb8, grey;
+  rgb.convertTo(rgb8, CV_8UC3, 255.0);
+  cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
+  return grey;
+}
+
+TEST(DenseTracks, FollowTheTrueProjectionsWithFbConfidence) {
+  constexpr int W = 160, H = 120, n = 6;
+  constexpr double f = 170;
+  test::SyntheticRoom room;
+  const auto views = test::sweep_views(n);
+  std::vector<cv::Mat> grey;
+  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, W, H, f, 2)));
+  TrackingOptions o;
+  o.query_frames = 2;
+  o.grid_spacing = 10;
+  const TrackingResult r = track_dense(grey, sequential_pairs(n, {1, 2, 4}), o);
+  EXPECT_EQ(r.flows, 2 * (5 + 4 + 2));
+  ASSERT_GT(r.tracks.size(), 150u);
+  EXPECT_LE(r.mean_fb_error, o.fb_threshold);
+  std::vector<double> errors;
+  for (const auto& t : r.tracks) {
+    ASSERT_GE(t.obs.size(), 2u);
+    for (size_t i = 1; i < t.obs.size(); ++i) EXPECT_LT(t.obs[i - 1].image, t.obs[i].image);
+    // The 3-D point seen at the query observation (FB error 0), re-projected into the others.
+    const auto& first = *std::find_if(t.obs.begin(), t.obs.end(), [](const auto& o) { return o.fb_error == 0; });
+    const auto& v0 = views[first.image];
+    const auto hit = room.intersect(v0.centre(), room.ray(v0, f, W / 2.0, H / 2.0, first.xy.x(), first.xy.y()));
+    ASSERT_TRUE(hit.has_value());
+    for (const auto& obs : t.obs) {
+      EXPECT_LE(obs.fb_error, 1.5 * o.fb_threshold + 1e-6);
+      const Eigen::Vector3d p = views[obs.image].R * hit->first + views[obs.image].t;
+      const Eigen::Vector2d px(f * p.x() / p.z() + W / 2.0, f * p.y() / p.z() + H / 2.0);
+      errors.push_back((px - obs.xy).norm());
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.3);
+  EXPECT_LT(errors[errors.size() * 9 / 10], 1.0);
+}
+
+TEST(DenseTracks, ForwardBackwardErrorOfConsistentAndInconsistentFlows) {
+  cv::Mat fwd(20, 20, CV_16SC2, cv::Scalar(3 * 32, -2 * 32)), bwd(20, 20, CV_16SC2, cv::Scalar(-3 * 32, 2 * 32));
+  cv::Point2f moved;
+  EXPECT_NEAR(forward_backward_error(fwd, bwd, {5.5f, 6.25f}, &moved), 0.0, 1e-6);
+  EXPECT_NEAR(moved.x, 8.5f, 1e-5);
+  EXPECT_NEAR(moved.y, 4.25f, 1e-5);
+  cv::Mat wrong(20, 20, CV_16SC2, cv::Scalar(0, 0));
+  EXPECT_NEAR(forward_backward_error(fwd, wrong, {5.f, 6.f}), std::hypot(3.0, 2.0), 1e-5);
+  EXPECT_TRUE(std::isinf(forward_backward_error(fwd, bwd, {18.f, 1.f})));  // leaves the image
+}
+
+TEST(ViewGraph, SequentialAndSimilarityPairs) {
+  const auto seq = sequential_pairs(6, {1, 2, 4});
+  EXPECT_EQ(seq.size(), 5u + 4u + 2u);
+  EXPECT_NE(std::find(seq.begin(), seq.end(), std::make_pair(1, 5)), seq.end());
+  // Thumbnails of a room sweep: neighbours in the sequence are the most similar.
+  test::SyntheticRoom room;
+  const auto views = test::sweep_views(6);
+  std::vector<cv::Mat> grey;
+  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, 64, 48, 68, 1)));
+  const cv::Mat sim = thumbnail_similarity(grey);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(sim.at<double>(i, i), 1.0, 1e-9);
+  EXPECT_GT(sim.at<double>(0, 1), sim.at<double>(0, 5));
+  EXPECT_GT(sim.at<double>(3, 2), sim.at<double>(3, 0));
+  const auto pairs = similarity_pairs(sim, 1);
+  // Connected: a spanning tree needs at least n-1 edges; every image appears.
+  EXPECT_GE(pairs.size(), 5u);
+  std::vector<int> degree(6, 0);
+  for (auto [a, b] : pairs) {
+    EXPECT_LT(a, b);
+    ++degree[a];
+    ++degree[b];
+  }
+  for (int d : degree) EXPECT_GT(d, 0);
+}
+
+}  // namespace
+}  // namespace prism3d::sfm

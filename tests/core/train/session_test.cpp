@@ -1,0 +1,93 @@
+#include "core/train/training_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "session_test_util.hpp"
+
+namespace fs = std::filesystem;
+using namespace prism3d::train;
+
+namespace {
+
+double mean_loss(const TrainingSession& s, int first, int last) {
+  double sum = 0;
+  for (int i = first; i < last; ++i) sum += s.history()[i].loss;
+  return sum / (last - first);
+}
+
+TEST(TrainingSession, LossDecreasesOnABlurryScene) {
+  TrainingSession s(testing::tiny_config(), testing::make_tiny_dataset());
+  for (int i = 0; i < 60; ++i) s.run_iteration();
+  EXPECT_EQ(s.iteration(), 60);
+  EXPECT_LT(mean_loss(s, 50, 60), 0.8 * mean_loss(s, 0, 10));
+  EXPECT_EQ(s.nan_steps_skipped(), 0);
+}
+
+TEST(TrainingSession, ResumeIsBitForBit) {
+  auto cfg = testing::tiny_config();
+  cfg.iterations = 24;
+  TrainingSession straight(cfg, testing::make_tiny_dataset());
+  for (int i = 0; i < 24; ++i) straight.run_iteration();
+
+  fs::path dir = fs::temp_directory_path() / ("prism3d_resume_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    TrainingSession first(cfg, testing::make_tiny_dataset());
+    for (int i = 0; i < 12; ++i) first.run_iteration();
+    first.save_checkpoint(dir / "checkpoint.p3d");
+  }
+  TrainingSession resumed(cfg, testing::make_tiny_dataset());
+  resumed.load_checkpoint(dir / "checkpoint.p3d");
+  EXPECT_EQ(resumed.iteration(), 12);
+  for (int i = 0; i < 12; ++i) resumed.run_iteration();
+  EXPECT_EQ(resumed.gaussians().means, straight.gaussians().means);
+  EXPECT_EQ(resumed.gaussians().opacity_logits, straight.gaussians().opacity_logits);
+  EXPECT_EQ(resumed.gaussians().sh0, straight.gaussians().sh0);
+  for (size_t k = 0; k < straight.trajectories().size(); ++k)
+    EXPECT_EQ(resumed.trajectories()[k]->params(), straight.trajectories()[k]->params());
+  fs::remove_all(dir);
+}
+
+TEST(TrainingSession, NonFiniteStepsAreSkippedAndUndone) {
+  auto ds = testing::make_tiny_dataset(1);
+  ds.views[0].image.data[10] = std::nanf("");
+  TrainingSession s(testing::tiny_config(), std::move(ds));
+  auto before = s.gaussians().means;
+  auto st = s.run_iteration();
+  EXPECT_TRUE(st.skipped_nonfinite);
+  EXPECT_EQ(s.nan_steps_skipped(), 1);
+  EXPECT_EQ(s.gaussians().means, before);
+}
+
+TEST(TrainingSession, EditsDeleteAndCrop) {
+  TrainingSession s(testing::tiny_config(), testing::make_tiny_dataset());
+  const size_t n = s.gaussians().size();
+  s.delete_gaussians({0, 1, 2});
+  EXPECT_EQ(s.gaussians().size(), n - 3);
+  s.crop_gaussians(Eigen::Vector3f(-10, -10, -10), Eigen::Vector3f(0, 10, 10));
+  for (size_t i = 0; i < s.gaussians().size(); ++i) EXPECT_LE(s.gaussians().means[3 * i], 0.0f);
+  s.run_iteration();  // optimiser state stays aligned with the edited scene
+  EXPECT_EQ(s.iteration(), 1);
+}
+
+TEST(TrainingSession, EveryTrajectoryKindTrains) {
+  for (const char* kind : {"static", "linear", "spline", "bezier"}) {
+    auto cfg = testing::tiny_config();
+    cfg.traj = kind;
+    TrainingSession s(cfg, testing::make_tiny_dataset(2));
+    for (int i = 0; i < 4; ++i) s.run_iteration();
+    EXPECT_EQ(s.nan_steps_skipped(), 0) << kind;
+  }
+}
+
+TEST(TrainingSession, AdcAblationTrains) {
+  auto cfg = testing::tiny_config();
+  cfg.densify = "adc";
+  TrainingSession s(cfg, testing::make_tiny_dataset(2));
+  for (int i = 0; i < 6; ++i) s.run_iteration();
+  EXPECT_EQ(s.nan_steps_skipped(), 0);
+}
+
+}  // namespace

@@ -1,0 +1,84 @@
+#include "core/train/trainer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "session_test_util.hpp"
+
+using namespace prism3d::train;
+
+namespace {
+
+std::shared_ptr<const Snapshot> wait_for(Trainer& t, TrainerState s, int timeout_ms = 60000) {
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto snap = t.snapshot();
+    if (snap->state == s) return snap;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return nullptr;
+}
+
+TEST(Trainer, CommandsDriveTheStateMachine) {
+  auto cfg = testing::tiny_config();
+  cfg.iterations = 30;
+  cfg.publish_every = 1;
+  Trainer t(cfg, testing::make_tiny_dataset(2));
+  auto ready = wait_for(t, TrainerState::kReady);
+  ASSERT_TRUE(ready);
+  EXPECT_EQ(ready->iteration, 0);
+  ASSERT_TRUE(ready->gaussians);
+  EXPECT_EQ(ready->trajectories.size(), 2u);
+  EXPECT_EQ(ready->trajectories[0].virtual_poses.size(), 3u);
+  EXPECT_TRUE(t.can_start());
+
+  t.step(5);
+  auto paused = wait_for(t, TrainerState::kPaused);
+  ASSERT_TRUE(paused);
+  EXPECT_EQ(paused->iteration, 5);
+  EXPECT_GT(paused->version, ready->version);
+
+  const size_t n = paused->gaussians->size();
+  t.delete_gaussians({0, 1});
+  t.step(1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  auto after = wait_for(t, TrainerState::kPaused);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->iteration, 6);
+  EXPECT_EQ(after->gaussians->size(), n - 2);
+  // A snapshot once handed out never changes.
+  EXPECT_EQ(paused->gaussians->size(), n);
+
+  t.resume();
+  auto done = wait_for(t, TrainerState::kCompleted);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->iteration, 30);
+  EXPECT_EQ(done->history.size(), 30u);
+}
+
+TEST(Trainer, BadSceneEndsInErrorWithAMessage) {
+  TrainConfig cfg;
+  cfg.scene = "/nonexistent/scene";
+  Trainer t(cfg);
+  auto err = wait_for(t, TrainerState::kError);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->error_message.find("/nonexistent/scene"), std::string::npos) << err->error_message;
+}
+
+TEST(Trainer, StopEndsEarly) {
+  auto cfg = testing::tiny_config();
+  cfg.iterations = 100000;
+  Trainer t(cfg, testing::make_tiny_dataset(1));
+  ASSERT_TRUE(wait_for(t, TrainerState::kReady));
+  t.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  t.stop();
+  t.wait();
+  auto s = t.snapshot();
+  EXPECT_EQ(s->state, TrainerState::kCompleted);
+  EXPECT_LT(s->iteration, 100000);
+}
+
+}  // namespace

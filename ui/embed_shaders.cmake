@@ -1,0 +1,12 @@
+# cmake -P script: writes every file of SHADER_DIR into OUTPUT as a C++ string literal table.
+file(GLOB files ${SHADER_DIR}/*.vert ${SHADER_DIR}/*.frag ${SHADER_DIR}/*.glsl)
+list(SORT files)
+set(body "// Generated from shaders/ by ui/embed_shaders.cmake. Do not edit.\n#include \"ui/gl/shader_sources.hpp\"\n\nnamespace prism3d::ui {\nnamespace {\nstruct Entry { const char* name; const char* text; };\nconst Entry kEntries[] = {\n")
+foreach(f ${files})
+  get_filename_component(name ${f} NAME)
+  file(READ ${f} text)
+  string(APPEND body "  {\"${name}\", R\"p3dglsl(${text})p3dglsl\"},\n")
+endforeach()
+string(APPEND body "};\n}  // namespace\n\nconst char* find_shader_source(std::string_view name) {\n  for (const auto& e : kEntries)\n    if (name == e.name) return e.text;\n  return nullptr;\n}\n\n}  // namespace prism3d::ui\n")
+file(WRITE ${OUTPUT}.tmp "${body}")
+file(COPY_FILE ${OUTPUT}.tmp ${OUTPUT} ONLY_IF_DIFFERENT)

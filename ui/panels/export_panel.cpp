@@ -1,0 +1,49 @@
+#include <imgui.h>
+
+#include <cstring>
+
+#include "core/common/error.hpp"
+#include "core/io/image.hpp"
+#include "core/io/ply.hpp"
+#include "ui/panels/panels.hpp"
+#include "ui/studio_export.hpp"
+#include "ui/views/viewport.hpp"
+
+namespace prism3d::ui {
+namespace {
+
+bool input_path(const char* label, std::string& path) {
+  char buf[512];
+  std::strncpy(buf, path.c_str(), sizeof buf - 1);
+  buf[sizeof buf - 1] = '\0';
+  const bool changed = ImGui::InputText(label, buf, sizeof buf);
+  if (changed) path = buf;
+  return changed;
+}
+
+}  // namespace
+
+void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport& viewport) {
+  input_path("PLY", state.export_path);
+  if (ImGui::Button("Export PLY") && snap.gaussians) {
+    try {
+      const render::Gaussians g = apply_crop(*snap.gaussians, state.crop);
+      io::write_gaussian_ply(state.export_path, g);
+      state.status = "wrote " + std::to_string(g.size()) + " Gaussians to " + state.export_path;
+    } catch (const std::exception& e) {
+      state.status = e.what();
+    }
+  }
+  input_path("PNG", state.screenshot_path);
+  if (ImGui::Button("Save viewport screenshot")) {
+    try {
+      io::write_image(state.screenshot_path, viewport.read_image());
+      state.status = "wrote " + state.screenshot_path;
+    } catch (const std::exception& e) {
+      state.status = e.what();
+    }
+  }
+  if (!state.status.empty()) ImGui::TextWrapped("%s", state.status.c_str());
+}
+
+}  // namespace prism3d::ui

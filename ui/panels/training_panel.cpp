@@ -1,0 +1,58 @@
+#include <imgui.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "ui/panels/panels.hpp"
+
+namespace prism3d::ui {
+
+void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state) {
+  ImGui::Text("state: %s", source.trainable() ? state_name(snap.state) : "static scene (no trainer)");
+  if (snap.state == train::TrainerState::kError) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", snap.error_message.c_str());
+  if (source.trainable()) {
+    const bool paused = snap.state == train::TrainerState::kPaused;
+    ImGui::BeginDisabled(!source.can_start() && !paused);
+    if (ImGui::Button(paused ? "Resume" : "Start")) paused ? source.resume() : source.start();
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!source.can_pause());
+    if (ImGui::Button("Pause")) source.pause();
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) source.step(1);
+    ImGui::SameLine();
+    if (ImGui::Button("Stop")) source.stop();
+  }
+  const float frac = snap.total_iterations > 0 ? float(snap.iteration) / float(snap.total_iterations) : 0.0f;
+  char overlay[96];
+  std::snprintf(overlay, sizeof overlay, "%d / %d  ETA %.0f s", snap.iteration, snap.total_iterations, snap.eta_seconds);
+  ImGui::ProgressBar(frac, ImVec2(-1, 0), overlay);
+  const size_t n_g = snap.gaussians ? snap.gaussians->size() : 0;
+  ImGui::Text("Gaussians: %zu   SH degree: %d", n_g, snap.sh_degree);
+  if (snap.nan_steps_skipped) ImGui::Text("NaN steps skipped: %d", snap.nan_steps_skipped);
+  if (snap.history.empty()) {
+    ImGui::TextDisabled("no loss history yet");
+    return;
+  }
+  std::vector<float> loss, psnr, count, speed;
+  for (const auto& p : snap.history) {
+    loss.push_back(p.loss);
+    psnr.push_back(p.psnr_blur);
+    count.push_back(float(p.gaussians));
+    speed.push_back(p.iters_per_second);
+  }
+  const ImVec2 size(-1, 48);
+  char label[64];
+  std::snprintf(label, sizeof label, "%.4f", loss.back());
+  ImGui::PlotLines("loss", loss.data(), int(loss.size()), 0, label, FLT_MAX, FLT_MAX, size);
+  std::snprintf(label, sizeof label, "%.2f dB", psnr.back());
+  ImGui::PlotLines("PSNR", psnr.data(), int(psnr.size()), 0, label, FLT_MAX, FLT_MAX, size);
+  std::snprintf(label, sizeof label, "%.0f", count.back());
+  ImGui::PlotLines("Gaussians", count.data(), int(count.size()), 0, label, 0.0f, FLT_MAX, size);
+  std::snprintf(label, sizeof label, "%.1f it/s", speed.back());
+  ImGui::PlotLines("it/s", speed.data(), int(speed.size()), 0, label, 0.0f, FLT_MAX, size);
+  (void)state;
+}
+
+}  // namespace prism3d::ui

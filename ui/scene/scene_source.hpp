@@ -1,0 +1,60 @@
+#pragma once
+// What the studio looks at: a static scene (a PLY or a finished run) or a live Trainer. The UI
+// reads only immutable snapshots and sends only commands, whichever it is.
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/render/gaussians.hpp"
+#include "core/train/snapshot.hpp"
+#include "core/train/train_config.hpp"
+
+namespace prism3d::ui {
+
+const char* state_name(train::TrainerState s);
+
+class SceneSource {
+ public:
+  virtual ~SceneSource() = default;
+  // Never null.
+  virtual std::shared_ptr<const train::Snapshot> snapshot() const = 0;
+  virtual std::string label() const = 0;  // what was opened, for the title bar
+  virtual bool trainable() const { return false; }
+  // The scene folder (for the blurry inputs images/ and gt/sharp/), empty when unknown.
+  virtual std::filesystem::path scene_dir() const { return {}; }
+
+  // Training commands (no-ops for a static scene).
+  virtual void start() {}
+  virtual void pause() {}
+  virtual void resume() {}
+  virtual void step(int iterations) {}
+  virtual void stop() {}
+  virtual bool can_start() const { return false; }
+  virtual bool can_pause() const { return false; }
+
+  // Edits: applied by the trainer between iterations, or at once to a static scene's copy.
+  virtual void delete_gaussians(std::vector<int> indices) = 0;
+  virtual void reset_trajectory(int image_index) {}
+};
+
+// A fixed scene; delete_gaussians publishes a new snapshot with a new gaussians_version.
+std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degree, std::string label,
+                                                std::vector<train::ImageTrajectory> trajectories = {},
+                                                render::Camera intrinsics = {});
+
+// A 3DGS PLY, or a run folder (point_cloud.ply; trajectories.tum and sparse/ when present).
+// Throws prism3d::Error naming the path when it is neither.
+std::shared_ptr<SceneSource> open_static_source(const std::filesystem::path& path);
+
+// TUM trajectories of a run (`t tx ty tz qx qy qz qw`, t = k + u, camera-to-world) grouped
+// per image k. Throws prism3d::Error with file:line on a malformed line.
+std::vector<train::ImageTrajectory> read_tum_trajectories(const std::filesystem::path& file);
+
+#if defined(PRISM3D_HAVE_TRAINER)
+// A live trainer on a scene folder (only in builds that have core/train/trainer.cpp).
+std::shared_ptr<SceneSource> make_trainer_source(train::TrainConfig config);
+#endif
+
+}  // namespace prism3d::ui

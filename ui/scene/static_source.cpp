@@ -1,0 +1,194 @@
+#include <Eigen/Geometry>
+#include <atomic>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "core/common/error.hpp"
+#include "core/io/colmap_model.hpp"
+#include "core/io/ply.hpp"
+#include "ui/scene/scene_source.hpp"
+
+namespace prism3d::ui {
+namespace fs = std::filesystem;
+
+const char* state_name(train::TrainerState s) {
+  switch (s) {
+    case train::TrainerState::kIdle: return "idle";
+    case train::TrainerState::kReady: return "ready";
+    case train::TrainerState::kRunning: return "running";
+    case train::TrainerState::kPaused: return "paused";
+    case train::TrainerState::kStopping: return "stopping";
+    case train::TrainerState::kCompleted: return "completed";
+    case train::TrainerState::kError: return "error";
+  }
+  return "?";
+}
+
+namespace {
+
+class StaticSource final : public SceneSource {
+ public:
+  StaticSource(std::shared_ptr<train::Snapshot> snap, std::string label)
+      : snap_(std::move(snap)), label_(std::move(label)) {}
+
+  std::shared_ptr<const train::Snapshot> snapshot() const override {
+    std::lock_guard lock(mutex_);
+    return snap_;
+  }
+  std::string label() const override { return label_; }
+
+  void delete_gaussians(std::vector<int> indices) override {
+    std::lock_guard lock(mutex_);
+    const auto& g = *snap_->gaussians;
+    std::vector<char> drop(g.size(), 0);
+    for (int i : indices)
+      if (i >= 0 && static_cast<size_t>(i) < g.size()) drop[i] = 1;
+    auto kept = std::make_shared<render::Gaussians>();
+    size_t n = 0;
+    for (char d : drop) n += !d;
+    kept->resize(n);
+    size_t k = 0;
+    for (size_t i = 0; i < g.size(); ++i) {
+      if (drop[i]) continue;
+      std::copy_n(&g.means[3 * i], 3, &kept->means[3 * k]);
+      std::copy_n(&g.quats[4 * i], 4, &kept->quats[4 * k]);
+      std::copy_n(&g.log_scales[3 * i], 3, &kept->log_scales[3 * k]);
+      kept->opacity_logits[k] = g.opacity_logits[i];
+      std::copy_n(&g.sh0[3 * i], 3, &kept->sh0[3 * k]);
+      if (g.sh_rest.size() == g.size() * render::kShRestCoeffs * 3)
+        std::copy_n(&g.sh_rest[i * render::kShRestCoeffs * 3], render::kShRestCoeffs * 3,
+                    &kept->sh_rest[k * render::kShRestCoeffs * 3]);
+      ++k;
+    }
+    auto next = std::make_shared<train::Snapshot>(*snap_);
+    next->gaussians = std::move(kept);
+    next->version = snap_->version + 1;
+    next->gaussians_version = snap_->gaussians_version + 1;
+    snap_ = std::move(next);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::shared_ptr<const train::Snapshot> snap_;
+  std::string label_;
+};
+
+Eigen::Matrix4d pose_from_tum(const double v[7]) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);  // TUM stores qx qy qz qw
+  T.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix();
+  T.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return T;
+}
+
+render::Camera pinhole_from(const math::CameraIntrinsics& c) {
+  render::Camera cam;
+  cam.width = static_cast<int>(c.width);
+  cam.height = static_cast<int>(c.height);
+  const auto& p = c.params;
+  const bool single_focal = c.model == math::CameraModel::kSimplePinhole || c.model == math::CameraModel::kSimpleRadial ||
+                            c.model == math::CameraModel::kRadial || c.model == math::CameraModel::kSimpleRadialFisheye ||
+                            c.model == math::CameraModel::kRadialFisheye;
+  if (single_focal && p.size() >= 3) {
+    cam.fx = cam.fy = p[0];
+    cam.cx = p[1];
+    cam.cy = p[2];
+  } else if (p.size() >= 4) {
+    cam.fx = p[0];
+    cam.fy = p[1];
+    cam.cx = p[2];
+    cam.cy = p[3];
+  }
+  return cam;
+}
+
+}  // namespace
+
+std::vector<train::ImageTrajectory> read_tum_trajectories(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw Error(file.string() + ": cannot open");
+  std::map<int, std::vector<std::pair<double, Eigen::Matrix4d>>> per_image;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t, v[7];
+    if (!(ss >> t >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6]))
+      throw Error(file.string() + ":" + std::to_string(lineno) + ": expected 't tx ty tz qx qy qz qw'");
+    const int k = static_cast<int>(std::floor(t + 1e-9));
+    per_image[k].emplace_back(t - k, pose_from_tum(v));
+  }
+  std::vector<train::ImageTrajectory> out;
+  for (auto& [k, poses] : per_image) {
+    std::stable_sort(poses.begin(), poses.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    train::ImageTrajectory tr;
+    tr.name = "image " + std::to_string(k);
+    for (auto& p : poses) tr.virtual_poses.push_back(p.second);
+    tr.init_pose = tr.virtual_poses[tr.virtual_poses.size() / 2];
+    out.push_back(std::move(tr));
+  }
+  return out;
+}
+
+std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degree, std::string label,
+                                                std::vector<train::ImageTrajectory> trajectories,
+                                                render::Camera intrinsics) {
+  auto snap = std::make_shared<train::Snapshot>();
+  snap->version = 1;
+  snap->gaussians_version = 1;
+  snap->state = train::TrainerState::kIdle;
+  snap->sh_degree = sh_degree;
+  snap->gaussians = std::make_shared<render::Gaussians>(std::move(g));
+  snap->trajectories = std::move(trajectories);
+  snap->intrinsics = intrinsics;
+  return std::make_shared<StaticSource>(std::move(snap), std::move(label));
+}
+
+std::shared_ptr<SceneSource> open_static_source(const fs::path& path) {
+  if (fs::is_directory(path)) {
+    const fs::path ply = path / "point_cloud.ply";
+    if (!fs::exists(ply))
+      throw Error(path.string() + ": not a run folder (no point_cloud.ply) and not a PLY file");
+    io::PlyGaussians pg = io::read_gaussian_ply(ply);
+    std::vector<train::ImageTrajectory> trajectories;
+    if (fs::exists(path / "trajectories.tum")) trajectories = read_tum_trajectories(path / "trajectories.tum");
+    render::Camera intr;
+    std::vector<Eigen::Vector3f> points;
+    std::vector<Eigen::Matrix<unsigned char, 3, 1>> colors;
+    if (fs::exists(path / "sparse") && io::is_colmap_model_dir(path / "sparse")) {
+      const io::ColmapModel model = io::read_colmap_model(path / "sparse");
+      if (!model.cameras.empty()) intr = pinhole_from(model.cameras.begin()->second);
+      size_t k = 0;
+      for (const auto& [id, im] : model.images) {  // image order = id order = view order
+        if (k < trajectories.size()) {
+          trajectories[k].name = im.name;
+          Eigen::Matrix4d V = Eigen::Matrix4d::Identity();
+          V.topLeftCorner<3, 3>() =
+              Eigen::Quaterniond(im.qvec[0], im.qvec[1], im.qvec[2], im.qvec[3]).normalized().toRotationMatrix();
+          V.topRightCorner<3, 1>() = im.tvec;
+          trajectories[k].init_pose = V.inverse();
+        }
+        ++k;
+      }
+      for (const auto& [id, p] : model.points) {
+        points.push_back(p.xyz.cast<float>());
+        colors.emplace_back(p.rgb[0], p.rgb[1], p.rgb[2]);
+      }
+    }
+    auto src = make_static_source(std::move(pg.gaussians), pg.sh_degree, path.string(), std::move(trajectories), intr);
+    // SfM points go into the one snapshot before anyone can see it.
+    auto snap = std::const_pointer_cast<train::Snapshot>(src->snapshot());
+    snap->sfm_points = std::move(points);
+    snap->sfm_colors = std::move(colors);
+    return src;
+  }
+  if (!fs::exists(path)) throw Error(path.string() + ": no such file or folder");
+  io::PlyGaussians pg = io::read_gaussian_ply(path);
+  return make_static_source(std::move(pg.gaussians), pg.sh_degree, path.string());
+}
+
+}  // namespace prism3d::ui

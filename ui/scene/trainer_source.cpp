@@ -1,0 +1,40 @@
+// The live scene source: a train::Trainer driven by commands and observed through snapshots.
+// Built into prism3d_ui_trainer only when core/train/trainer.cpp exists.
+#include "core/train/trainer.hpp"
+#include "ui/scene/scene_source.hpp"
+
+namespace prism3d::ui {
+namespace {
+
+class TrainerSource final : public SceneSource {
+ public:
+  explicit TrainerSource(train::TrainConfig config)
+      : label_(config.scene), trainer_(std::make_unique<train::Trainer>(std::move(config))) {}
+
+  std::shared_ptr<const train::Snapshot> snapshot() const override { return trainer_->snapshot(); }
+  std::string label() const override { return label_; }
+  bool trainable() const override { return true; }
+  std::filesystem::path scene_dir() const override { return label_; }
+
+  void start() override { trainer_->start(); }
+  void pause() override { trainer_->pause(); }
+  void resume() override { trainer_->resume(); }
+  void step(int iterations) override { trainer_->step(iterations); }
+  void stop() override { trainer_->stop(); }
+  bool can_start() const override { return trainer_->can_start(); }
+  bool can_pause() const override { return trainer_->can_pause(); }
+  void delete_gaussians(std::vector<int> indices) override { trainer_->delete_gaussians(std::move(indices)); }
+  void reset_trajectory(int image_index) override { trainer_->reset_trajectory(image_index); }
+
+ private:
+  std::string label_;
+  std::unique_ptr<train::Trainer> trainer_;
+};
+
+}  // namespace
+
+std::shared_ptr<SceneSource> make_trainer_source(train::TrainConfig config) {
+  return std::make_shared<TrainerSource>(std::move(config));
+}
+
+}  // namespace prism3d::ui

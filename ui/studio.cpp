@@ -1,0 +1,99 @@
+#include "ui/studio.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+
+#include "ui/gl/framebuffer.hpp"
+#include "ui/headless.hpp"
+#include "ui/imgui_layer.hpp"
+#include "ui/panels/panels.hpp"
+
+namespace prism3d::ui {
+namespace {
+
+constexpr ImGuiWindowFlags kPanelFlags =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
+
+void place(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Always);
+}
+
+}  // namespace
+
+Studio::Studio(std::shared_ptr<SceneSource> source) : source_(std::move(source)) {}
+
+void Studio::frame() {
+  const std::shared_ptr<const train::Snapshot> snap = source_->snapshot();
+  const ImVec2 d = ImGui::GetIO().DisplaySize;
+  const float left = std::clamp(0.27f * d.x, 240.0f, 380.0f);
+  const float right = std::clamp(0.18f * d.x, 160.0f, 300.0f);
+  const float strip = std::clamp(0.30f * d.y, 150.0f, 320.0f);
+  const float centre = std::max(100.0f, d.x - left - right);
+
+  place(0, 0, left, 0.42f * d.y);
+  ImGui::Begin("Training", nullptr, kPanelFlags);
+  ImGui::TextWrapped("%s", source_->label().c_str());
+  draw_training_panel(*source_, *snap, state_);
+  ImGui::End();
+
+  place(0, 0.42f * d.y, left, 0.58f * d.y);
+  ImGui::Begin("Scene", nullptr, kPanelFlags);
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) draw_scene_panel(*snap, state_, viewport_);
+  if (ImGui::CollapsingHeader("Edit", ImGuiTreeNodeFlags_DefaultOpen)) draw_edit_panel(*source_, *snap, state_);
+  if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) draw_export_panel(*snap, state_, viewport_);
+  ImGui::End();
+
+  place(left, 0, centre, d.y - strip);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar);
+  viewport_.draw_widget(*snap, state_);
+  ImGui::End();
+  ImGui::PopStyleVar();
+
+  place(left, d.y - strip, centre, strip);
+  ImGui::Begin("Exposure", nullptr, kPanelFlags);
+  strip_.draw(*snap, state_, source_->scene_dir());
+  ImGui::End();
+
+  place(left + centre, 0, right, d.y);
+  ImGui::Begin("Images", nullptr, kPanelFlags);
+  draw_loss_table(*snap, state_);
+  ImGui::End();
+}
+
+io::Image render_studio_image(std::shared_ptr<SceneSource> source, int width, int height, int frames,
+                              int selected_image, float u) {
+  ImGuiLayer layer;
+  Studio studio(std::move(source));
+  studio.state().selected_image = selected_image;
+  studio.state().u = u;
+  studio.state().look_through = false;
+  gl::Framebuffer target(gl::Framebuffer::Format::kRgba8);
+  target.resize(width, height);
+  for (int f = 0; f < std::max(1, frames); ++f) {
+    ImGuiLayer::set_headless_input(width, height);
+    layer.begin_frame();
+    studio.frame();
+    target.bind();
+    layer.end_frame(width, height);
+  }
+  glFinish();
+  return image_from_rgba8(target.read_rgba8(), width, height);
+}
+
+io::Image render_viewport_image(SceneSource& source, int width, int height, int selected_image, float u,
+                                RenderMode mode) {
+  const auto snap = source.snapshot();
+  Viewport viewport;
+  StudioState state;
+  state.selected_image = selected_image;
+  state.u = u;
+  state.look_through = selected_image >= 0;
+  state.style.mode = mode;
+  viewport.render(*snap, state, width, height);
+  return viewport.read_image();
+}
+
+}  // namespace prism3d::ui

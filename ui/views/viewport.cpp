@@ -1,0 +1,156 @@
+#include "ui/views/viewport.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+
+#include "ui/headless.hpp"
+#include "ui/render/projection.hpp"
+#include "ui/scene/exposure_pose.hpp"
+
+namespace prism3d::ui {
+namespace {
+
+const Eigen::Vector4f kFrustumColor(0.55f, 0.6f, 0.7f, 0.8f);
+const Eigen::Vector4f kSelectedColor(1.0f, 0.75f, 0.1f, 1.0f);
+const Eigen::Vector4f kPathColor(0.2f, 0.9f, 0.4f, 1.0f);
+const Eigen::Vector4f kKnotColor(1.0f, 0.3f, 0.3f, 1.0f);
+const Eigen::Vector4f kGtColor(0.3f, 0.6f, 1.0f, 1.0f);
+
+bool inside(const CropBox& b, const float* m) {
+  return m[0] >= b.min.x() && m[1] >= b.min.y() && m[2] >= b.min.z() && m[0] <= b.max.x() &&
+         m[1] <= b.max.y() && m[2] <= b.max.z();
+}
+
+}  // namespace
+
+Viewport::Viewport() = default;
+
+void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
+  if (snap.gaussians && snap.gaussians_version != uploaded_version_) {
+    splats_.upload(*snap.gaussians);
+    uploaded_version_ = snap.gaussians_version;
+    mask_key_ = ~0ull;
+    if (!framed_) {
+      nav_.frame(snap.gaussians->means);
+      if (!snap.trajectories.empty()) {
+        // Behind the first training view, so its frustum and the scene are both in sight.
+        nav_.set_pose(snap.trajectories[0].init_pose);
+        nav_.zoom(-4.0f);
+      }
+      framed_ = true;
+    }
+  }
+  const std::uint64_t key = state.edit_serial * 1000003ull + uploaded_version_;
+  if (key == mask_key_ || !snap.gaussians) return;
+  mask_key_ = key;
+  const auto& g = *snap.gaussians;
+  const bool use_sel = state.hide_selected && state.selected.size() == g.size();
+  if (!state.crop.enabled && !use_sel) {
+    splats_.set_visibility({});
+    return;
+  }
+  std::vector<std::uint8_t> vis(g.size(), 1);
+  for (size_t i = 0; i < g.size(); ++i) {
+    if (state.crop.enabled && !inside(state.crop, &g.means[3 * i])) vis[i] = 0;
+    if (use_sel && state.selected[i]) vis[i] = 0;
+  }
+  splats_.set_visibility(std::move(vis));
+}
+
+render::Camera Viewport::current_camera(const train::Snapshot& snap, const StudioState& state, int w,
+                                        int h) const {
+  const bool valid = state.selected_image >= 0 && state.selected_image < int(snap.trajectories.size());
+  if (state.look_through && valid) {
+    const auto& traj = snap.trajectories[state.selected_image];
+    return camera_from_pose(pose_at(traj, state.u), fit_intrinsics(snap.intrinsics, w, h));
+  }
+  return nav_.camera(w, h);
+}
+
+void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& state) {
+  overlay_.clear();
+  if (state.show_points)
+    for (size_t i = 0; i < snap.sfm_points.size(); ++i) {
+      const auto& c = i < snap.sfm_colors.size() ? snap.sfm_colors[i] : Eigen::Matrix<unsigned char, 3, 1>(200, 200, 200);
+      overlay_.point(snap.sfm_points[i].cast<double>(), Eigen::Vector4f(c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1));
+    }
+  const double size = 0.04 * nav_.scale();
+  for (size_t k = 0; k < snap.trajectories.size(); ++k) {
+    const auto& tr = snap.trajectories[k];
+    const bool sel = int(k) == state.selected_image;
+    if (state.show_frusta && !(sel && state.look_through))
+      overlay_.frustum(sel ? pose_at(tr, state.u) : tr.init_pose, snap.intrinsics, sel ? 2 * size : size,
+                       sel ? kSelectedColor : kFrustumColor);
+    if (!state.show_paths || (sel && state.look_through)) continue;
+    for (size_t i = 0; i + 1 < tr.virtual_poses.size(); ++i)
+      overlay_.line(tr.virtual_poses[i].block<3, 1>(0, 3), tr.virtual_poses[i + 1].block<3, 1>(0, 3), kPathColor);
+    if (sel) {
+      for (const auto& p : tr.virtual_poses) overlay_.frustum(p, snap.intrinsics, 0.4 * size, kPathColor);
+      for (const auto& p : tr.knots) overlay_.point(p.block<3, 1>(0, 3), kKnotColor, true);
+      for (size_t i = 0; i + 1 < tr.gt_subframes.size(); ++i)
+        overlay_.line(tr.gt_subframes[i].block<3, 1>(0, 3), tr.gt_subframes[i + 1].block<3, 1>(0, 3), kGtColor);
+      for (const auto& p : tr.gt_subframes) overlay_.point(p.block<3, 1>(0, 3), kGtColor);
+    }
+  }
+}
+
+GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, int width, int height) {
+  width = std::max(width, 8);
+  height = std::max(height, 8);
+  update(snap, state);
+  const render::Camera cam = current_camera(snap, state, width, height);
+  gl::FramebufferScope keep;
+  SplatStyle style = state.style;
+  style.sh_degree = std::min(style.sh_degree, snap.sh_degree);
+  if (state.show_splats) {
+    splats_.render(cam, style, accum_, display_);
+  } else {
+    display_.resize(width, height);
+    display_.bind();
+    glClearColor(style.background.x(), style.background.y(), style.background.z(), 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  build_overlay(snap, state);
+  display_.bind();
+  overlay_renderer_.draw(overlay_, cam, 0.01f * float(nav_.scale()), 1000.0f * float(nav_.scale()));
+  return display_.texture();
+}
+
+io::Image Viewport::read_image() const {
+  glFinish();
+  return image_from_rgba8(display_.read_rgba8(), display_.width(), display_.height());
+}
+
+void Viewport::draw_widget(const train::Snapshot& snap, StudioState& state) {
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const GLuint tex = render(snap, state, int(avail.x), int(avail.y));
+  // GL textures start at the bottom row.
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(float(display_.width()), float(display_.height())),
+               ImVec2(0, 1), ImVec2(1, 0));
+  ImGuiIO& io = ImGui::GetIO();
+  if (!ImGui::IsItemHovered()) return;
+  const bool fly = nav_.mode == NavCamera::Mode::kFly;
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
+    state.look_through = false;
+    nav_.orbit(io.MouseDelta.x, io.MouseDelta.y);
+  }
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
+    nav_.pan(io.MouseDelta.x, io.MouseDelta.y);
+  if (io.MouseWheel != 0) nav_.zoom(io.MouseWheel);
+  // ImGui 1.86 has no named letter keys; the GLFW backend indexes KeysDown by GLFW key codes,
+  // which are the upper-case ASCII letters.
+  if (fly) {
+    const float step = 0.6f * io.DeltaTime;
+    Eigen::Vector3f m = Eigen::Vector3f::Zero();
+    if (ImGui::IsKeyDown('W')) m.z() += step;
+    if (ImGui::IsKeyDown('S')) m.z() -= step;
+    if (ImGui::IsKeyDown('D')) m.x() += step;
+    if (ImGui::IsKeyDown('A')) m.x() -= step;
+    if (ImGui::IsKeyDown('E')) m.y() -= step;
+    if (ImGui::IsKeyDown('Q')) m.y() += step;
+    if (!m.isZero()) nav_.fly(m);
+  }
+}
+
+}  // namespace prism3d::ui

@@ -1,0 +1,47 @@
+#pragma once
+// The 3-D viewport: splats, SfM points, frusta of the training views, exposure paths (virtual
+// centres, small frusta, knots, GT sub-frames); orbit/fly navigation; look through an image.
+#include <cstdint>
+#include <memory>
+
+#include "core/io/image.hpp"
+#include "core/train/snapshot.hpp"
+#include "ui/gl/framebuffer.hpp"
+#include "ui/render/overlay_renderer.hpp"
+#include "ui/render/splat_renderer.hpp"
+#include "ui/studio_state.hpp"
+#include "ui/views/nav_camera.hpp"
+
+namespace prism3d::ui {
+
+class Viewport {
+ public:
+  Viewport();
+
+  // Uploads Gaussians only when snapshot.gaussians_version changed; refreshes the visibility
+  // mask (crop box, hidden selection) when the state asks for it.
+  void update(const train::Snapshot& snap, const StudioState& state);
+  // Renders a width x height view into the display target and returns its GL texture.
+  GLuint render(const train::Snapshot& snap, const StudioState& state, int width, int height);
+  // The ImGui widget: image + mouse navigation. Call inside a window.
+  void draw_widget(const train::Snapshot& snap, StudioState& state);
+  io::Image read_image() const;
+
+  NavCamera& nav() { return nav_; }
+  render::Camera current_camera(const train::Snapshot& snap, const StudioState& state, int w, int h) const;
+
+ private:
+  void build_overlay(const train::Snapshot& snap, const StudioState& state);
+
+  SplatRenderer splats_;
+  OverlayRenderer overlay_renderer_;
+  OverlayBatch overlay_;
+  gl::Framebuffer accum_{gl::Framebuffer::Format::kRgba32f};
+  gl::Framebuffer display_{gl::Framebuffer::Format::kRgba8};
+  NavCamera nav_;
+  std::uint64_t uploaded_version_ = 0;
+  bool framed_ = false;
+  std::uint64_t mask_key_ = ~0ull;
+};
+
+}  // namespace prism3d::ui
