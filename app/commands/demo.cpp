@@ -74,11 +74,11 @@ int demo_main(Args& a) {
   return 0;
 }
 
-PRISM3D_COMMAND({"demo", "synthesise a blurred scene, train PRISM3D on it, report the gain",
+PRISM3D_COMMAND("demo", "synthesise a blurred scene, train PRISM3D on it, report the gain",
                  "usage: prism3d demo [--out DIR] [--headless] [--preset room|object|forward] [--level L]\n"
                  "                    [--views N] [--seed S] [train options, e.g. --iters N]\n"
                  "Needs an X display for scene synthesis (VTK): scripts/demo.sh uses xvfb-run when there is none.",
-                 demo_main});
+                 demo_main);
 
 }  // namespace
 }  // namespace prism3d::app

@@ -28,18 +28,19 @@ const char* kUsage =
     "  --exact       integrate each pixel's raw events exactly (default)\n"
     "  --binned      E2NeRF-style: E at the --bins+1 bin boundaries\n"
     "  --c           contrast threshold; 'auto' (default) estimates it per image by a golden-section\n"
-    "                search of the edge-agreement energy over --c-range; 'scene' estimates per image\n"
+    "                search of the event/edge correlation energy over --c-range; 'scene' estimates per image\n"
     "                and then uses the median for every image\n"
     "  --display     apply EDI to the sRGB-encoded values (default: decode to linear light first)\n";
 
-double parse_c(const std::string& v) {
+double parse_c(const std::string& v, const std::string& option) {
   try {
     size_t used = 0;
     const double c = std::stod(v, &used);
     if (used != v.size() || !(c > 0) || !std::isfinite(c)) throw std::invalid_argument("bad");
     return c;
   } catch (const std::exception&) {
-    throw UsageError("option --c expects 'auto' or a positive number, got '" + v + "'");
+    throw UsageError("option --" + option + " expects " + (option == "c" ? "'auto', 'scene' or " : "") +
+                     "a positive number, got '" + v + "'");
   }
 }
 
@@ -56,12 +57,12 @@ int edi_main(Args& a) {
   if (c_arg == "scene")
     opt.share_c = true;
   else if (c_arg != "auto")
-    opt.c = parse_c(c_arg);
+    opt.c = parse_c(c_arg, "c");
   if (auto range = a.get("c-range")) {
     const auto comma = range->find(',');
     if (comma == std::string::npos) throw UsageError("--c-range expects LO,HI");
-    opt.c_min = parse_c(range->substr(0, comma));
-    opt.c_max = parse_c(range->substr(comma + 1));
+    opt.c_min = parse_c(range->substr(0, comma), "c-range");
+    opt.c_max = parse_c(range->substr(comma + 1), "c-range");
     if (!(opt.c_max > opt.c_min)) throw UsageError("--c-range: LO must be below HI");
   }
   const auto out = a.get("out");

@@ -189,7 +189,7 @@ Json summarize(const fs::path& path) {
 
 }  // namespace
 
-PRISM3D_COMMAND({"info", "JSON summary of a scene, COLMAP model, PLY, events file or run",
+PRISM3D_COMMAND("info", "JSON summary of a scene, COLMAP model, PLY, events file or run",
                  "usage: prism3d info PATH\n\n"
                  "PATH is a scene folder (images/ ...), a COLMAP model folder, a 3DGS .ply, an events\n"
                  "file (.h5 / .txt), or a training run folder (config.json, metrics.json).\n"
@@ -200,4 +200,4 @@ PRISM3D_COMMAND({"info", "JSON summary of a scene, COLMAP model, PLY, events fil
                    const Json j = summarize(path);
                    std::printf("%s\n", prism3d::io::dump_json(j, 2).c_str());
                    return 0;
-                 }});
+                 });

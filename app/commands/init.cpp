@@ -86,7 +86,7 @@ int run_init(app::Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND({"init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model",
+PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model",
                  "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
                  "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
                  "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
@@ -104,4 +104,4 @@ PRISM3D_COMMAND({"init", "robust initialization (poses, intrinsics, sparse point
                  "  --camera pinhole|simple_radial\n"
                  "colmap options: --colmap PATH (default /usr/bin/colmap) --sequential-matcher --keep-workspace\n"
                  "common: --text (write text instead of binary) --threads N --quiet",
-                 run_init});
+                 run_init);

@@ -62,7 +62,8 @@ int run_screenshot(Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND({"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport",
+// Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
+const CommandRegistrar kScreenshotCommand(Command{"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport",
                  "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
                  "         [--panel viewport|studio] [--size WxH] [--image NAME --u 0.5]\n"
                  "         [--mode colour|depth|alpha|centres] [--quiet]\n"

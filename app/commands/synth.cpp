@@ -81,7 +81,7 @@ PRISM3D_COMMAND("synth", "benchmark scene generator: blur levels, events, ground
                    a.finish();
                    if (!out) throw prism3d::app::UsageError("missing --out DIR");
                    o.out = *out;
-                   if (!quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+                   if (!quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "synth %s\n", line.c_str()); };
                    const auto reports = prism3d::synth::generate(o);
                    for (const auto& r : reports)
                      std::printf("%s: %zu level folders in %s, %.1f MB, %.1f s, %d renders, %zu events\n",

@@ -68,8 +68,8 @@ int train_main(Args& a) {
   return run_training(cfg, quiet);
 }
 
-PRISM3D_COMMAND({"train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)",
-                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help(), train_main});
+PRISM3D_COMMAND("train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)",
+                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help(), train_main);
 
 }  // namespace
 }  // namespace prism3d::app

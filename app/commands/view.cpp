@@ -86,7 +86,8 @@ int run_view(Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND({"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY",
+// Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
+const CommandRegistrar kViewCommand(Command{"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY",
                  "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
                  "         [--frames N] [--screenshot PNG]\n"
                  "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"

@@ -63,6 +63,16 @@ double max_abs_difference(const std::vector<float>& a, const std::vector<float>&
   return m;
 }
 
+double quantile_abs_difference(const std::vector<float>& a, const std::vector<float>& b, double q) {
+  const size_t n = std::min(a.size(), b.size());
+  if (n == 0) return 0;
+  std::vector<float> d(n);
+  for (size_t i = 0; i < n; ++i) d[i] = std::fabs(a[i] - b[i]);
+  const size_t k = std::min(n - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (n - 1) + 0.5));
+  std::nth_element(d.begin(), d.begin() + k, d.end());
+  return d[k];
+}
+
 EventSimulator::EventSimulator(int width, int height, const EsimConfig& config, std::uint64_t seed)
     : width_(width), height_(height), config_(config), seed_(seed) {
   if (width <= 0 || height <= 0 || width > 65535 || height > 65535)

@@ -24,8 +24,11 @@ struct EsimConfig {
 std::vector<float> log_luminance(const io::Image& srgb, double log_eps);
 // Same from an image already in linear RGB.
 std::vector<float> log_luminance_linear(const io::Image& linear_rgb, double log_eps);
-// max over pixels of |a - b| (the adaptive-sampling criterion).
+// max over pixels of |a - b|.
 double max_abs_difference(const std::vector<float>& a, const std::vector<float>& b);
+// The q-quantile (q in [0,1]) over pixels of |a - b| (a robust adaptive-sampling criterion:
+// the few pixels on a sharp silhouette edge always jump, whatever the time step).
+double quantile_abs_difference(const std::vector<float>& a, const std::vector<float>& b, double q);
 
 class EventSimulator {
  public:

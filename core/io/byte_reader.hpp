@@ -19,6 +19,23 @@ namespace prism3d::io {
 // Reads a whole file; throws Error naming the path when it is missing or unreadable.
 std::string read_file_bytes(const std::filesystem::path& path);
 
+// A read-only memory map of a whole file (no copy, no zero-fill: large binary files load at
+// page-cache speed). Throws like read_file_bytes.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view view() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = nullptr;
+  size_t size_ = 0;
+  bool mapped_ = false;
+  std::string fallback_;
+};
+
 class ByteReader {
  public:
   ByteReader(std::string_view data, std::string file) : data_(data), file_(std::move(file)) {}

@@ -18,8 +18,8 @@ constexpr size_t kMinPointBytes = 8 + 3 * 8 + 3 + 8 + 8;
 constexpr size_t kTrackElementBytes = 4 + 4;
 
 void read_cameras(const fs::path& path, ColmapModel& m) {
-  const std::string bytes = read_file_bytes(path);
-  ByteReader r(bytes, path.string());
+  const MappedFile bytes(path);
+  ByteReader r(bytes.view(), path.string());
   const size_t count_at = r.offset();
   const auto n = r.read<std::uint64_t>("number of cameras (uint64)");
   r.check_count(n, kMinCameraBytes, count_at, "cameras");
@@ -50,8 +50,8 @@ void read_cameras(const fs::path& path, ColmapModel& m) {
 }
 
 void read_images(const fs::path& path, ColmapModel& m) {
-  const std::string bytes = read_file_bytes(path);
-  ByteReader r(bytes, path.string());
+  const MappedFile bytes(path);
+  ByteReader r(bytes.view(), path.string());
   const size_t count_at = r.offset();
   const auto n = r.read<std::uint64_t>("number of images (uint64)");
   r.check_count(n, kMinImageBytes, count_at, "images");
@@ -87,8 +87,8 @@ void read_images(const fs::path& path, ColmapModel& m) {
 }
 
 void read_points(const fs::path& path, ColmapModel& m) {
-  const std::string bytes = read_file_bytes(path);
-  ByteReader r(bytes, path.string());
+  const MappedFile bytes(path);
+  ByteReader r(bytes.view(), path.string());
   const size_t count_at = r.offset();
   const auto n = r.read<std::uint64_t>("number of points3D (uint64)");
   r.check_count(n, kMinPointBytes, count_at, "points3D");

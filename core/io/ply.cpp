@@ -81,17 +81,18 @@ double decode(const char* p, PlyType t) {
 }  // namespace
 
 PlyGaussians read_gaussian_ply(const fs::path& path) {
-  const std::string bytes = read_file_bytes(path);
+  const MappedFile mapped(path);
+  const std::string_view bytes = mapped.view();
   const std::string file = path.string();
   // Header: lines up to "end_header\n".
-  if (bytes.compare(0, 4, "ply\n") != 0 && bytes.compare(0, 5, "ply\r\n") != 0)
+  if (bytes.substr(0, 4) != "ply\n" && bytes.substr(0, 5) != "ply\r\n")
     throw Error(file + ": byte offset 0: expected the PLY magic 'ply'");
   const size_t end_pos = bytes.find("end_header");
   if (end_pos == std::string::npos) throw Error(file + ": expected 'end_header' in the PLY header");
   size_t body = bytes.find('\n', end_pos);
   if (body == std::string::npos) throw Error(file + ": expected a newline after 'end_header'");
   ++body;
-  TextReader hr(std::string_view(bytes).substr(0, body), file);
+  TextReader hr(bytes.substr(0, body), file);
   std::string_view line;
   hr.next_line(line);  // "ply"
   bool binary = false, have_format = false;
@@ -207,7 +208,7 @@ PlyGaussians read_gaussian_ply(const fs::path& path) {
       store(i);
     }
   } else {
-    TextReader r(std::string_view(bytes).substr(body), file);
+    TextReader r(bytes.substr(body), file);
     // Line numbers continue after the header.
     std::string_view l;
     const size_t header_lines = hr.line_number();

@@ -176,7 +176,7 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
       std::function<void(double, const std::vector<float>&, double, const std::vector<float>&, int)> refine =
           [&](double u0, const std::vector<float>& l0, double u1, const std::vector<float>& l1, int depth) {
             if (depth < o.adaptive_max_depth &&
-                events::max_abs_difference(l0, l1) > o.adaptive_max_change * cmin) {
+                events::quantile_abs_difference(l0, l1, o.adaptive_quantile) > o.adaptive_max_change * cmin) {
               const double um = 0.5 * (u0 + u1);
               const auto fr = renderer.render(K, shake.pose(mid, um));
               ++rep.renders;
@@ -222,7 +222,7 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
     if (o.progress) {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_view).count();
       char b[200];
-      std::snprintf(b, sizeof b, "synth %s: view %d/%d (%d renders so far, %zu events, %.2f s)",
+      std::snprintf(b, sizeof b, "%s: view %d/%d (%d renders so far, %zu events, %.2f s)",
                     scene.name.c_str(), k + 1, N, rep.renders, view_events, secs);
       o.progress(b);
     }

@@ -31,8 +31,11 @@ struct SynthOptions {
   int points = 4000;            // GT surface points in gt/sparse/points3D.txt
   bool events = false;
   events::EsimConfig esim{0.2, 0.2, 0.03, 0.02, 0.01, 1e-4, 1e-3};
-  double adaptive_max_change = 2.0;  // in thresholds: render in between until max |ΔL| <= this·C
-  int adaptive_max_depth = 4;        // at most 2^depth intervals between two sub-frames
+  // Adaptive sampling: render in between until the `adaptive_quantile` of |ΔL| over pixels is
+  // at most adaptive_max_change·C (quantile 1 = the maximum), at most 2^depth intervals.
+  double adaptive_max_change = 2.0;
+  double adaptive_quantile = 0.99;
+  int adaptive_max_depth = 3;
   std::function<void(const std::string&)> progress;  // one line per view
 };
 

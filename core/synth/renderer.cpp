@@ -1,5 +1,6 @@
 #include "core/synth/renderer.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -212,12 +213,17 @@ RenderedFrame SceneRenderer::render(const Intrinsics& K, const Eigen::Isometry3d
   hi.width = W;
   hi.height = H;
   hi.data.resize(static_cast<size_t>(W) * H * 3);
+  static const auto lut = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(i / 255.0f);
+    return t;
+  }();
   const unsigned char* src = px->GetPointer(0);
   for (int y = 0; y < H; ++y) {
     const unsigned char* row = src + static_cast<size_t>(H - 1 - y) * W * comps;  // GL rows go up
     float* dst = hi.pixel(0, y);
     for (int x = 0; x < W; ++x)
-      for (int k = 0; k < 3; ++k) dst[3 * x + k] = srgb_to_linear(row[x * comps + k] / 255.0f);
+      for (int k = 0; k < 3; ++k) dst[3 * x + k] = lut[row[x * comps + k]];
   }
   RenderedFrame out;
   out.linear = downsample_box(hi, s);

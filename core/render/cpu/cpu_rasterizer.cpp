@@ -151,7 +151,7 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
   if (grads.size() != g.size()) throw Error("render: gradient buffer has the wrong size");
   const std::size_t n = g.size();
   const int n_tiles = f->tiles_x * f->tiles_y;
-  const int w = cam.width, h = cam.height;
+  const int w = cam.width;
   slots_.resize(std::size_t(f->tile_list.size()) * cpu::kSlotFloats);
   tile_bg_.assign(3 * std::size_t(n_tiles), 0.0);
   std::vector<float>& slots = slots_;
@@ -169,7 +169,6 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
     else cpu::backward_tile_avx2(job, img, tgin, out);
     for (int ch = 0; ch < 3; ++ch) tile_bg[3 * t + ch] = out.d_bg[ch];
   }
-  (void)h;
 
   BackwardResult res;
   Eigen::Vector3d d_bg = Eigen::Vector3d::Zero();

@@ -33,6 +33,31 @@ TEST(ContrastParts, SobelOfAUnitStepIsOne) {
   for (auto e : edge_map(std::vector<float>(w * h, 0.3f), {})) EXPECT_EQ(e, 0);
 }
 
+TEST(ContrastParts, EnergiesOnAHandComputedStep) {
+  const int w = 8, h = 5;
+  auto step = [&](int at) {
+    std::vector<float> img(w * h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) img[y * w + x] = x >= at ? 1.f : 0.f;
+    return img;
+  };
+  // 18 interior pixels; the step at 4 makes columns 3 and 4 edges (6 pixels, |grad| 0.5 each).
+  const ContrastEnergy literal(w, h, step(4), {}, 0.15, ContrastEnergyKind::kEdgeAgreement);
+  const auto t = literal.evaluate(step(4));
+  EXPECT_NEAR(t.tv, 3.0 / 18.0, 1e-6);
+  EXPECT_NEAR(t.agreement, 6.0 / 18.0, 1e-6);
+  EXPECT_NEAR(t.energy, 0.15 * 3.0 / 18.0 - 6.0 / 18.0, 1e-6);
+  // Events edges elsewhere: no agreement, only the TV term remains.
+  const ContrastEnergy shifted(w, h, step(6), {}, 0.15, ContrastEnergyKind::kEdgeAgreement);
+  EXPECT_NEAR(shifted.evaluate(step(4)).energy, 0.15 * 3.0 / 18.0, 1e-6);
+  // Correlation energy: |grad L| equal (up to scale) to the event density gives -1.
+  std::vector<float> density(w * h, 0.f);
+  for (int y = 0; y < h; ++y) density[y * w + 3] = density[y * w + 4] = 7.f;
+  const ContrastEnergy corr(w, h, density, {}, 0.15, ContrastEnergyKind::kEventCorrelation);
+  EXPECT_NEAR(corr.evaluate(step(4)).energy, -1.0, 1e-6);
+  EXPECT_GT(corr.evaluate(step(6)).energy, -0.1);
+}
+
 TEST(ContrastParts, GoldenSectionFindsTheMinimum) {
   int calls = 0;
   const auto r = golden_section_minimise(

@@ -141,6 +141,14 @@ TEST(EventSimulator, ResetStartsANewSegmentWithoutEvents) {
   EXPECT_THROW(sim.add_frame({3.0f}, 1.5), prism3d::Error);
 }
 
+TEST(EventSimulator, QuantileDifferenceIgnoresAFewOutliers) {
+  std::vector<float> a(100, 0.0f), b(100, 0.1f);
+  b[3] = 5.0f;
+  EXPECT_FLOAT_EQ(prism3d::events::max_abs_difference(a, b), 5.0f);
+  EXPECT_NEAR(prism3d::events::quantile_abs_difference(a, b, 0.9), 0.1, 1e-6);
+  EXPECT_NEAR(prism3d::events::quantile_abs_difference(a, b, 1.0), 5.0, 1e-6);
+}
+
 TEST(EventSimulator, LogLuminanceUsesLinearRgb) {
   prism3d::io::Image im;
   im.width = 2;

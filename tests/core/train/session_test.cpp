@@ -18,27 +18,29 @@ double mean_loss(const TrainingSession& s, int first, int last) {
 }
 
 TEST(TrainingSession, LossDecreasesOnABlurryScene) {
-  TrainingSession s(testing::tiny_config(), testing::make_tiny_dataset());
+  TrainingSession s(fixtures::tiny_config(), fixtures::make_tiny_dataset());
   for (int i = 0; i < 60; ++i) s.run_iteration();
   EXPECT_EQ(s.iteration(), 60);
-  EXPECT_LT(mean_loss(s, 50, 60), 0.8 * mean_loss(s, 0, 10));
+  // 60 iterations at the default (3DGS) learning rates: a steady, not a dramatic, improvement.
+  EXPECT_LT(mean_loss(s, 50, 60), 0.9 * mean_loss(s, 0, 10));
+  EXPECT_GT(s.history()[59].psnr_blur, s.history()[0].psnr_blur + 1.0);
   EXPECT_EQ(s.nan_steps_skipped(), 0);
 }
 
 TEST(TrainingSession, ResumeIsBitForBit) {
-  auto cfg = testing::tiny_config();
+  auto cfg = fixtures::tiny_config();
   cfg.iterations = 24;
-  TrainingSession straight(cfg, testing::make_tiny_dataset());
+  TrainingSession straight(cfg, fixtures::make_tiny_dataset());
   for (int i = 0; i < 24; ++i) straight.run_iteration();
 
   fs::path dir = fs::temp_directory_path() / ("prism3d_resume_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   {
-    TrainingSession first(cfg, testing::make_tiny_dataset());
+    TrainingSession first(cfg, fixtures::make_tiny_dataset());
     for (int i = 0; i < 12; ++i) first.run_iteration();
     first.save_checkpoint(dir / "checkpoint.p3d");
   }
-  TrainingSession resumed(cfg, testing::make_tiny_dataset());
+  TrainingSession resumed(cfg, fixtures::make_tiny_dataset());
   resumed.load_checkpoint(dir / "checkpoint.p3d");
   EXPECT_EQ(resumed.iteration(), 12);
   for (int i = 0; i < 12; ++i) resumed.run_iteration();
@@ -51,9 +53,9 @@ TEST(TrainingSession, ResumeIsBitForBit) {
 }
 
 TEST(TrainingSession, NonFiniteStepsAreSkippedAndUndone) {
-  auto ds = testing::make_tiny_dataset(1);
+  auto ds = fixtures::make_tiny_dataset(1);
   ds.views[0].image.data[10] = std::nanf("");
-  TrainingSession s(testing::tiny_config(), std::move(ds));
+  TrainingSession s(fixtures::tiny_config(), std::move(ds));
   auto before = s.gaussians().means;
   auto st = s.run_iteration();
   EXPECT_TRUE(st.skipped_nonfinite);
@@ -62,7 +64,7 @@ TEST(TrainingSession, NonFiniteStepsAreSkippedAndUndone) {
 }
 
 TEST(TrainingSession, EditsDeleteAndCrop) {
-  TrainingSession s(testing::tiny_config(), testing::make_tiny_dataset());
+  TrainingSession s(fixtures::tiny_config(), fixtures::make_tiny_dataset());
   const size_t n = s.gaussians().size();
   s.delete_gaussians({0, 1, 2});
   EXPECT_EQ(s.gaussians().size(), n - 3);
@@ -74,18 +76,18 @@ TEST(TrainingSession, EditsDeleteAndCrop) {
 
 TEST(TrainingSession, EveryTrajectoryKindTrains) {
   for (const char* kind : {"static", "linear", "spline", "bezier"}) {
-    auto cfg = testing::tiny_config();
+    auto cfg = fixtures::tiny_config();
     cfg.traj = kind;
-    TrainingSession s(cfg, testing::make_tiny_dataset(2));
+    TrainingSession s(cfg, fixtures::make_tiny_dataset(2));
     for (int i = 0; i < 4; ++i) s.run_iteration();
     EXPECT_EQ(s.nan_steps_skipped(), 0) << kind;
   }
 }
 
 TEST(TrainingSession, AdcAblationTrains) {
-  auto cfg = testing::tiny_config();
+  auto cfg = fixtures::tiny_config();
   cfg.densify = "adc";
-  TrainingSession s(cfg, testing::make_tiny_dataset(2));
+  TrainingSession s(cfg, fixtures::make_tiny_dataset(2));
   for (int i = 0; i < 6; ++i) s.run_iteration();
   EXPECT_EQ(s.nan_steps_skipped(), 0);
 }

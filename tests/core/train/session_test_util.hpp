@@ -9,7 +9,7 @@
 #include "core/train/dataset.hpp"
 #include "core/train/init_gaussians.hpp"
 
-namespace prism3d::train::testing {
+namespace prism3d::train::fixtures {
 
 inline TrainDataset make_tiny_dataset(int views = 3, int width = 48, int height = 32) {
   TrainDataset ds;
@@ -57,7 +57,8 @@ inline TrainConfig tiny_config() {
   c.threads = 1;
   c.seed = 3;
   c.cap_max = 400;
+  c.bg = "black";  // the synthetic truth is rendered over black
   return c;
 }
 
-}  // namespace prism3d::train::testing
+}  // namespace prism3d::train::fixtures

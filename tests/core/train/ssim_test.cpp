@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -100,14 +101,25 @@ TEST(FastSsim, DISABLED_Timing512x384) {
   const auto y = random_image<float>(w, h, 2);
   std::vector<float> g(x.size(), 0.0f);
   FastSsim<float> s;
-  double best = 1e30;
+  // Thread CPU time as well as wall time: on a shared, loaded machine the wall time mostly
+  // measures waiting for a core.
+  auto cpu_ms = [] {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+  };
+  double best = 1e30, best_cpu = 1e30;
   for (int rep = 0; rep < 20; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_ms();
     s.compute(w, h, 3, x.data(), y.data(), g.data(), -0.2f);
+    const double c1 = cpu_ms();
     const auto t1 = std::chrono::steady_clock::now();
     best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
+    best_cpu = std::min(best_cpu, c1 - c0);
   }
-  std::printf("FastSsim<float> 512x384 forward+backward: best of 20 = %.2f ms\n", best);
+  std::printf("FastSsim<float> 512x384 forward+backward: best of 20 = %.2f ms wall, %.2f ms cpu\n",
+              best, best_cpu);
   SUCCEED();
 }
 

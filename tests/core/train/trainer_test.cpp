@@ -22,10 +22,10 @@ std::shared_ptr<const Snapshot> wait_for(Trainer& t, TrainerState s, int timeout
 }
 
 TEST(Trainer, CommandsDriveTheStateMachine) {
-  auto cfg = testing::tiny_config();
+  auto cfg = fixtures::tiny_config();
   cfg.iterations = 30;
   cfg.publish_every = 1;
-  Trainer t(cfg, testing::make_tiny_dataset(2));
+  Trainer t(cfg, fixtures::make_tiny_dataset(2));
   auto ready = wait_for(t, TrainerState::kReady);
   ASSERT_TRUE(ready);
   EXPECT_EQ(ready->iteration, 0);
@@ -68,9 +68,9 @@ TEST(Trainer, BadSceneEndsInErrorWithAMessage) {
 }
 
 TEST(Trainer, StopEndsEarly) {
-  auto cfg = testing::tiny_config();
+  auto cfg = fixtures::tiny_config();
   cfg.iterations = 100000;
-  Trainer t(cfg, testing::make_tiny_dataset(1));
+  Trainer t(cfg, fixtures::make_tiny_dataset(1));
   ASSERT_TRUE(wait_for(t, TrainerState::kReady));
   t.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
