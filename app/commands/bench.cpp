@@ -104,6 +104,11 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// On a shared machine the minimum is the steadier figure for comparing two builds.
+double minimum(const std::vector<double>& v) {
+  return v.empty() ? 0 : *std::min_element(v.begin(), v.end());
+}
+
 double cpu_ms_now() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -192,10 +197,13 @@ int bench_raster(Args& a) {
         std::printf(
             "{\"bench\":\"raster\",\"width\":%d,\"height\":%d,\"gaussians\":%d,\"threads\":%d,"
             "\"isa\":\"%s\",\"sh_degree\":%d,\"runs\":%d,\"forward_ms\":%.2f,\"backward_ms\":%.2f,"
-            "\"forward_backward_ms\":%.2f,\"forward_backward_cpu_ms\":%.2f,\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
+            "\"forward_backward_ms\":%.2f,\"forward_backward_cpu_ms\":%.2f,"
+            "\"forward_min_ms\":%.2f,\"forward_backward_min_ms\":%.2f,\"forward_backward_cpu_min_ms\":%.2f,"
+            "\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
             "\"peak_rss_mb\":%.1f}\n",
             w, h, n, threads, rast.uses_avx512() ? "avx512" : "avx2", degree, runs, median(fwd),
-            median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
+            median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd),
+            minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
         std::fflush(stdout);
       }
     }

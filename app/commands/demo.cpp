@@ -1,5 +1,6 @@
 // `prism3d demo`: the embedded default job. Synthesises a small motion-blurred scene, trains
 // PRISM3D on it, writes a run folder and prints what deblurring gained.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -57,9 +58,8 @@ int demo_main(Args& a) {
   tc.checkpoint_every = 500;
   tc.cap_max = 30000;
   tc.nvs_pose_steps = 100;
-  // Until the builtin initializer lands, the demo uses the oracle initialisation (gt/sparse
-  // poses and points), clearly labelled in metrics.json as init "gt-oracle".
-  tc.init = "gt-oracle";
+  // The builtin dense-flow SfM initialises from the blurry images themselves (no ground truth).
+  tc.init = "builtin";
   tc = parse_train_options(a, tc);
   a.finish();
 

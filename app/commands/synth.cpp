@@ -41,7 +41,7 @@ void parse_size(const std::string& s, int& w, int& h) {
 const char* kUsage =
     "usage: prism3d synth --out DIR [--preset room|object|forward|all] [--mesh FILE]\n"
     "                     [--views 20] [--subframes 11] [--levels 1,3,5,7,9,11] [--test-views 5]\n"
-    "                     [--events] [--seed S] [--size WxH] [--supersample 2]\n"
+    "                     [--events [--events-txt]] [--seed S] [--size WxH] [--supersample 2]\n"
     "                     [--shake-trans 0.04] [--shake-rot 2.0] [--exposure 0.1] [--gap 0.1]\n"
     "                     [--points 4000] [--c-pos 0.2] [--c-neg 0.2] [--quiet]\n"
     "Renders each view as a burst of sharp sub-frames along a random smooth 6-DoF shake and\n"
@@ -58,6 +58,7 @@ PRISM3D_COMMAND("synth", "benchmark scene generator: blur levels, events, ground
                  [](prism3d::app::Args& a) -> int {
                    prism3d::synth::SynthOptions o;
                    o.events = a.flag("events");
+                   o.events_txt = a.flag("events-txt");
                    const bool quiet = a.flag("quiet");
                    a.flag("verbose");
                    const auto out = a.get("out");

@@ -84,28 +84,6 @@ std::vector<double> edi_denominators_binned(const EventBins& bins, double c) {
   return d;
 }
 
-float srgb_to_linear(float v) {
-  v = std::clamp(v, 0.f, 1.f);
-  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-}
-
-float linear_to_srgb(float v) {
-  v = std::clamp(v, 0.f, 1.f);
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.f / 2.4f) - 0.055f;
-}
-
-io::Image image_to_linear(const io::Image& srgb) {
-  io::Image out = srgb;
-  for (float& v : out.data) v = srgb_to_linear(v);
-  return out;
-}
-
-io::Image image_to_srgb(const io::Image& linear) {
-  io::Image out = linear;
-  for (float& v : out.data) v = linear_to_srgb(v);
-  return out;
-}
-
 std::vector<float> luminance(const io::Image& linear) {
   std::vector<float> y(static_cast<std::size_t>(linear.width) * linear.height);
   for (std::size_t i = 0; i < y.size(); ++i) {

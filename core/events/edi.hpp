@@ -19,6 +19,7 @@
 #include "core/events/binning.hpp"
 #include "core/events/contrast_search.hpp"
 #include "core/io/events.hpp"
+#include "core/io/colour.hpp"
 #include "core/io/image.hpp"
 
 namespace prism3d::events {
@@ -65,11 +66,11 @@ std::vector<double> edi_denominators_binned(const EventBins& bins, double c);
 io::Image apply_denominators(const io::Image& blurry_linear, const std::vector<double>& denominators,
                              double saturation_linear);
 
-// sRGB transfer function (IEC 61966-2-1), per component, and for whole images.
-float srgb_to_linear(float v);
-float linear_to_srgb(float v);
-io::Image image_to_linear(const io::Image& srgb);
-io::Image image_to_srgb(const io::Image& linear);
+// sRGB transfer function (IEC 61966-2-1), per component, and for whole images (core/io/colour).
+using io::linear_to_srgb;
+using io::srgb_to_linear;
+inline io::Image image_to_linear(const io::Image& srgb) { return io::to_linear(srgb); }
+inline io::Image image_to_srgb(const io::Image& linear) { return io::to_srgb(linear); }
 // Rec. 709 luminance of a linear RGB image, [y][x].
 std::vector<float> luminance(const io::Image& linear);
 

@@ -1,5 +1,6 @@
 #include "core/io/json.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cctype>
 #include <cmath>
@@ -308,6 +309,17 @@ void dump_value(std::string& out, const Json& v, int indent, int level) {
     case Json::Type::kArray: {
       const auto& a = v.as_array();
       if (a.empty()) { out += "[]"; break; }
+      // Short arrays of scalars (vectors, boxes) stay on one line.
+      const bool flat = a.size() <= 16 && std::all_of(a.begin(), a.end(), [](const Json& e) { return !e.is_array() && !e.is_object(); });
+      if (flat && indent >= 0) {
+        out += '[';
+        for (size_t k = 0; k < a.size(); ++k) {
+          if (k) out += ", ";
+          dump_value(out, a[k], indent, level + 1);
+        }
+        out += ']';
+        break;
+      }
       out += '[';
       for (size_t k = 0; k < a.size(); ++k) {
         if (k) out += indent < 0 ? ", " : ",";

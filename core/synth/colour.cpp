@@ -7,28 +7,6 @@
 
 namespace prism3d::synth {
 
-float srgb_to_linear(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-float linear_to_srgb(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
-io::Image to_linear(const io::Image& srgb) {
-  io::Image out = srgb;
-  for (float& v : out.data) v = srgb_to_linear(v);
-  return out;
-}
-
-io::Image to_srgb(const io::Image& linear) {
-  io::Image out = linear;
-  for (float& v : out.data) v = linear_to_srgb(v);
-  return out;
-}
-
 io::Image mean_image(const std::vector<const io::Image*>& images) {
   if (images.empty()) throw Error("mean_image: no images to average");
   io::Image out;

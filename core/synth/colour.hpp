@@ -2,14 +2,15 @@
 // sRGB <-> linear conversions and the linear-light averaging that forms synthetic motion blur.
 #include <vector>
 
+#include "core/io/colour.hpp"
 #include "core/io/image.hpp"
 
 namespace prism3d::synth {
 
-float srgb_to_linear(float c);
-float linear_to_srgb(float c);
-io::Image to_linear(const io::Image& srgb);
-io::Image to_srgb(const io::Image& linear);
+using io::linear_to_srgb;
+using io::srgb_to_linear;
+using io::to_linear;
+using io::to_srgb;
 // Mean of equally sized linear images (throws prism3d::Error on a size mismatch or empty list).
 io::Image mean_image(const std::vector<const io::Image*>& images);
 // Box-filter downsampling by an integer factor (used on linear images for supersampling).

@@ -254,7 +254,7 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
   io::write_colmap_model_text(test_model, folders[0] / "gt" / "test" / "sparse");
   if (o.events) {
     fs::create_directories(folders[0] / "events");
-    io::write_events_txt(folders[0] / "events" / "events.txt", all_events);
+    if (o.events_txt) io::write_events_txt(folders[0] / "events" / "events.txt", all_events);
     io::write_events_h5(folders[0] / "events" / "events.h5", all_events);
     rep.events = all_events.size();
   }

@@ -30,6 +30,8 @@ struct SynthOptions {
   double gap_s = 0.1;           // dead time between bursts
   int points = 4000;            // GT surface points in gt/sparse/points3D.txt
   bool events = false;
+  // events.txt is ~2x the size of events.h5 (hundreds of MB at default settings): opt-in.
+  bool events_txt = false;
   events::EsimConfig esim{0.2, 0.2, 0.03, 0.02, 0.01, 1e-4, 1e-3};
   // Adaptive sampling: render in between until the `adaptive_quantile` of |ΔL| over pixels is
   // at most adaptive_max_change·C (quantile 1 = the maximum), at most 2^depth intervals.

@@ -48,7 +48,7 @@ MeshBuilder& MeshBuilder::box(const Eigen::Vector3d& m, const Eigen::Vector3d& s
 }
 
 MeshBuilder& MeshBuilder::cylinder(const Eigen::Vector3d& base, double r, double h, double tile,
-                                   int seg) {
+                                   int seg, bool caps) {
   const double circ = 2 * M_PI * r;
   const int b0 = static_cast<int>(points_.size());
   for (int i = 0; i <= seg; ++i) {
@@ -63,7 +63,7 @@ MeshBuilder& MeshBuilder::cylinder(const Eigen::Vector3d& base, double r, double
     tris_.push_back({a, c, d});
     tris_.push_back({a, d, b});
   }
-  for (int cap = 0; cap < 2; ++cap) {
+  for (int cap = 0; caps && cap < 2; ++cap) {
     const Eigen::Vector3d cz = base + Eigen::Vector3d(0, 0, cap ? h : 0);
     const int c = add(cz, 0.5 * r / tile, 0.5 * r / tile);
     const int first = static_cast<int>(points_.size());

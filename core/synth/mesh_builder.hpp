@@ -17,9 +17,9 @@ class MeshBuilder {
                     double tile);
   // Axis-aligned box given its minimum corner and size.
   MeshBuilder& box(const Eigen::Vector3d& min_corner, const Eigen::Vector3d& size, double tile);
-  // Vertical cylinder (z axis) with caps.
+  // Vertical cylinder (z axis), with caps unless it is a surrounding wall (caps = false).
   MeshBuilder& cylinder(const Eigen::Vector3d& base, double radius, double height, double tile,
-                        int segments = 48);
+                        int segments = 48, bool caps = true);
   // Ellipsoid with semi-axes r; the texture wraps `repeats` times around.
   MeshBuilder& ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& r, double repeats,
                          int segments = 48);

@@ -122,9 +122,9 @@ Scene make_object(std::uint64_t seed) {
   }
   // A surrounding wall: a textured background instead of a flat colour.
   MeshBuilder wall;
-  wall.cylinder({0, 0, 0}, 7.0, 3.5, 1.5, 96);
+  wall.cylinder({0, 0, 0}, 7.0, 3.5, 1.5, 96, false);
   add(s, wall, bricks);
-  add(s, MeshBuilder().cylinder({0, 0, 0}, 6.6, 1.2, 1.0, 96), hedge);
+  add(s, MeshBuilder().cylinder({0, 0, 0}, 6.6, 1.2, 1.0, 96, false), hedge);
   s.background = {0.62, 0.72, 0.86};
   s.path = [](double u) {
     const double az = 2 * M_PI * u;

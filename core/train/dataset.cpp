@@ -8,27 +8,13 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/io/scene.hpp"
+#include "core/sfm/initialize.hpp"
 
 namespace prism3d::train {
 namespace fs = std::filesystem;
 
 namespace {
-
-bool is_image_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
-}
-
-std::vector<fs::path> list_images(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw Error(dir.string() + ": no such image folder");
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && is_image_file(e.path())) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  if (out.empty()) throw Error(dir.string() + ": contains no PNG/JPEG images");
-  return out;
-}
 
 render::Camera pinhole_from(const math::CameraIntrinsics& c, const fs::path& where) {
   render::Camera cam;
@@ -65,30 +51,15 @@ render::Camera scaled(render::Camera cam, int factor, int width, int height) {
   return cam;
 }
 
-std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> read_subframes(
+std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> subframes_per_view(
     const fs::path& file, const std::vector<TrainView>& views) {
   std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> out(views.size());
-  std::ifstream f(file);
-  if (!f) return out;
-  std::map<std::string, size_t> index;
-  for (size_t i = 0; i < views.size(); ++i) index[views[i].name] = i;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(f, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    std::string name;
-    double u, tx, ty, tz, qx, qy, qz, qw;
-    if (!(ss >> name >> u >> tx >> ty >> tz >> qx >> qy >> qz >> qw))
-      throw Error(file.string() + ":" + std::to_string(lineno) +
-                  ": expected `NAME u tx ty tz qx qy qz qw`");
-    auto it = index.find(name);
-    if (it == index.end()) continue;
-    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    T.block<3, 3>(0, 0) = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-    T.block<3, 1>(0, 3) = Eigen::Vector3d(tx, ty, tz);
-    out[it->second].emplace_back(u, T);
+  if (!fs::exists(file)) return out;
+  auto all = io::read_subframes(file);
+  for (size_t i = 0; i < views.size(); ++i) {
+    auto it = all.find(views[i].name);
+    if (it == all.end()) continue;
+    for (const auto& sf : it->second) out[i].emplace_back(sf.u, sf.c2w);
   }
   return out;
 }
@@ -131,7 +102,17 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
   ds.init_method = init;
 
   fs::path model_dir;
-  if (init == "import") {
+  bool have_model = false;
+  if (init == "builtin" || init == "colmap") {
+    // Robust initialisation runs here (dense-flow SfM, or COLMAP as the baseline); the result is
+    // kept in RUN/sparse by the run outputs.
+    sfm::InitOptions so;
+    so.method = init == "builtin" ? sfm::InitMethod::kBuiltin : sfm::InitMethod::kColmap;
+    sfm::InitResult r = sfm::initialize(scene, so);
+    ds.init_model = std::move(r.model);
+    model_dir = scene / "images";
+    have_model = true;
+  } else if (init == "import") {
     model_dir = io::find_colmap_model_dir(scene);
     if (model_dir.empty())
       throw Error(scene.string() + ": --init import needs a COLMAP/VGGSfM model in sparse/0 or sparse/");
@@ -139,12 +120,10 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
     model_dir = scene / "gt" / "sparse";
     if (!fs::is_directory(model_dir))
       throw Error(scene.string() + ": --init gt-oracle needs gt/sparse (ground-truth model)");
-  } else if (init == "builtin" || init == "colmap") {
-    throw Error("--init " + init + " is not available in this build yet; use --init import or gt-oracle");
   } else {
-    throw Error("--init: unknown method '" + init + "' (import | gt-oracle)");
+    throw Error("--init: unknown method '" + init + "' (builtin | colmap | import | gt-oracle)");
   }
-  ds.init_model = io::read_colmap_model(model_dir);
+  if (!have_model) ds.init_model = io::read_colmap_model(model_dir);
   const auto& model = ds.init_model;
   if (model.cameras.empty()) throw Error(model_dir.string() + ": model has no cameras");
 
@@ -152,7 +131,10 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
   for (const auto& [id, im] : model.images) by_name[im.name] = &im;
 
   std::optional<render::Camera> full_cam;
-  for (const auto& path : list_images(scene / "images")) {
+  const auto image_paths = io::list_images(scene / "images");
+  if (image_paths.empty())
+    throw Error((scene / "images").string() + ": missing, or contains no PNG/JPEG images");
+  for (const auto& path : image_paths) {
     const std::string name = path.filename().string();
     auto it = by_name.find(name);
     if (it == by_name.end()) continue;  // not registered by the initialiser: not trained on
@@ -205,7 +187,7 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
     }
     if (!ds.gt.has_poses) ds.gt.T_wc.clear();
   }
-  ds.gt.subframes = read_subframes(scene / "gt" / "subframes.txt", ds.views);
+  ds.gt.subframes = subframes_per_view(scene / "gt" / "subframes.txt", ds.views);
   fs::path test_sparse = scene / "gt" / "test" / "sparse";
   if (fs::is_directory(test_sparse) && fs::is_directory(scene / "gt" / "test" / "images")) {
     io::ColmapModel test = io::read_colmap_model(test_sparse);

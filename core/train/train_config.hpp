@@ -16,7 +16,7 @@ struct TrainConfig {
   bool recentre = false;
   std::string densify = "mcmc";   // mcmc | adc
   int cap_max = 250000;
-  std::string init = "import";    // builtin | colmap | import | gt-oracle
+  std::string init = "builtin";   // builtin | colmap | import | gt-oracle
   bool events = false;
   bool event_loss = false;
   int sh_degree = 3;

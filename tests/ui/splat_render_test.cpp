@@ -86,7 +86,8 @@ TEST(DepthSort, MillionGaussiansBackToFront) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("radix depth sort of %zu Gaussians: %.1f ms\n", in.count, ms);
   ASSERT_EQ(order.size(), in.count);  // all in front of the near plane
-  for (size_t i = 1; i < order.size(); ++i) ASSERT_GE(means[3 * order[i - 1] + 2], means[3 * order[i] + 2]);
+  auto z = [&](size_t k) { return means[3 * order[k] + 2] + in.view_t_z; };  // the sort key, in float
+  for (size_t i = 1; i < order.size(); ++i) ASSERT_GE(z(i - 1), z(i));
 }
 
 }  // namespace

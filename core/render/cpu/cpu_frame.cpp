@@ -89,6 +89,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   f.tiles_x = (cam.width + splat::kTile - 1) / splat::kTile;
   f.tiles_y = (cam.height + splat::kTile - 1) / splat::kTile;
   f.splats.resize(n);
+  f.proj.resize(n);
   f.visible.assign(n, 0);
   f.radius.assign(n, 0.f);
   f.depth_key.resize(n);
@@ -132,6 +133,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     std::memcpy(&bits, &s.z, 4);
     depth_key[i] = bits;
     binned[i] = 1;
+    f.proj[i] = pr;
   }
 
   auto& order = f.order;
@@ -166,14 +168,19 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   auto chunk_begin = [&](int k) { return n_order * std::size_t(k) / std::size_t(n_chunks); };
   f.chunk_counts.assign(std::size_t(n_chunks) * n_tiles, 0);
   f.g_offsets.assign(n + 1, 0);
+  // The counting pass records each chunk's (Gaussian, tile) pairs in order, so the filling
+  // pass replays them instead of repeating the ellipse tests.
+  if (f.chunk_tiles.size() < std::size_t(n_chunks)) f.chunk_tiles.resize(n_chunks);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int k = 0; k < n_chunks; ++k) {
     uint32_t* cnt = f.chunk_counts.data() + std::size_t(k) * n_tiles;
+    std::vector<uint32_t>& tiles = f.chunk_tiles[k];
+    tiles.clear();
     for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
       const uint32_t id = order[o];
-      uint32_t ng = 0;
-      for_each_tile(id, [&](int t) { ++cnt[t], ++ng; });
-      f.g_offsets[id + 1] = ng;
+      const std::size_t before = tiles.size();
+      for_each_tile(id, [&](int t) { ++cnt[t], tiles.push_back(uint32_t(t)); });
+      f.g_offsets[id + 1] = uint32_t(tiles.size() - before);
     }
   }
   f.tile_offsets.assign(n_tiles + 1, 0);
@@ -190,18 +197,19 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   for (std::size_t i = 0; i < n; ++i) f.g_offsets[i + 1] += f.g_offsets[i];
   const uint32_t n_isect = f.tile_offsets[n_tiles];
   f.tile_list.resize(n_isect);
-  f.g_slots.resize(n_isect);
+  f.list_to_g.resize(n_isect);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int k = 0; k < n_chunks; ++k) {
     uint32_t* cursor = f.chunk_counts.data() + std::size_t(k) * n_tiles;
+    const uint32_t* tiles = f.chunk_tiles[k].data();
+    std::size_t q = 0;
     for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
       const uint32_t id = order[o];
-      uint32_t j = f.g_offsets[id];
-      for_each_tile(id, [&](int t) {
-        const uint32_t slot = cursor[t]++;
+      for (uint32_t j = f.g_offsets[id]; j < f.g_offsets[id + 1]; ++j) {
+        const uint32_t slot = cursor[tiles[q++]]++;
         f.tile_list[slot] = id;
-        f.g_slots[j++] = slot;
-      });
+        f.list_to_g[slot] = j;
+      }
     }
   }
 }

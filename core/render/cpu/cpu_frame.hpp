@@ -19,8 +19,9 @@ struct CpuFrame final : RenderState {
   std::vector<float> radius;          // [N]
   std::vector<uint32_t> tile_offsets; // [tiles + 1] into tile_list
   std::vector<uint32_t> tile_list;    // Gaussian ids per tile, front to back
-  std::vector<uint32_t> g_offsets;    // [N + 1] into g_slots
-  std::vector<uint32_t> g_slots;      // per Gaussian, its tile_list positions in tile order
+  std::vector<uint32_t> g_offsets;    // [N + 1]: Gaussian i owns rows [g_offsets[i], g_offsets[i+1])
+  std::vector<uint32_t> list_to_g;    // [tile_list] that row, in tile order per Gaussian
+  std::vector<splat::Projection<float>> proj;  // [N], valid where binned: backward's input
   std::vector<float> t_final;         // [H][W]
   std::vector<int32_t> n_contrib;     // [H][W]
 
@@ -30,6 +31,7 @@ struct CpuFrame final : RenderState {
   };
   std::vector<TileSpan> span;
   std::vector<uint32_t> depth_key, order, sort_tmp, chunk_counts;
+  std::vector<std::vector<uint32_t>> chunk_tiles;  // per binning chunk: tiles of its pairs
   std::vector<uint8_t> binned;
 };
 

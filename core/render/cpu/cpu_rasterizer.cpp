@@ -164,7 +164,8 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int t = 0; t < n_tiles; ++t) {
     const cpu::TileJob job = tile_job(*f, t);
-    cpu::TileGradOut out{slots.data() + std::size_t(f->tile_offsets[t]) * cpu::kSlotFloats, {}};
+    // Each Gaussian's slots are written next to each other, so the reduction below streams.
+    cpu::TileGradOut out{slots.data(), f->list_to_g.data() + f->tile_offsets[t], {}};
     if (avx512_) cpu::backward_tile_avx512(job, img, tgin, out);
     else cpu::backward_tile_avx2(job, img, tgin, out);
     for (int ch = 0; ch < 3; ++ch) tile_bg[3 * t + ch] = out.d_bg[ch];
@@ -199,14 +200,15 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
       if (j0 == j1) continue;
       splat::ScreenGrad<float> sg;
       for (uint32_t j = j0; j < j1; ++j) {
-        const float* s = slots.data() + std::size_t(f->g_slots[j]) * cpu::kSlotFloats;
+        const float* s = slots.data() + std::size_t(j) * cpu::kSlotFloats;
         sg.mean2d[0] += s[0], sg.mean2d[1] += s[1];
         sg.conic[0] += s[2], sg.conic[1] += s[3], sg.conic[2] += s[4];
         sg.opacity += s[5];
         sg.color[0] += s[6], sg.color[1] += s[7], sg.color[2] += s[8];
         sg.depth += s[9];
       }
-      const auto pr = splat::project<float>(g, i, c, opt.near_plane, opt.far_plane, opt.eps2d);
+      // Only binned Gaussians have slots, and forward kept their projection.
+      const splat::Projection<float>& pr = f->proj[i];
       acc += splat::projection_backward<float>(g, i, c, pr, opt.sh_degree, sg, grads)
                  .cast<double>();
       if (stats) stats->mean2d_grad_norm[i] += std::hypot(sg.mean2d[0], sg.mean2d[1]);

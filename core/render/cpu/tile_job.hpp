@@ -46,7 +46,8 @@ struct TileGradIn {
 inline constexpr int kSlotFloats = 10;
 
 struct TileGradOut {
-  float* slots;           // [count][kSlotFloats] for this tile's list
+  float* slots;           // [rows][kSlotFloats] of the whole frame
+  const uint32_t* row;    // [count]: the slot row of each list entry (grouped by Gaussian)
   double d_bg[3];         // sum over the tile's pixels of T_final * dL/dC
 };
 

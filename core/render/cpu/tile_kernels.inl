@@ -36,13 +36,14 @@ struct ChunkRange {
 };
 
 template <int kL>
-inline ChunkRange row_chunks(const Splat& s, float dyf, const TileJob& job) {
+// inv_a = 1 / s.a, hoisted out of the row loop (the margin absorbs its rounding).
+inline ChunkRange row_chunks(const Splat& s, float dyf, float inv_a, const TileJob& job) {
   constexpr int kCpr = 16 / kL;
   const float tau = s.pad[0] * 1.0001f + 1e-4f;
   const float disc = dyf * dyf * (s.b * s.b - s.a * s.c) + 2.f * s.a * tau;
   if (disc < 0.f) return {0, 0};
-  const float half = __builtin_sqrtf(disc) / s.a;
-  const float centre = s.mx + s.b * dyf / s.a;
+  const float half = __builtin_sqrtf(disc) * inv_a;
+  const float centre = s.mx + s.b * dyf * inv_a;
   const float margin = 0.01f + 1e-4f * (half + __builtin_fabsf(centre - s.mx));
   const float lo = centre - half - margin - float(job.x0) - 0.5f;  // in tile pixel units
   const float hi = centre + half + margin - float(job.x0) - 0.5f;
@@ -89,9 +90,10 @@ void forward_tile_impl(const TileJob& job, const TileImages& img) {
     const F mx = V::set1(s.mx), a2 = V::set1(0.5f * s.a), op = V::set1(s.opacity);
     const F colr = V::set1(s.r), colg = V::set1(s.g), colb = V::set1(s.bl), z = V::set1(s.z);
     const F kv = V::set1(float(k + 1));
+    const float inv_a = 1.f / s.a;
     for (int row = rr.r0; row <= rr.r1; ++row) {
       const float dyf = s.my - (float(job.y0 + row) + 0.5f);
-      const ChunkRange cr_ = row_chunks<L>(s, dyf, job);
+      const ChunkRange cr_ = row_chunks<L>(s, dyf, inv_a, job);
       if (cr_.c0 >= cr_.c1) continue;
       const F bdy = V::set1(s.b * dyf), cdy = V::set1(0.5f * s.c * dyf * dyf);
       for (int cc = cr_.c0; cc < cr_.c1; ++cc) {
@@ -183,9 +185,9 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
   const F max_alpha = V::set1(kMaxAlphaF), min_alpha = V::set1(kMinAlphaF);
   const F one = V::set1(1.f), zero = V::zero(), half = V::set1(0.5f);
   for (int k = job.count - 1; k >= k_max; --k)
-    for (int j = 0; j < kSlotFloats; ++j) out.slots[k * kSlotFloats + j] = 0.f;
+    for (int j = 0; j < kSlotFloats; ++j) out.slots[long(out.row[k]) * kSlotFloats + j] = 0.f;
   for (int k = k_max - 1; k >= 0; --k) {
-    float* slot = out.slots + k * kSlotFloats;
+    float* slot = out.slots + long(out.row[k]) * kSlotFloats;
     if (k >= kPrefetch) __builtin_prefetch(&job.splats[job.list[k - kPrefetch]]);
     const Splat& s = job.splats[job.list[k]];
     const RowRange<V> rr = rows_of<V>(s, job);
@@ -196,9 +198,10 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
     const F colr = V::set1(s.r), colg = V::set1(s.g), colb = V::set1(s.bl), z = V::set1(s.z);
     const F kv = V::set1(float(k));
     const float kf = float(k);
+    const float inv_a = 1.f / s.a;
     for (int row = rr.r0; row <= rr.r1; ++row) {
       const float dyf = s.my - (float(job.y0 + row) + 0.5f);
-      const ChunkRange cr_ = row_chunks<L>(s, dyf, job);
+      const ChunkRange cr_ = row_chunks<L>(s, dyf, inv_a, job);
       if (cr_.c0 >= cr_.c1) continue;
       const F dy = V::set1(dyf);
       const F bdy = V::set1(s.b * dyf), cdy = V::set1(0.5f * s.c * dyf * dyf);

@@ -43,6 +43,7 @@ SynthOptions tiny(const fs::path& out) {
   o.texture_size = 128;
   o.points = 300;
   o.events = true;
+  o.events_txt = true;
   o.seed = 5;
   o.shake_rot_deg = 3.0;
   return o;
