@@ -21,7 +21,9 @@ void print_metrics(const fs::path& run) {
     const io::Json* v = g ? g->find(key) : nullptr;
     return v && v->is_number() ? v->as_number() : NAN;
   };
-  std::printf("\nPRISM3D demo results (%s)\n", run.string().c_str());
+  const io::Json* cfg = m.find("config");
+  std::printf("\nPRISM3D demo results (%s, init %s)\n", run.string().c_str(),
+              cfg ? cfg->string_or("init", "?").c_str() : "?");
   std::printf("  deblurring  : PSNR %.2f dB (blurry input %.2f dB), SSIM %.3f (input %.3f)\n",
               num("deblur", "psnr"), num("deblur", "input_psnr"), num("deblur", "ssim"), num("deblur", "input_ssim"));
   std::printf("  novel views : PSNR %.2f dB, after test-pose refinement %.2f dB\n", num("novel", "psnr"),
@@ -53,13 +55,15 @@ int demo_main(Args& a) {
   if (!quiet) so.progress = [](const std::string& line) { std::fprintf(stderr, "synth: %s\n", line.c_str()); };
 
   train::TrainConfig tc;
-  tc.iterations = 1500;
+  tc.iterations = 3000;
   tc.downsample = 1;
   tc.checkpoint_every = 500;
   tc.cap_max = 30000;
   tc.nvs_pose_steps = 100;
-  // The builtin dense-flow SfM initialises from the blurry images themselves (no ground truth).
-  tc.init = "builtin";
+  // Oracle initialisation (gt/sparse poses + points, the paper's "*" rows): the builtin dense-flow
+  // SfM does not yet register this small, strongly blurred scene reliably (see the README), and
+  // a wrong start would hide what the blur model does. `--init builtin` runs it anyway.
+  tc.init = "gt-oracle";
   tc = parse_train_options(a, tc);
   a.finish();
 

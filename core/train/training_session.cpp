@@ -117,8 +117,12 @@ void TrainingSession::init_common() {
   if (config_.densify == "mcmc") {
     McmcOptions o;
     o.cap_max = static_cast<size_t>(config_.cap_max);
-    // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500.
-    o.refine_stop = std::max(0, config_.iterations - 1000);
+    // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500 for the
+    // 7k default; shorter runs keep the same proportions so they still grow.
+    const int T = config_.iterations;
+    o.refine_start = std::min(500, T / 14);
+    o.refine_stop = T >= 7000 ? T - 1000 : static_cast<int>(T * 6 / 7);
+    o.noise_stop_before_end = std::min(500, T / 14);
     strategy_ = std::make_unique<McmcStrategy>(o);
   } else {
     strategy_ = std::make_unique<AdcStrategy>();

@@ -110,23 +110,32 @@ std::vector<train::ImageTrajectory> read_tum_trajectories(const fs::path& file) 
   std::ifstream in(file);
   if (!in) throw Error(file.string() + ": cannot open");
   std::map<int, std::vector<std::pair<double, Eigen::Matrix4d>>> per_image;
+  std::map<int, std::string> names;
   std::string line;
   int lineno = 0;
+  int current = -1;  // from a `# K NAME` line (what prism3d writes): t = K + u with u = 1 is still image K
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      std::istringstream hs(line.substr(1));
+      int k;
+      std::string name;
+      if (hs >> k >> name) current = k, names[k] = name;
+      continue;
+    }
     std::istringstream ss(line);
     double t, v[7];
     if (!(ss >> t >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6]))
       throw Error(file.string() + ":" + std::to_string(lineno) + ": expected 't tx ty tz qx qy qz qw'");
-    const int k = static_cast<int>(std::floor(t + 1e-9));
+    const int k = current >= 0 ? current : static_cast<int>(std::floor(t + 1e-9));
     per_image[k].emplace_back(t - k, pose_from_tum(v));
   }
   std::vector<train::ImageTrajectory> out;
   for (auto& [k, poses] : per_image) {
     std::stable_sort(poses.begin(), poses.end(), [](auto& a, auto& b) { return a.first < b.first; });
     train::ImageTrajectory tr;
-    tr.name = "image " + std::to_string(k);
+    tr.name = names.count(k) ? names[k] : "image " + std::to_string(k);
     for (auto& p : poses) tr.virtual_poses.push_back(p.second);
     tr.init_pose = tr.virtual_poses[tr.virtual_poses.size() / 2];
     out.push_back(std::move(tr));

@@ -89,7 +89,6 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   f.tiles_x = (cam.width + splat::kTile - 1) / splat::kTile;
   f.tiles_y = (cam.height + splat::kTile - 1) / splat::kTile;
   f.splats.resize(n);
-  f.proj.resize(n);
   f.visible.assign(n, 0);
   f.radius.assign(n, 0.f);
   f.depth_key.resize(n);
@@ -133,7 +132,6 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     std::memcpy(&bits, &s.z, 4);
     depth_key[i] = bits;
     binned[i] = 1;
-    f.proj[i] = pr;
   }
 
   auto& order = f.order;
@@ -163,7 +161,9 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   // Binning in contiguous chunks of the depth order: per-chunk tile counts give every chunk its
   // own write cursors, so the lists come out in depth order whatever the number of chunks.
   const int n_tiles = f.tiles_x * f.tiles_y;
-  const int n_chunks = std::max(1, threads);
+  // More chunks than threads, taken dynamically: the front of the depth order holds the
+  // near, large splats, so equal-length chunks carry very unequal work.
+  const int n_chunks = threads <= 1 ? 1 : 8 * threads;
   const std::size_t n_order = order.size();
   auto chunk_begin = [&](int k) { return n_order * std::size_t(k) / std::size_t(n_chunks); };
   f.chunk_counts.assign(std::size_t(n_chunks) * n_tiles, 0);
@@ -171,7 +171,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   // The counting pass records each chunk's (Gaussian, tile) pairs in order, so the filling
   // pass replays them instead of repeating the ellipse tests.
   if (f.chunk_tiles.size() < std::size_t(n_chunks)) f.chunk_tiles.resize(n_chunks);
-#pragma omp parallel for num_threads(threads) schedule(static, 1)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int k = 0; k < n_chunks; ++k) {
     uint32_t* cnt = f.chunk_counts.data() + std::size_t(k) * n_tiles;
     std::vector<uint32_t>& tiles = f.chunk_tiles[k];
@@ -198,7 +198,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   const uint32_t n_isect = f.tile_offsets[n_tiles];
   f.tile_list.resize(n_isect);
   f.list_to_g.resize(n_isect);
-#pragma omp parallel for num_threads(threads) schedule(static, 1)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int k = 0; k < n_chunks; ++k) {
     uint32_t* cursor = f.chunk_counts.data() + std::size_t(k) * n_tiles;
     const uint32_t* tiles = f.chunk_tiles[k].data();

@@ -21,7 +21,6 @@ struct CpuFrame final : RenderState {
   std::vector<uint32_t> tile_list;    // Gaussian ids per tile, front to back
   std::vector<uint32_t> g_offsets;    // [N + 1]: Gaussian i owns rows [g_offsets[i], g_offsets[i+1])
   std::vector<uint32_t> list_to_g;    // [tile_list] that row, in tile order per Gaussian
-  std::vector<splat::Projection<float>> proj;  // [N], valid where binned: backward's input
   std::vector<float> t_final;         // [H][W]
   std::vector<int32_t> n_contrib;     // [H][W]
 
