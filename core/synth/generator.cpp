@@ -267,7 +267,8 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
           link_or_copy(folders[0] / sub / file, f / sub / file);
       if (o.events)
         for (const char* file : {"events.txt", "events.h5"})
-          link_or_copy(folders[0] / "events" / file, f / "events" / file);
+          if (fs::exists(folders[0] / "events" / file))
+            link_or_copy(folders[0] / "events" / file, f / "events" / file);
     }
     // Sub-frame poses and exposure windows of the L central sub-frames.
     const int first = (F - L) / 2;
