@@ -1,6 +1,8 @@
 // `prism3d demo`: the embedded default job. Synthesises a small motion-blurred scene, trains
 // PRISM3D on it, writes a run folder and prints what deblurring gained.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 
@@ -39,7 +41,7 @@ void print_metrics(const fs::path& run) {
 int demo_main(Args& a) {
   const fs::path out = a.get_or("out", "out/demo");
   const bool quiet = a.flag("quiet");
-  a.flag("headless");
+  const bool headless = a.flag("headless");
   a.flag("verbose");
   synth::SynthOptions so;
   so.out = out / "scene";
@@ -75,6 +77,14 @@ int demo_main(Args& a) {
   if (!quiet) std::fprintf(stderr, "demo: training on %s -> %s\n", tc.scene.c_str(), tc.out.c_str());
   run_training(tc, quiet);
   print_metrics(tc.out);
+  // With a display and a studio build, open the finished run in the studio.
+  const auto& cmds = command_registry();
+  const bool have_view = std::any_of(cmds.begin(), cmds.end(), [](const Command& c) { return c.name == "view"; });
+  if (!headless && std::getenv("DISPLAY") && have_view) {
+    std::fprintf(stderr, "demo: opening the studio (close the window to finish)\n");
+    const std::string cmd = "\"" + fs::read_symlink("/proc/self/exe").string() + "\" view \"" + tc.out + "\"";
+    return std::system(cmd.c_str()) == 0 ? 0 : 1;
+  }
   return 0;
 }
 
