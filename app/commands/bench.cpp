@@ -211,23 +211,34 @@ int bench_raster(Args& a) {
   return 0;
 }
 
+}  // namespace
+
+// In bench_train.cpp.
+int bench_train(Args& a);
+
+namespace {
+
 const std::map<std::string, std::function<int(Args&)>>& benches() {
   static const std::map<std::string, std::function<int(Args&)>> kBenches = {
       {"raster", bench_raster},
+      {"train", bench_train},
   };
   return kBenches;
 }
 
 }  // namespace
 
-PRISM3D_COMMAND("bench", "benchmarks (raster); one JSON line per configuration",
+PRISM3D_COMMAND("bench", "benchmarks (raster, train); one JSON line per configuration",
                  "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
                  "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
                  "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
                  "                            [--isa auto|avx2|avx512]\n"
                  "  Renders a fixed seeded room-like scene; prints median forward,\n"
                  "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
-                 "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.",
+                 "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
+                 "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
+                 "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
+                 "  Seconds per training iteration (median, min) at each number of virtual views.",
                  [](Args& a) -> int {
                    const std::string what = a.positional(0, "benchmark name");
                    auto it = benches().find(what);
