@@ -93,7 +93,8 @@ io::Image downsample_image(const io::Image& image, int factor) {
   return out;
 }
 
-TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample) {
+TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample,
+                                const fs::path& model_override) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -103,7 +104,9 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
 
   fs::path model_dir;
   bool have_model = false;
-  if (init == "builtin" || init == "colmap") {
+  if (!model_override.empty()) {
+    model_dir = model_override;
+  } else if (init == "builtin" || init == "colmap") {
     // Robust initialisation runs here (dense-flow SfM, or COLMAP as the baseline); the result is
     // kept in RUN/sparse by the run outputs.
     sfm::InitOptions so;

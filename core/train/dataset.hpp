@@ -47,8 +47,10 @@ struct TrainDataset {
 
 // init: "import" (SCENE/sparse[/0]) or "gt-oracle" (gt/sparse: the oracle baseline that reads
 // ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error naming the file.
+// model_override: read the initial model from there instead of running `init` again (a resumed
+// or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
 TrainDataset load_train_dataset(const std::filesystem::path& scene, const std::string& init,
-                                int downsample);
+                                int downsample, const std::filesystem::path& model_override = {});
 
 // Camera-to-world from a COLMAP world-to-camera (qvec w,x,y,z; tvec) and back.
 Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& qvec, const Eigen::Vector3d& tvec);

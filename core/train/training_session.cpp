@@ -52,11 +52,17 @@ void subsample_points(std::vector<Eigen::Vector3d>& pts, std::vector<std::array<
   rgb.swap(c2);
 }
 
+std::filesystem::path resumed_model_dir(const TrainConfig& c) {
+  if (c.resume.empty()) return {};
+  std::filesystem::path p = std::filesystem::path(c.resume) / "sparse";
+  return std::filesystem::is_directory(p) ? p : std::filesystem::path();
+}
+
 }  // namespace
 
 TrainingSession::TrainingSession(TrainConfig config)
-    : TrainingSession(config, load_train_dataset(config.scene,
-                                                 config.init, config.downsample)) {}
+    : TrainingSession(config, load_train_dataset(config.scene, config.init, config.downsample,
+                                                 resumed_model_dir(config))) {}
 
 TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
     : config_(std::move(config)), dataset_(std::move(dataset)), rng_(config_.seed) {
