@@ -6,16 +6,12 @@
 #include <numeric>
 
 #include "core/common/error.hpp"
+#include "core/common/hash.hpp"
 
 namespace prism3d::events {
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+std::uint64_t splitmix64(std::uint64_t x) { return prism3d::splitmix64(x); }
 
 // A standard normal that is a pure function of its key (Box-Muller on two hashed uniforms).
 double hashed_normal(std::uint64_t key) {

@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/hash.hpp"
+
 namespace prism3d::synth {
 namespace {
 
-std::uint64_t hash64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+std::uint64_t hash64(std::uint64_t x) { return prism3d::splitmix64(x); }
 double hash01(std::uint64_t seed, std::int64_t i, std::int64_t j) {
   return (hash64(seed ^ hash64(static_cast<std::uint64_t>(i) * 73856093ull ^
                                static_cast<std::uint64_t>(j) * 19349663ull)) >> 11) *
