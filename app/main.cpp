@@ -1,6 +1,9 @@
 // prism3d: one executable, git-style subcommands (../shared/docs/CLI.md).
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -27,10 +30,21 @@ void print_help() {
   std::printf("\ncommon options: --quiet, --verbose, --threads N\n");
 }
 
+// libgomp reads its wait policy once, when it is loaded, and by default spins idle workers:
+// on this 2-core machine under load that spinning took 65 % of a training iteration (perf), and
+// it starves the studio's GUI thread. Unless the user chose a policy, run again with passive
+// waiting (measured: 67 ms vs 367 ms per n=15 iteration with 11 other jobs running).
+void prefer_passive_openmp(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::execv("/proc/self/exe", argv);  // returns only on failure: carry on with the default policy
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace prism3d::app;
+  prefer_passive_openmp(argv);
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
       std::string(argv[1]) == "help") {
     print_help();

@@ -18,3 +18,19 @@ if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
 else
   run "$@"
 fi
+# PRISM3D_CI_SANITIZE=1 (set by .ci/run): also build a small subset in build-asan/ with ASan +
+# UBSan (PRISM3D_SANITIZE) and run it: the parsers (test_core_io) and the maths (test_core_math),
+# about 8 minutes on 2 cores. Any sanitizer report fails the run. PRISM3D_SANITIZE_TARGETS
+# overrides the subset (space-separated test binaries).
+if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
+  targets=(${PRISM3D_SANITIZE_TARGETS:-test_core_io test_core_math})
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM3D_SANITIZE=ON -DPRISM3D_GUI=OFF \
+    -DPRISM3D_CUDA=OFF
+  cmake --build build-asan --target "${targets[@]}" -j"${JOBS:-$(nproc)}"
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+  for t in "${targets[@]}"; do
+    echo "sanitize: $t"
+    build-asan/tests/"$t" --gtest_brief=1
+  done
+fi

@@ -84,11 +84,17 @@ void main() {
   float b = dot(j0, Cj1);
   float c = dot(j1, Cj1) + u_eps2d;
   float det = a * c - b * b;
-  if (det <= 0.0) { cull(); return; }
+  if (!(det > 0.0)) { cull(); return; }  // also NaN (a diverged Gaussian)
   float mid = 0.5 * (a + c);
   float lambda = mid + sqrt(max(0.1, mid * mid - det));
   float r = ceil(3.0 * sqrt(lambda));
   vec2 m = vec2(fx * p.x / z + cx, fy * p.y / z + cy);
+  // Non-finite or absurd quads (a Gaussian that diverged during training) stalled llvmpipe for
+  // minutes per frame; nothing finite and on screen is dropped by this.
+  if (isnan(r) || isinf(r) || r > 1.0e5 || any(isnan(m)) || any(isinf(m)) || any(greaterThan(abs(m), vec2(1.0e6)))) {
+    cull();
+    return;
+  }
   vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
   vec2 pix = m + corner * r;
   gl_Position = vec4(2.0 * pix.x / u_size.x - 1.0, 1.0 - 2.0 * pix.y / u_size.y, 0.0, 1.0);

@@ -10,6 +10,14 @@ prism3d_add_tests(core/train prism3d_train)
 prism3d_add_tests(core/sfm prism3d_sfm)
 prism3d_add_tests(core/synth prism3d_synth)
 prism3d_add_tests(app prism3d_core)
+# End-to-end reliability (crash safety under SIGKILL, bad inputs through the CLI): they run the
+# real `prism3d` executable. The checkpoint reader is compiled in so that the test itself needs
+# only io (not the trainer and SfM libraries).
+prism3d_add_tests(reliability prism3d_io)
+if(TARGET test_reliability)
+  target_sources(test_reliability PRIVATE ${PROJECT_SOURCE_DIR}/core/train/checkpoint.cpp)
+  add_dependencies(test_reliability prism3d)
+endif()
 if(PRISM3D_GUI)
   prism3d_add_tests(ui prism3d_ui prism3d_context)
 endif()

@@ -32,8 +32,7 @@ add_custom_command(
 
 file(GLOB_RECURSE ui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ui_srcs EXCLUDE REGEX "/third_party/")
-# The trainer-backed scene source is its own small library (prism3d_ui_trainer), built only once
-# core/train/trainer.cpp exists, so prism3d_ui and its tests never wait on the training code.
+# The trainer-backed scene source is built only once core/train/trainer.cpp exists.
 list(FILTER ui_srcs EXCLUDE REGEX "/scene/trainer_source\\.cpp$")
 set(PRISM3D_HAVE_TRAINER OFF)
 if(EXISTS ${PROJECT_SOURCE_DIR}/core/train/trainer.cpp)
@@ -59,9 +58,11 @@ target_include_directories(prism3d_ui PRIVATE /usr/include/imgui/backends)
 target_link_libraries(prism3d_ui PUBLIC prism3d_glad PkgConfig::IMGUI prism3d_render prism3d_io
   ${OpenCV_LIBS} Threads::Threads)
 if(PRISM3D_HAVE_TRAINER)
-  add_library(prism3d_ui_trainer STATIC ${CMAKE_CURRENT_SOURCE_DIR}/scene/trainer_source.cpp)
-  target_link_libraries(prism3d_ui_trainer PUBLIC prism3d_ui prism3d_train)
-  target_compile_definitions(prism3d_ui_trainer PUBLIC PRISM3D_HAVE_TRAINER=1)
+  # Part of prism3d_ui itself, so every user of the ui (prism3d view/screenshot, the tests) gets
+  # live training; a separate library was linked by nothing, leaving `view SCENE` without it.
+  target_sources(prism3d_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scene/trainer_source.cpp)
+  target_link_libraries(prism3d_ui PUBLIC prism3d_train)
+  target_compile_definitions(prism3d_ui PUBLIC PRISM3D_HAVE_TRAINER=1)
 endif()
 if(PRISM3D_HAVE_CPU_RASTERIZER)
   target_compile_definitions(prism3d_ui PUBLIC PRISM3D_HAVE_CPU_RASTERIZER=1)

@@ -24,8 +24,27 @@ void place(float x, float y, float w, float h) {
 
 Studio::Studio(std::shared_ptr<SceneSource> source) : source_(std::move(source)) {}
 
+void Studio::handle_keys(const train::Snapshot& snap) {
+  if (ImGui::GetIO().WantTextInput) return;
+  // ImGui 1.86: keys are indices into KeysDown set by the platform backend; -1 (headless) is never down.
+  auto pressed = [](ImGuiKey k, bool repeat) { return ImGui::IsKeyPressed(ImGui::GetKeyIndex(k), repeat); };
+  if (pressed(ImGuiKey_Escape, false)) state_.quit_requested = true;
+  if (pressed(ImGuiKey_Space, false) && source_->trainable()) {
+    if (snap.state == train::TrainerState::kRunning) {
+      source_->pause();
+    } else if (snap.state == train::TrainerState::kPaused) {
+      source_->resume();
+    } else if (source_->can_start()) {
+      source_->start();
+    }
+  }
+  if (pressed(ImGuiKey_LeftArrow, true)) state_.u = std::max(0.0f, state_.u - 0.1f);
+  if (pressed(ImGuiKey_RightArrow, true)) state_.u = std::min(1.0f, state_.u + 0.1f);
+}
+
 void Studio::frame() {
   const std::shared_ptr<const train::Snapshot> snap = source_->snapshot();
+  handle_keys(*snap);
   const ImVec2 d = ImGui::GetIO().DisplaySize;
   const float left = std::clamp(0.27f * d.x, 240.0f, 380.0f);
   const float right = std::clamp(0.18f * d.x, 160.0f, 300.0f);
@@ -76,6 +95,30 @@ io::Image render_studio_image(std::shared_ptr<SceneSource> source, int width, in
     ImGuiLayer::set_headless_input(width, height);
     layer.begin_frame();
     studio.frame();
+    target.bind();
+    layer.end_frame(width, height);
+  }
+  glFinish();
+  return image_from_rgba8(target.read_rgba8(), width, height);
+}
+
+io::Image render_exposure_image(std::shared_ptr<SceneSource> source, int width, int height, int selected_image,
+                                float u) {
+  ImGuiLayer layer;
+  StudioState state;
+  state.selected_image = selected_image;
+  state.u = u;
+  ExposureStrip strip;
+  gl::Framebuffer target(gl::Framebuffer::Format::kRgba8);
+  target.resize(width, height);
+  const auto snap = source->snapshot();
+  for (int f = 0; f < 3; ++f) {
+    ImGuiLayer::set_headless_input(width, height);
+    layer.begin_frame();
+    place(0, 0, float(width), float(height));
+    ImGui::Begin("Exposure", nullptr, kPanelFlags);
+    strip.draw(*snap, state, source->scene_dir());
+    ImGui::End();
     target.bind();
     layer.end_frame(width, height);
   }

@@ -16,12 +16,16 @@ class Studio {
  public:
   explicit Studio(std::shared_ptr<SceneSource> source);  // needs a current GL context
   // Builds one ImGui frame (between ImGuiLayer::begin_frame and end_frame).
+  // Keys (outside text fields): Space start/pause/resume, Left/Right move u by 0.1, Escape
+  // sets state().quit_requested.
   void frame();
   StudioState& state() { return state_; }
   Viewport& viewport() { return viewport_; }
   SceneSource& source() { return *source_; }
 
  private:
+  void handle_keys(const train::Snapshot& snap);
+
   std::shared_ptr<SceneSource> source_;
   StudioState state_;
   Viewport viewport_;
@@ -32,6 +36,11 @@ class Studio {
 // rendered into an RGBA8 target of width x height in the current context.
 io::Image render_studio_image(std::shared_ptr<SceneSource> source, int width, int height, int frames = 3,
                               int selected_image = -1, float u = 0.5f);
+
+// Headless picture of the exposure panel alone (scrubber + image strip) for image
+// `selected_image` at u, filling width x height.
+io::Image render_exposure_image(std::shared_ptr<SceneSource> source, int width, int height, int selected_image,
+                                float u);
 
 // Headless picture of the viewport alone (splats + overlays) from the default view, or through
 // image `selected_image` at exposure time u when it is >= 0.

@@ -3,6 +3,7 @@
 // UI-only state, never shared with the trainer.
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,12 @@ struct CropBox {
   bool enabled = false;
   Eigen::Vector3f min = Eigen::Vector3f::Constant(-1);
   Eigen::Vector3f max = Eigen::Vector3f::Constant(1);
+};
+
+// Screen rectangle of a widget (pixels, top-left origin), for scripted input tests.
+struct WidgetRect {
+  float x = 0, y = 0, w = 0, h = 0;
+  bool operator==(const WidgetRect& o) const { return x == o.x && y == o.y && w == o.w && h == o.h; }
 };
 
 struct StudioState {
@@ -35,6 +42,12 @@ struct StudioState {
   std::string export_path = "export.ply";
   std::string screenshot_path = "screenshot.png";
   std::string status;  // last message (export done, errors)
+
+  bool refresh_strip = false;   // recompute the exposure strip on the next frame (then cleared)
+  bool quit_requested = false;  // Escape: the window loop closes
+  // Where the main controls were drawn last frame ("start", "pause", "step", "stop",
+  // "u_slider", "play"): `view --state-log` writes them so xdotool tests can click them.
+  std::map<std::string, WidgetRect> widget_rects;
 };
 
 }  // namespace prism3d::ui

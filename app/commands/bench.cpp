@@ -215,6 +215,8 @@ int bench_raster(Args& a) {
 
 // In bench_train.cpp.
 int bench_train(Args& a);
+// In bench_init.cpp.
+int bench_init(Args& a);
 
 namespace {
 
@@ -222,13 +224,14 @@ const std::map<std::string, std::function<int(Args&)>>& benches() {
   static const std::map<std::string, std::function<int(Args&)>> kBenches = {
       {"raster", bench_raster},
       {"train", bench_train},
+      {"init", bench_init},
   };
   return kBenches;
 }
 
 }  // namespace
 
-PRISM3D_COMMAND("bench", "benchmarks (raster, train); one JSON line per configuration",
+PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per configuration",
                  "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
                  "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
                  "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
@@ -238,7 +241,12 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train); one JSON line per configur
                  "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
                  "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
                  "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
-                 "  Seconds per training iteration (median, min) at each number of virtual views.",
+                 "  Seconds per training iteration (median, min) at each number of virtual views.\n"
+                 "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap]\n"
+                 "                            [--threads 2] [--max-side 640] [--view-graph sequential|unordered]\n"
+                 "                            [--out DIR] [--verbose]\n"
+                 "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
+                 "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.",
                  [](Args& a) -> int {
                    const std::string what = a.positional(0, "benchmark name");
                    auto it = benches().find(what);

@@ -7,12 +7,11 @@
 #include <string>
 
 #include "app/command.hpp"
+#include "app/commands/edi_report.hpp"
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
-#include "core/eval/image_metrics.hpp"
 #include "core/events/edi.hpp"
 #include "core/io/image.hpp"
-#include "core/io/json.hpp"
 
 namespace prism3d::app {
 namespace {
@@ -21,15 +20,17 @@ namespace fs = std::filesystem;
 
 const char* kUsage =
     "usage: prism3d edi SCENE --out DIR [--bins 13] [--c auto|scene|VALUE] [--exact|--binned] [--display]\n"
-    "                         [--c-range 0.1,0.5] [--quiet]\n"
+    "                         [--c-range 0.1,0.5] [--energy far|ncc|edges] [--quiet]\n"
     "  Deblurs every image of SCENE with its events (events/events.h5|txt + events/exposures.txt)\n"
     "  by the event-based double integral at mid-exposure, and writes DIR/NAME (the names of\n"
     "  images/) plus DIR/edi.json (per image: c, energy, events; PSNR/SSIM when gt/sharp exists).\n"
     "  --exact       integrate each pixel's raw events exactly (default)\n"
     "  --binned      E2NeRF-style: E at the --bins+1 bin boundaries\n"
     "  --c           contrast threshold; 'auto' (default) estimates it per image by a golden-section\n"
-    "                search of the event/edge correlation energy over --c-range; 'scene' estimates per image\n"
+    "                search of the --energy over --c-range; 'scene' estimates per image\n"
     "                and then uses the median for every image\n"
+    "  --energy      far (default): mean |grad L| on pixels whose events are all far from mid-exposure\n"
+    "                (flat there when c is right); ncc: correlation with the event density; edges: §10.3\n"
     "  --display     apply EDI to the sRGB-encoded values (default: decode to linear light first)\n";
 
 double parse_c(const std::string& v, const std::string& option) {
@@ -58,6 +59,15 @@ int edi_main(Args& a) {
     opt.share_c = true;
   else if (c_arg != "auto")
     opt.c = parse_c(c_arg, "c");
+  const std::string energy = a.get_or("energy", "far");
+  if (energy == "far")
+    opt.energy = events::ContrastEnergyKind::kFarGradient;
+  else if (energy == "ncc")
+    opt.energy = events::ContrastEnergyKind::kEventCorrelation;
+  else if (energy == "edges")
+    opt.energy = events::ContrastEnergyKind::kEdgeAgreement;
+  else
+    throw UsageError("--energy: expected far, ncc or edges, got '" + energy + "'");
   if (auto range = a.get("c-range")) {
     const auto comma = range->find(',');
     if (comma == std::string::npos) throw UsageError("--c-range expects LO,HI");
@@ -80,69 +90,14 @@ int edi_main(Args& a) {
   if (progress) progress->finish();
 
   fs::create_directories(out_dir);
-  io::Json report = io::Json::object();
-  report["scene"] = scene.string();
-  report["method"] = binned ? "binned" : "exact";
-  if (binned) report["bins"] = opt.bins;
-  report["c"] = opt.c ? io::Json(*opt.c) : io::Json(opt.share_c ? "scene" : "auto");
-  report["space"] = opt.srgb ? "linear" : "display";
-  io::Json images = io::Json::array();
-  const fs::path sharp_dir = scene / "gt" / "sharp";
-  double sum_psnr = 0, sum_ssim = 0, sum_in_psnr = 0, sum_in_ssim = 0, sum_c = 0;
-  int n_gt = 0, n_c = 0;
-  for (const auto& img : result.images) {
-    io::write_image(out_dir / img.name, img.image);
-    io::Json e = io::Json::object();
-    e["name"] = img.name;
-    e["c"] = img.c;
-    e["energy"] = img.energy;
-    e["events"] = static_cast<double>(img.events);
-    e["exposure_s"] = img.exposure_s;
-    if (std::isfinite(img.c)) {
-      sum_c += img.c;
-      ++n_c;
-    }
-    if (fs::is_regular_file(sharp_dir / img.name)) {
-      const io::Image gt = io::read_image(sharp_dir / img.name);
-      const io::Image blurry = io::read_image(scene / "images" / img.name);
-      if (gt.width == img.image.width && gt.height == img.image.height) {
-        const int w = gt.width, h = gt.height;
-        const double p = eval::psnr(w, h, img.image.data.data(), gt.data.data());
-        const double s = eval::ssim(w, h, img.image.data.data(), gt.data.data());
-        const double ip = eval::psnr(w, h, blurry.data.data(), gt.data.data());
-        const double is = eval::ssim(w, h, blurry.data.data(), gt.data.data());
-        e["psnr"] = p;
-        e["ssim"] = s;
-        e["input_psnr"] = ip;
-        e["input_ssim"] = is;
-        if (std::isfinite(p) && std::isfinite(ip)) {
-          sum_psnr += p;
-          sum_in_psnr += ip;
-          sum_ssim += s;
-          sum_in_ssim += is;
-          ++n_gt;
-        }
-      }
-    }
-    images.push_back(std::move(e));
-  }
-  report["images"] = std::move(images);
-  io::Json mean = io::Json::object();
-  if (n_c) mean["c"] = sum_c / n_c;
-  if (n_gt) {
-    mean["psnr"] = sum_psnr / n_gt;
-    mean["ssim"] = sum_ssim / n_gt;
-    mean["input_psnr"] = sum_in_psnr / n_gt;
-    mean["input_ssim"] = sum_in_ssim / n_gt;
-  }
-  report["mean"] = std::move(mean);
-  io::write_json_file(out_dir / "edi.json", report);
+  for (const auto& img : result.images) io::write_image(out_dir / img.name, img.image);
+  const EdiReport rep = write_edi_report(scene, out_dir, result, opt, out_dir / "edi.json");
   if (!quiet) {
     std::fprintf(stderr, "edi: %zu images -> %s", result.images.size(), out_dir.string().c_str());
-    if (n_c) std::fprintf(stderr, ", mean c %.3f", sum_c / n_c);
-    if (n_gt)
-      std::fprintf(stderr, ", PSNR %.2f dB (input %.2f), SSIM %.4f (input %.4f)", sum_psnr / n_gt,
-                   sum_in_psnr / n_gt, sum_ssim / n_gt, sum_in_ssim / n_gt);
+    if (rep.n_c) std::fprintf(stderr, ", mean c %.3f (median %.3f)", rep.mean_c, rep.median_c);
+    if (rep.n_gt)
+      std::fprintf(stderr, ", PSNR %.2f dB (input %.2f), SSIM %.4f (input %.4f)", rep.mean_psnr,
+                   rep.mean_input_psnr, rep.mean_ssim, rep.mean_input_ssim);
     std::fprintf(stderr, "\n");
   }
   return 0;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "app/commands/event_init.hpp"
 #include "core/common/error.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/sfm/initialize.hpp"
@@ -63,15 +64,23 @@ int run_init(app::Args& a) {
   o.quiet = a.flag("quiet");
   a.flag("verbose");
   const bool text = a.flag("text");
-  if (a.flag("events"))
-    throw Error("--events: event-based initialization (EDI images first) is not available yet; run `prism3d edi` "
-                "and initialize from its images");
+  const bool use_events = a.flag("events");
+  const events::EdiOptions edi = app::parse_edi_options(a);
+  const auto edi_dir = a.get("edi-dir");
   a.finish();
   if (!out) throw app::UsageError("--out SPARSE is required");
   if (o.max_side < 32) throw app::UsageError("--max-side must be at least 32");
   if (o.grid_spacing < 2) throw app::UsageError("--grid must be at least 2");
 
-  const sfm::InitResult r = sfm::initialize(scene, o);
+  sfm::InitResult r;
+  if (use_events) {
+    // PRISM3D-E: the initializer sees the EDI pseudo-sharp images (a scene copy next to the model,
+    // never inside the user's scene); the model names the same images as SCENE/images.
+    const std::filesystem::path work = edi_dir ? std::filesystem::path(*edi_dir) : std::filesystem::path(*out) / "edi";
+    r = app::initialize_from_events(scene, work, o, edi).init;
+  } else {
+    r = sfm::initialize(scene, o);
+  }
   if (text)
     io::write_colmap_model_text(r.model, *out);
   else
@@ -95,13 +104,17 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "                     intrinsics rescaled to the image size\n"
                  "builtin options:\n"
                  "  --view-graph sequential|unordered  name-order sequence (default) or photo set\n"
-                 "  --offsets 1,2,4     sequence pairs (k, k+d)\n"
+                 "  --offsets 1,2,3     sequence pairs (k, k+d)\n"
                  "  --max-side 640      working resolution (px)\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
-                 "  --query-frames 3    --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
-                 "  --focal F           focal length in px (default: EXIF, else 1.2*max(W,H))\n"
+                 "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
+                 "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"
                  "  --fix-focal         do not refine the focal length\n"
                  "  --camera pinhole|simple_radial\n"
                  "colmap options: --colmap PATH (default /usr/bin/colmap) --sequential-matcher --keep-workspace\n"
+                 "events (PRISM3D-E):\n"
+                 "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
+                 "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
+                 + app::edi_options_help() +
                  "common: --text (write text instead of binary) --threads N --quiet",
                  run_init);

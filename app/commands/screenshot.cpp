@@ -1,13 +1,17 @@
 // `prism3d screenshot`: a headless (EGL/OSMesa) picture of the studio or of its viewport.
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "app/command.hpp"
+#include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/open_scene.hpp"
 #include "core/common/error.hpp"
 #include "core/io/image.hpp"
+#include "ui/frame_stats.hpp"
 #include "ui/studio.hpp"
+#include "ui/studio_live.hpp"
 
 namespace prism3d::app {
 namespace {
@@ -35,23 +39,56 @@ int run_screenshot(Args& a) {
   const auto out = a.get("out");
   const Backend backend = parse_backend(a.get_or("backend", "auto"));
   const std::string panel = a.get_or("panel", "viewport");
-  const auto [w, h] = parse_size(a.get_or("size", panel == "studio" ? "1280x800" : "800x600"));
+  const auto [w, h] = parse_size(a.get_or("size", panel == "studio" ? "1280x800" : panel == "exposure" ? "1000x280" : "800x600"));
   const auto image = a.get("image");
   const double u = a.get_double("u", 0.5);
   const ui::RenderMode mode = parse_mode(a.get_or("mode", "colour"));
   const bool quiet = a.flag("quiet");
+  const int live = a.get_int("live-train", 0);
+  train::TrainConfig tc;
+  tc.iterations = 3000;
+  tc.init = "gt-oracle";
+  tc = parse_train_options(a, tc);
+  tc.out = "";  // --out is the PNG here: a live capture writes no run folder
   a.finish();
   if (!out) throw UsageError("--out PNG is required");
-  if (panel != "viewport" && panel != "studio") throw UsageError("--panel: expected viewport or studio");
+  if (panel != "viewport" && panel != "studio" && panel != "exposure")
+    throw UsageError("--panel: expected viewport, studio or exposure");
   if (u < 0 || u > 1) throw Error("--u: expected a value in [0,1]");
+  if (live < 0) throw UsageError("--live-train: expected an iteration >= 1");
+  if (live > 0 && panel != "studio") throw UsageError("--live-train needs --panel studio");
 
   auto context = create_offscreen_context(backend);
   context->make_current();
-  auto source = open_scene_source(in);
-  const int selected = image ? find_image(*source->snapshot(), *image) : -1;
+  auto source = open_scene_source(in, &tc);
+  // A trainer loads its scene on its own thread: its views are known once it leaves Idle.
+  for (int i = 0; i < 12000 && source->trainable() && source->snapshot()->state == train::TrainerState::kIdle; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int selected = image ? find_image(*source->snapshot(), *image) : (live > 0 || panel == "exposure" ? 0 : -1);
   const auto t0 = std::chrono::steady_clock::now();
-  const io::Image img = panel == "studio" ? ui::render_studio_image(source, w, h, 3, selected, float(u))
-                                          : ui::render_viewport_image(*source, w, h, selected, float(u), mode);
+  io::Image img;
+  if (live > 0) {
+    ui::LiveCaptureOptions lo;
+    lo.width = w;
+    lo.height = h;
+    lo.until_iteration = live;
+    lo.selected_image = selected;
+    lo.u = float(u);
+    const ui::LiveCapture cap = ui::render_studio_live(source, lo);
+    img = cap.image;
+    const ui::FrameStats all = ui::summarize_frame_times(cap.frame_ms);
+    const ui::FrameStats vp = ui::summarize_frame_times(cap.viewport_ms);
+    std::printf("captured at iteration %d (%s), %zu Gaussians\n", cap.iteration, ui::state_name(cap.state), cap.gaussians);
+    std::printf("frame time while training, studio %dx%d: %s\n", w, h, ui::describe(all).c_str());
+    std::printf("frame time while training, viewport %dx%d: %s\n", cap.viewport_width, cap.viewport_height,
+                ui::describe(vp).c_str());
+  } else if (panel == "studio") {
+    img = ui::render_studio_image(source, w, h, 3, selected, float(u));
+  } else if (panel == "exposure") {
+    img = ui::render_exposure_image(source, w, h, selected, float(u));
+  } else {
+    img = ui::render_viewport_image(*source, w, h, selected, float(u), mode);
+  }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   io::write_image(*out, img);
   if (!quiet)
@@ -65,10 +102,16 @@ int run_screenshot(Args& a) {
 // Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
 const CommandRegistrar kScreenshotCommand(Command{"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport",
                  "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
-                 "         [--panel viewport|studio] [--size WxH] [--image NAME --u 0.5]\n"
+                 "         [--panel viewport|studio|exposure] [--size WxH] [--image NAME --u 0.5]\n"
                  "         [--mode colour|depth|alpha|centres] [--quiet]\n"
+                 "         [--live-train ITER [train options, e.g. --iters N --init gt-oracle]]\n"
                  "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
-                 "  training view at exposure time u. studio: the whole UI (default 1280x800).",
+                 "  training view at exposure time u. studio: the whole UI (default 1280x800).\n"
+                 "  exposure: the exposure scrubber and image strip alone (input, re-blurred,\n"
+                 "  sharp at u, GT, error) of --image (default: the first view).\n"
+                 "  --live-train ITER (SCENE folder, --panel studio): trains on the scene while\n"
+                 "  drawing the studio, saves the frame at iteration ITER (still training) and\n"
+                 "  prints the frame times measured meanwhile. Defaults: --init gt-oracle --iters 3000.",
                  run_screenshot});
 
 }  // namespace prism3d::app

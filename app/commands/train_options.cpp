@@ -36,13 +36,18 @@ train::TrainConfig parse_train_options(Args& a, train::TrainConfig c) {
   c.checkpoint_every = a.get_int("checkpoint-every", c.checkpoint_every);
   c.eval_every = a.get_int("eval-every", c.eval_every);
   c.pose_lr = a.get_double("pose-lr", c.pose_lr);
+  c.straight_warmup = a.get_double("straight-warmup", c.straight_warmup);
+  if (c.straight_warmup < 0 || c.straight_warmup > 1) throw UsageError("--straight-warmup must be in [0, 1]");
   c.nvs_pose_steps = a.get_int("nvs-pose-steps", c.nvs_pose_steps);
   c.bg = a.get_or("bg", c.bg);
   require_one_of("bg", c.bg, {"random", "black", "white"});
   c.resume = a.get_or("resume", c.resume);
   if (!c.resume.empty() && c.out.empty()) c.out = c.resume;
-  if (c.events || c.event_loss)
-    throw UsageError("--events / --event-loss need the events pipeline (PRISM3D-E), which this build does not have yet");
+  c.event_c = a.get_double("event-c", c.event_c);
+  c.event_weight = a.get_double("event-weight", c.event_weight);
+  if (c.event_c < 0 || c.event_weight < 0) throw UsageError("--event-c and --event-weight must be >= 0");
+  if (c.events && (c.init == "import" || c.init == "gt-oracle"))
+    throw UsageError("--events initializes from the EDI images: use --init builtin or colmap");
   return c;
 }
 
@@ -59,11 +64,16 @@ std::string train_options_help() {
       "  --cap-max N           MCMC Gaussian cap (250000)\n"
       "  --init METHOD         builtin (dense-flow SfM) | colmap (COLMAP 3.8 baseline) | import (SCENE/sparse)\n"
       "                        | gt-oracle (gt/sparse poses+points: the oracle baseline) (builtin)\n"
+      "  --events              PRISM3D-E: initialize from EDI pseudo-sharp images (events/), train on the\n"
+      "                        blurry images; EDI images and model in RUN/edi/ (--edi-method, --edi-c)\n"
+      "  --event-loss          add the event term (log change between virtual views vs c x events)\n"
+      "  --event-c C           its threshold (0: the median EDI estimate)  --event-weight W (0.1)\n"
       "  --sh-degree D         0..3 (3)\n"
       "  --seed S              RNG seed (0)\n"
       "  --threads N           rasterizer threads (0 = all cores)\n"
       "  --checkpoint-every N  checkpoint period (1000)\n"
       "  --pose-lr LR          trajectory Adam lr, decays x0.01 (1e-3)\n"
+      "  --straight-warmup F   keep exposure curves straight for this fraction of the run (0.25)\n"
       "  --nvs-pose-steps N    test-pose refinement steps at evaluation (200)\n"
       "  --bg MODE             random | black | white (random)\n"
       "  --resume RUN          continue RUN from its checkpoint (same settings)\n"

@@ -2,13 +2,17 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <map>
 
 #include "app/command.hpp"
+#include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/glfw_window.hpp"
 #include "app/context/open_scene.hpp"
 #include "core/common/error.hpp"
 #include "core/io/image.hpp"
+#include "ui/frame_stats.hpp"
 #include "ui/headless.hpp"
 #include "ui/imgui_layer.hpp"
 #include "ui/studio.hpp"
@@ -18,13 +22,66 @@
 namespace prism3d::app {
 namespace {
 
-int run_window(const std::string& in, int w, int h, int frames, const std::string& shot) {
-  GlfwWindow window("PRISM3D Studio", w, h);
-  auto source = open_scene_source(in);
+// `--state-log FILE`: one line per change of what a scripted test checks, flushed at once:
+//   rect NAME X Y W H                       where a control was drawn (window pixels)
+//   state S iteration I image K u U playing P
+class StateLog {
+ public:
+  explicit StateLog(const std::string& path) {
+    if (path.empty()) return;
+    out_.open(path, std::ios::trunc);
+    if (!out_) throw Error(path + ": cannot write the state log");
+  }
+  void frame(const train::Snapshot& snap, const ui::StudioState& st) {
+    if (!out_.is_open()) return;
+    bool wrote = false;
+    for (const auto& [name, r] : st.widget_rects) {
+      auto it = rects_.find(name);
+      if (it != rects_.end() && it->second == r) continue;
+      rects_[name] = r;
+      out_ << "rect " << name << ' ' << r.x << ' ' << r.y << ' ' << r.w << ' ' << r.h << '\n';
+      wrote = true;
+    }
+    if (wrote) out_.flush();
+    char line[160];
+    std::snprintf(line, sizeof line, "state %s iteration %d image %d u %.3f playing %d", ui::state_name(snap.state),
+                  snap.iteration, st.selected_image, st.u, int(st.playing));
+    // The iteration alone changes every few frames while training: log it only with a change
+    // of something else, so the file stays small.
+    char key[96];
+    std::snprintf(key, sizeof key, "%s %d %.3f %d", ui::state_name(snap.state), st.selected_image, st.u, int(st.playing));
+    if (key != last_) {
+      last_ = key;
+      out_ << line << std::endl;
+    }
+  }
+
+ private:
+  std::ofstream out_;
+  std::map<std::string, ui::WidgetRect> rects_;
+  std::string last_;
+};
+
+struct WindowOptions {
+  int width = 1280, height = 800, frames = 0;
+  std::string screenshot, state_log;
+  bool start = false, frame_stats = false;
+};
+
+int run_window(const std::string& in, const train::TrainConfig& tc, const WindowOptions& o) {
+  GlfwWindow window("PRISM3D Studio", o.width, o.height);
+  auto source = open_scene_source(in, &tc);
   ui::ImGuiLayer layer;
   window.init_imgui();
   ui::Studio studio(source);
+  StateLog log(o.state_log);
   std::printf("studio: %s\n", window.description().c_str());
+  std::fflush(stdout);
+  if (o.start && source->can_start()) source->start();
+  studio.viewport().set_timed(o.frame_stats);
+  std::vector<double> frame_ms, viewport_ms;
+  size_t gaussians_lo = ~size_t(0), gaussians_hi = 0;
+  auto last = std::chrono::steady_clock::now();
   for (int f = 0; !window.should_close(); ++f) {
     window.begin_frame();
     layer.begin_frame();
@@ -32,8 +89,11 @@ int run_window(const std::string& in, int w, int h, int frames, const std::strin
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     const int fw = window.framebuffer_width(), fh = window.framebuffer_height();
     layer.end_frame(fw, fh);
-    if (frames > 0 && f + 1 >= frames) {
-      if (!shot.empty()) {  // the back buffer before the swap: deterministic, no X tools needed
+    const auto snap = source->snapshot();
+    log.frame(*snap, studio.state());
+    if (studio.state().quit_requested) window.request_close();
+    if (o.frames > 0 && f + 1 >= o.frames) {
+      if (!o.screenshot.empty()) {  // the back buffer before the swap: deterministic, no X tools needed
         std::vector<unsigned char> px(size_t(fw) * fh * 4);
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadBuffer(GL_BACK);
@@ -41,12 +101,33 @@ int run_window(const std::string& in, int w, int h, int frames, const std::strin
         std::vector<unsigned char> flipped(px.size());
         for (int y = 0; y < fh; ++y)
           std::copy_n(&px[size_t(fh - 1 - y) * fw * 4], size_t(fw) * 4, &flipped[size_t(y) * fw * 4]);
-        io::write_image(shot, ui::image_from_rgba8(flipped, fw, fh));
-        std::printf("wrote %s\n", shot.c_str());
+        io::write_image(o.screenshot, ui::image_from_rgba8(flipped, fw, fh));
+        std::printf("wrote %s\n", o.screenshot.c_str());
       }
       window.request_close();
     }
     window.swap();
+    // Frame time = start of one frame to the next (events, ImGui, viewport, strip, swap).
+    const auto now = std::chrono::steady_clock::now();
+    if (o.frame_stats && snap->state == train::TrainerState::kRunning && f > 0) {
+      frame_ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
+      viewport_ms.push_back(studio.viewport().last_render_ms());
+      const size_t n = snap->gaussians ? snap->gaussians->size() : 0;
+      gaussians_lo = std::min(gaussians_lo, n);
+      gaussians_hi = std::max(gaussians_hi, n);
+    }
+    last = now;
+  }
+  if (o.frame_stats) {
+    if (frame_ms.empty()) {
+      std::printf("frame stats: no frames were drawn while training ran (press Start or pass --start)\n");
+    } else {
+      std::printf("frame time while training, window %dx%d: %s\n", o.width, o.height,
+                  ui::describe(ui::summarize_frame_times(frame_ms)).c_str());
+      std::printf("frame time while training, viewport %dx%d: %s; %zu..%zu Gaussians\n", studio.viewport().width(),
+                  studio.viewport().height(), ui::describe(ui::summarize_frame_times(viewport_ms)).c_str(),
+                  gaussians_lo, gaussians_hi);
+    }
   }
   window.shutdown_imgui();
   return 0;
@@ -58,6 +139,15 @@ int run_view(Args& a) {
   const auto [w, h] = parse_size(a.get_or("size", "1280x800"));
   const int frames = a.get_int("frames", 0);
   const std::string shot = a.get_or("screenshot", "");
+  WindowOptions wo;
+  wo.width = w;
+  wo.height = h;
+  wo.frames = frames;
+  wo.screenshot = shot;
+  wo.state_log = a.get_or("state-log", "");
+  wo.start = a.flag("start");
+  wo.frame_stats = a.flag("frame-stats");
+  const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{});
   a.finish();
   Backend backend = parse_backend(backend_name);
   if (backend == Backend::kAuto) {
@@ -70,11 +160,11 @@ int run_view(Args& a) {
                            "(use `prism3d screenshot ... --panel studio` for a picture)\n");
     }
   }
-  if (backend == Backend::kWindow) return run_window(in, w, h, frames, shot);
+  if (backend == Backend::kWindow) return run_window(in, tc, wo);
 
   auto context = create_offscreen_context(backend);
   context->make_current();
-  auto source = open_scene_source(in);
+  auto source = open_scene_source(in, &tc);
   const int n = frames > 0 ? frames : 3;
   const auto t0 = std::chrono::steady_clock::now();
   const io::Image img = ui::render_studio_image(source, w, h, n);
@@ -89,9 +179,14 @@ int run_view(Args& a) {
 // Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
 const CommandRegistrar kViewCommand(Command{"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY",
                  "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
-                 "         [--frames N] [--screenshot PNG]\n"
+                 "         [--frames N] [--screenshot PNG] [--start] [--frame-stats] [--state-log FILE]\n"
+                 "         [train options for a SCENE folder, e.g. --init gt-oracle --iters N]\n"
                  "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"
                  "  --frames N closes after N frames (with --screenshot: saves the last one).\n"
+                 "  --start starts training at once; --frame-stats prints frame times (median,\n"
+                 "  p95) measured while training ran; --state-log FILE logs state changes and\n"
+                 "  control positions (for scripted input tests). Keys: Space start/pause/resume,\n"
+                 "  Left/Right exposure u -/+ 0.1, Escape quit.\n"
                  "  egl|osmesa: renders N headless studio frames (a smoke test).",
                  run_view});
 

@@ -8,7 +8,9 @@
 
 namespace prism3d::app {
 
-std::shared_ptr<ui::SceneSource> open_scene_source(const std::string& path);
+// For a scene folder, train_config (when given) configures the trainer; its scene is set to path.
+std::shared_ptr<ui::SceneSource> open_scene_source(const std::string& path,
+                                                   const train::TrainConfig* train_config = nullptr);
 // "WxH" -> {W, H}; throws prism3d::Error naming --size otherwise.
 std::pair<int, int> parse_size(const std::string& text);
 

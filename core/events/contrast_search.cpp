@@ -65,6 +65,23 @@ std::vector<float> event_image(const PixelEvents& events, double t_ref, double d
   return out;
 }
 
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s) {
+  const std::size_t n_pix = static_cast<std::size_t>(events.width) * events.height;
+  std::vector<float> out(n_pix, 0.f);
+  for (std::size_t pix = 0; pix < n_pix; ++pix) {
+    float far = 0;
+    bool near = false;
+    for (std::uint32_t k = events.offsets[pix]; k < events.offsets[pix + 1] && !near; ++k) {
+      if (std::abs(events.t[k] - t_ref) <= near_s)
+        near = true;
+      else
+        far += 1;
+    }
+    out[pix] = near ? 0.f : far;
+  }
+  return out;
+}
+
 double normalised_cross_correlation(const std::vector<float>& a, const std::vector<float>& b,
                                     const std::vector<std::uint8_t>& mask) {
   double sa = 0, sb = 0, n = 0;
@@ -112,6 +129,19 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
   if (latent_grey.size() != mask_.size()) throw Error("ContrastEnergy: latent image size mismatch");
   const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
   ContrastEnergyTerms r;
+  if (kind_ == ContrastEnergyKind::kFarGradient) {
+    double tv = 0, count = 0, far = 0, weight = 0;
+    for (std::size_t i = 0; i < mask_.size(); ++i)
+      if (mask_[i]) {
+        tv += mag[i];
+        ++count;
+        far += event_img_[i] * mag[i];
+        weight += event_img_[i];
+      }
+    r.tv = count > 0 ? tv / count : 0;
+    r.energy = weight > 0 ? far / weight : 0;
+    return r;
+  }
   if (kind_ == ContrastEnergyKind::kEventCorrelation) {
     double tv = 0, count = 0;
     for (std::size_t i = 0; i < mask_.size(); ++i)

@@ -9,6 +9,13 @@
 //     are at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
 //     scale-free, so the monotone growth of |grad L_c| with c does not bias it (measured: the
 //     literal energy is nearly flat in c on the synthetic tests, see the events report).
+//   kFarGradient (default): phi = sum_x w(x) |grad L_c(x)| / sum_x w(x) over the pixels that have
+//     no event within near_s of t_ref, w(x) = their event count. At t_ref such a pixel lies
+//     between edges (every edge crossed it at another time), so the true latent is flat there:
+//     residual blur (c too small: ramps of the jump's sign) and overshoot (c too large: ramps of
+//     the other sign) both raise phi, and it has its minimum at the true threshold. Measured on
+//     `prism3d synth` rooms: the NCC energy kept falling up to c = 0.5 (estimates 0.34-0.42 for a
+//     true 0.2), this one has its minimum at 0.16-0.22.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -33,13 +40,18 @@ std::vector<float> event_image(const PixelEvents& events, double t_ref, double d
 double normalised_cross_correlation(const std::vector<float>& a, const std::vector<float>& b,
                                     const std::vector<std::uint8_t>& mask);
 
-enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement };
+// Far-event weights of kFarGradient: per pixel the number of events with |t - t_ref| > near_s,
+// 0 for a pixel with any event within near_s of t_ref.
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s);
+
+enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient };
 
 struct ContrastEnergyTerms {
   double tv = 0;         // mean |grad L| over valid pixels
   double agreement = 0;  // kEdgeAgreement: fraction of valid pixels that are edges in L and M;
                          // kEventCorrelation: NCC(|grad L|, M+)
-  double energy = 0;     // kEdgeAgreement: tv_weight * tv - agreement; else -agreement
+  double energy = 0;     // kEdgeAgreement: tv_weight * tv - agreement; kEventCorrelation:
+                         // -agreement; kFarGradient: weighted mean |grad L| on far-event pixels
 };
 
 // The energy of one latent grey image against fixed event edges. Sums are divided by the number
@@ -47,7 +59,8 @@ struct ContrastEnergyTerms {
 // Valid pixels: mask != 0 and not on the 1-pixel border (Sobel there sees the replicated edge).
 class ContrastEnergy {
  public:
-  // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation.
+  // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation, the
+  // far_event_weights for kFarGradient.
   ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask,
                  double tv_weight, ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
   ContrastEnergyTerms evaluate(const std::vector<float>& latent_grey) const;

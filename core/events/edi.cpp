@@ -152,8 +152,11 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
   const bool correlation = options.energy == ContrastEnergyKind::kEventCorrelation;
   const double decay =
       correlation ? options.event_decay_fraction * (exposure.t_end - exposure.t_start) : options.event_decay_s;
-  const ContrastEnergy energy(w, h, event_image(pe, t_ref, decay, correlation), mask, options.tv_weight,
-                              options.energy);
+  const double T = exposure.t_end - exposure.t_start;
+  std::vector<float> event_img = options.energy == ContrastEnergyKind::kFarGradient
+                                     ? far_event_weights(pe, t_ref, options.near_fraction * T)
+                                     : event_image(pe, t_ref, decay, correlation);
+  const ContrastEnergy energy(w, h, std::move(event_img), mask, options.tv_weight, options.energy);
   auto phi = [&](double c) {
     const std::vector<double> d = denominators(c);
     std::vector<float> latent(grey.size());

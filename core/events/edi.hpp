@@ -39,10 +39,11 @@ struct EdiOptions {
   // estimates (one sensor has one threshold; the per-image estimates scatter with the content).
   bool share_c = false;
   int search_evaluations = 15;   // golden-section evaluations of the energy
-  ContrastEnergyKind energy = ContrastEnergyKind::kEventCorrelation;  // see contrast_search.hpp
+  ContrastEnergyKind energy = ContrastEnergyKind::kFarGradient;  // see contrast_search.hpp
   double tv_weight = 0.15;       // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
   double event_decay_s = 1.0;    // kEdgeAgreement: temporal decay of the event image M (§10.3)
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
+  double near_fraction = 1.0 / 6;  // kFarGradient: "near t_ref" is within this fraction of T
   bool srgb = true;              // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
   double saturation = 0.99;      // encoded grey >= this: pixel kept as is, ignored by the energy
   // Called after each image of a scene (done counts from 1).

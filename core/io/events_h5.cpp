@@ -165,7 +165,11 @@ EventStream read_events_h5(const fs::path& path) {
   ev.p.resize(n);
   for (size_t i = 0; i < n; ++i) {
     // Division (not * 1e-6) gives the double nearest to the decimal value in seconds.
-    ev.t[i] = static_cast<double>(t_us[i] + offset) / 1e6;
+    std::int64_t us = 0;
+    if (__builtin_add_overflow(t_us[i], offset, &us))  // signed overflow would be UB
+      throw Error(file + ": event " + std::to_string(i) + ": time " + std::to_string(t_us[i]) + " + t_offset " +
+                  std::to_string(offset) + " overflows int64 microseconds");
+    ev.t[i] = static_cast<double>(us) / 1e6;
     if (p[i] == 1) ev.p[i] = 1;
     else if (p[i] == 0 || p[i] == -1) ev.p[i] = -1;
     else throw Error(file + ": event " + std::to_string(i) + ": polarity " + std::to_string(p[i]) + " (expected 0/1 or -1/+1)");

@@ -2,11 +2,16 @@
 #include "core/io/image.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <cctype>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "core/common/crc32.hpp"
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -23,6 +28,35 @@ std::string lower_ext(const fs::path& p) {
 }
 unsigned be16(const unsigned char* p) { return (unsigned(p[0]) << 8) | p[1]; }
 unsigned be32(const unsigned char* p) { return (be16(p) << 16) | be16(p + 2); }
+
+std::uint32_t png_crc(const unsigned char* p, size_t n) { return prism3d::crc32(p, n); }
+
+// Walks the chunks of a PNG and checks their CRCs before libpng sees the file: a corrupt or
+// truncated PNG then fails with one message naming the byte offset, instead of libpng printing
+// its own diagnostics to stderr first.
+void check_png_chunks(std::string_view bytes, const fs::path& path) {
+  static const unsigned char kSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSig, 8) != 0) return;  // not a PNG: OpenCV decides
+  const auto* d = reinterpret_cast<const unsigned char*>(bytes.data());
+  size_t pos = 8;
+  while (true) {
+    if (bytes.size() - pos < 12)
+      throw Error(path.string() + ": byte offset " + std::to_string(pos) + ": truncated PNG (expected a chunk, " +
+                  std::to_string(bytes.size() - pos) + " bytes left)");
+    const size_t len = be32(d + pos);
+    std::string type(bytes.substr(pos + 4, 4));
+    for (char& c : type)
+      if (c < 0x20 || c > 0x7e) c = '?';  // a corrupt type must not put control bytes in the message
+    if (len > bytes.size() - pos - 12)
+      throw Error(path.string() + ": byte offset " + std::to_string(pos) + ": truncated PNG (chunk '" + type +
+                  "' needs " + std::to_string(len) + " bytes, " + std::to_string(bytes.size() - pos - 12) + " left)");
+    if (png_crc(d + pos + 4, len + 4) != be32(d + pos + 8 + len))
+      throw Error(path.string() + ": byte offset " + std::to_string(pos) + ": corrupt PNG (chunk '" + type +
+                  "' fails its CRC check)");
+    pos += 12 + len;
+    if (type == "IEND") return;
+  }
+}
 }  // namespace
 
 bool is_image_file(const fs::path& path) {
@@ -32,6 +66,7 @@ bool is_image_file(const fs::path& path) {
 
 Image read_image(const fs::path& path) {
   const std::string bytes = read_file_bytes(path);  // names the file when missing
+  check_png_chunks(bytes, path);
   cv::Mat m;
   try {
     const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));

@@ -18,8 +18,11 @@ LlffPoses read_llff_poses(const fs::path& scene_dir, const std::vector<std::stri
   std::error_code ec;
   const bool have_k = fs::is_regular_file(k_path, ec);
   // With hwf_cxcy.npy the rows hold 3x4 poses (12) + bounds (2); otherwise 3x5 (15) + 2.
-  if (pb.shape.size() != 2 || (pb.shape[1] != 17 && pb.shape[1] != 14))
-    throw Error(file + ": expected shape (N, 17) or (N, 14), got " + std::to_string(pb.shape.size()) + "-D array");
+  if (pb.shape.size() != 2 || (pb.shape[1] != 17 && pb.shape[1] != 14)) {
+    std::string got = "(";
+    for (size_t i = 0; i < pb.shape.size(); ++i) got += (i ? ", " : "") + std::to_string(pb.shape[i]);
+    throw Error(file + ": expected shape (N, 17) or (N, 14), got " + got + ")");
+  }
   const size_t cols = pb.shape[1];
   const size_t n = pb.shape[0];
   if (cols == 14 && !have_k) throw Error(file + ": 14 columns need hwf_cxcy.npy next to it, which is missing");

@@ -2,7 +2,6 @@
 
 #include <cstring>
 #include <limits>
-#include <ranges>
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -65,8 +64,14 @@ NpyArray read_npy(const fs::path& path) {
   if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')')
     throw Error(file + ": npy header: expected a tuple 'shape', got '" + shape + "'");
   size_t count = 1;
-  for (auto tok : std::string_view(shape).substr(1, shape.size() - 2) | std::views::split(',')) {
-    std::string_view t = trim(std::string_view(tok.begin(), tok.end()));
+  // A plain loop rather than std::views::split: clang 14 cannot compile libstdc++ 12's ranges
+  // (the fuzz build, tests/fuzz, uses clang).
+  const std::string_view dims = std::string_view(shape).substr(1, shape.size() - 2);
+  for (size_t b = 0; b <= dims.size();) {
+    size_t e = dims.find(',', b);
+    if (e == std::string_view::npos) e = dims.size();
+    std::string_view t = trim(dims.substr(b, e - b));
+    b = e + 1;
     if (t.empty()) continue;
     std::size_t d = 0;
     if (!parse_number(t, d)) throw Error(file + ": npy header: bad shape '" + shape + "'");

@@ -55,6 +55,25 @@ void Trajectory::init_random(std::mt19937& rng, double sigma) {
   for (double& p : params_) p = n(rng);
 }
 
+void Trajectory::project_to_straight_motion() {
+  const int K = num_knots_;
+  if (K < 3) return;  // static has no knots; two knots are a straight motion already
+  // Least-squares line over the knot index, per coordinate: Bernstein and uniform B-spline
+  // bases both reproduce linear functions, so knots in arithmetic progression give the
+  // straight, constant-speed motion Exp(a + u (b − a)) (to first order for the product form).
+  const double jm = 0.5 * (K - 1);
+  double sjj = 0;
+  for (int j = 0; j < K; ++j) sjj += (j - jm) * (j - jm);
+  for (int c = 0; c < 6; ++c) {
+    double mean = 0, slope = 0;
+    for (int j = 0; j < K; ++j) mean += params_[6 * j + c];
+    mean /= K;
+    for (int j = 0; j < K; ++j) slope += (j - jm) * params_[6 * j + c];
+    slope /= sjj;
+    for (int j = 0; j < K; ++j) params_[6 * j + c] = mean + slope * (j - jm);
+  }
+}
+
 std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
                                             const Eigen::Matrix4d& T_wc_init, bool recentre) {
   if (kind == "static") return std::make_unique<StaticTrajectory>(T_wc_init);

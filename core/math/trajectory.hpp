@@ -48,6 +48,11 @@ class Trajectory {
   bool recentre() const { return recentre_; }
   void set_recentre(bool on) { recentre_ = on; }
 
+  // Moves the knots to the nearest (least squares) straight, constant-speed motion. The blur
+  // only constrains the set of poses an exposure visits, not their order, so a free curve
+  // started at one pose often folds (out and back, u = ½ at one end); the trainer keeps the
+  // curve straight for a warm-up so it opens monotonically, then frees it.
+  void project_to_straight_motion();
   // Knots ~ N(0, σ²) (non-zero so nothing starts exactly at a series/closed-form seam).
   void init_random(std::mt19937& rng, double sigma = 1e-5);
 

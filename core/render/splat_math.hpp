@@ -227,20 +227,25 @@ struct ScreenGrad {
 
 // Adds the parameter gradients of Gaussian i to `grads` and returns its 6-vector pose gradient
 // (left perturbation V <- Exp(delta) V, delta = (rho, phi), METHOD §3.3: mean, covariance and SH
-// view-direction paths).
+// view-direction paths). positive_mask: bit ch set when the raw colour channel ch was > 0 in
+// forward (the clamp), or -1 to recompute it here.
 template <class T>
 Eigen::Matrix<T, 6, 1> projection_backward(const Gaussians& g, std::size_t i, const Cam<T>& cam,
                                            const Projection<T>& pr, int degree,
-                                           const ScreenGrad<T>& sg, GaussianGrads& grads) {
+                                           const ScreenGrad<T>& sg, GaussianGrads& grads,
+                                           int positive_mask = -1) {
   // Colour -> SH coefficients and view direction.
   const float* m = &g.means[3 * i];
   const V3<T> mu(static_cast<T>(m[0]), static_cast<T>(m[1]), static_cast<T>(m[2]));
   const V3<T> dir = mu - cam.center;
   const T n = dir.norm();
   const V3<T> d = n > T(0) ? V3<T>(dir / n) : V3<T>(0, 0, 1);
-  const V3<T> raw = sh_color_raw<T>(g, i, degree, cam.center);
+  if (positive_mask < 0) {
+    const V3<T> raw = sh_color_raw<T>(g, i, degree, cam.center);
+    positive_mask = (raw[0] > T(0) ? 1 : 0) | (raw[1] > T(0) ? 2 : 0) | (raw[2] > T(0) ? 4 : 0);
+  }
   V3<T> gcol;
-  for (int ch = 0; ch < 3; ++ch) gcol[ch] = raw[ch] > T(0) ? sg.color[ch] : T(0);
+  for (int ch = 0; ch < 3; ++ch) gcol[ch] = (positive_mask >> ch) & 1 ? sg.color[ch] : T(0);
   T y[16];
   V3<T> dy[16];
   sh_basis<T>(degree, d, y, dy);

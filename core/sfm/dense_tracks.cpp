@@ -1,6 +1,9 @@
 // Dense-flow tracks: DIS flow along view-graph edges, chained from query frames, FB-checked.
 #include "core/sfm/dense_tracks.hpp"
 
+#include "core/sfm/flow_verification.hpp"
+#include "core/sfm/pair_flow.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,18 +14,6 @@
 
 namespace prism3d::sfm {
 namespace {
-
-// Flow fields are kept as 16-bit fixed point (1/32 px) so that long sequences at 640 px fit in
-// memory; the quantisation (≤ 0.016 px) is far below the flow error itself.
-constexpr float kFlowScale = 32.0f;
-
-cv::Mat compute_flow(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat flow;
-  dis.calc(a, b, flow);
-  cv::Mat packed;
-  flow.convertTo(packed, CV_16SC2, kFlowScale);
-  return packed;
-}
 
 // Bilinear flow at p (pixel-index convention); p must be inside [0, W-1] x [0, H-1].
 cv::Point2f sample_flow(const cv::Mat& flow, const cv::Point2f& p) {
@@ -44,8 +35,9 @@ bool inside(const cv::Mat& m, const cv::Point2f& p) {
   return p.x >= 0 && p.y >= 0 && p.x <= m.cols - 1 && p.y <= m.rows - 1;
 }
 
-// Grid points of the query frame, skipping cells whose mean gradient is too weak for flow.
-std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions& o) {
+// Grid points of the query frame, skipping cells whose mean gradient is too weak for flow and
+// cells that tracks from earlier query frames already cover (covered: one flag per cell).
+std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions& o, const std::vector<bool>& covered) {
   cv::Mat gx, gy, mag;
   cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8);
   cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8);
@@ -65,8 +57,8 @@ std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions
   std::nth_element(g.begin(), g.begin() + g.size() / 2, g.end());
   const double threshold = std::max(o.min_cell_gradient, o.relative_cell_gradient * g[g.size() / 2]);
   std::vector<cv::Point2f> pts;
-  for (const auto& c : cells)
-    if (c.gradient >= threshold) pts.push_back(c.centre);
+  for (size_t i = 0; i < cells.size(); ++i)
+    if (cells[i].gradient >= threshold && (covered.empty() || !covered[i])) pts.push_back(cells[i].centre);
   return pts;
 }
 
@@ -91,20 +83,42 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   std::vector<std::vector<int>> adjacent(n);
   for (auto [a, b] : edges) {
     if (a == b || a < 0 || b < 0 || a >= n || b >= n || flows.count({a, b})) continue;
-    flows[{a, b}] = compute_flow(*dis, grey[a], grey[b]);
-    flows[{b, a}] = compute_flow(*dis, grey[b], grey[a]);
-    adjacent[a].push_back(b);
-    adjacent[b].push_back(a);
+    PairFlow pf = compute_pair_flow(*dis, grey[a], grey[b]);
+    result.pairs.push_back({a, b, pf.consistent_fraction});
+    // A pair whose flow is mostly inconsistent links unrelated views: its few "consistent"
+    // pixels are chance agreements that would only seed outlier tracks.
+    if (pf.consistent_fraction < options.min_consistent_fraction) continue;
+    flows[{a, b}] = std::move(pf.forward);
+    flows[{b, a}] = std::move(pf.backward);
+  }
+  for (const EdgeVerdict& v : verify_by_triangles(flows, edges, options.triangles)) {
+    for (auto& p : result.pairs)
+      if (p.a == v.a && p.b == v.b) p.triangle_score = v.score, p.kept = v.kept;
+    if (!v.kept) {
+      flows.erase({v.a, v.b});
+      flows.erase({v.b, v.a});
+      continue;
+    }
+    adjacent[v.a].push_back(v.b);
+    adjacent[v.b].push_back(v.a);
     result.flows += 2;
   }
 
-  const int q_count = std::clamp(options.query_frames, 1, n);
+  // Cells of the seed grid (row-major, as query_points builds them) that tracks already cover.
+  const int s = std::max(2, options.grid_spacing);
+  const int cells_x = grey[0].cols / s, cells_y = grey[0].rows / s;
+  std::vector<std::vector<bool>> covered(n, std::vector<bool>(static_cast<size_t>(cells_x) * cells_y, false));
+  auto cover = [&](int image, const cv::Point2f& p) {
+    const int cx = static_cast<int>(p.x) / s, cy = static_cast<int>(p.y) / s;
+    if (cx >= 0 && cy >= 0 && cx < cells_x && cy < cells_y) covered[image][static_cast<size_t>(cy) * cells_x + cx] = true;
+  };
+  const int q_count = options.query_frames <= 0 ? n : std::clamp(options.query_frames, 1, n);
   const float inf = std::numeric_limits<float>::infinity();
   double fb_sum = 0;
   long fb_count = 0;
   for (int k = 0; k < q_count; ++k) {
     const int q = std::clamp(static_cast<int>(std::lround((k + 0.5) * n / q_count - 0.5)), 0, n - 1);
-    const std::vector<cv::Point2f> seeds = query_points(grey[q], options);
+    const std::vector<cv::Point2f> seeds = query_points(grey[q], options, covered[q]);
     const size_t m = seeds.size();
     std::vector<std::vector<cv::Point2f>> pos(n, std::vector<cv::Point2f>(m));
     std::vector<std::vector<float>> err(n, std::vector<float>(m, inf));  // accumulated FB error
@@ -151,6 +165,7 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
           track.obs.push_back(o);
         }
       if (static_cast<int>(track.obs.size()) < std::max(2, options.min_track_length)) continue;
+      for (const auto& o : track.obs) cover(o.image, cv::Point2f(o.xy.x() - 0.5f, o.xy.y() - 0.5f));
       for (const auto& o : track.obs) {
         fb_sum += o.fb_error;
         ++fb_count;

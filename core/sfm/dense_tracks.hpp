@@ -7,12 +7,14 @@
 #include <utility>
 #include <vector>
 
+#include "core/sfm/flow_verification.hpp"
 #include "core/sfm/sfm_state.hpp"
 
 namespace prism3d::sfm {
 
 struct TrackingOptions {
-  int query_frames = 3;          // spread over the images in order
+  int query_frames = 0;          // spread over the images in order; 0: every image (cells that
+                                 // earlier query frames' tracks cover are not seeded again)
   int grid_spacing = 10;         // px at working resolution
   double fb_threshold = 1.0;     // px; larger forward-backward error drops the observation
   double min_cell_gradient = 1.5;       // grey levels/px (0..255 scale): textureless cells are skipped
@@ -20,11 +22,21 @@ struct TrackingOptions {
   int dis_preset = 2;            // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
                                  // strongly foreshortened surfaces such as floors)
   int min_track_length = 2;
+  double min_consistent_fraction = 0.08;  // pairs with fewer FB-consistent pixels are dropped
+  TriangleCheckOptions triangles;         // loop verification of the remaining pairs
+};
+
+struct PairReport {
+  int a = 0, b = 0;
+  double consistent_fraction = 0;  // of a's pixels with FB error <= 1 px
+  double triangle_score = -1;      // mean agreement of its flow triangles (-1: none)
+  bool kept = false;               // used for tracking
 };
 
 struct TrackingResult {
   std::vector<SfmTrack> tracks;  // pixel coords in COLMAP convention at working resolution
-  int flows = 0;                 // flow fields computed (two per edge)
+  int flows = 0;                 // flow fields kept (two per edge)
+  std::vector<PairReport> pairs; // every edge tried, in order
   double mean_fb_error = 0;      // over kept observations
 };
 

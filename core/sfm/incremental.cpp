@@ -76,7 +76,11 @@ InitialPair evaluate_pair(const SfmState& state, int a, int b, const Incremental
   std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
   pair.inliers = good;
   pair.median_angle_deg = angles[angles.size() / 2] / kDeg;
-  pair.score = good * pair.median_angle_deg;
+  // A wrong pair (flow locked onto periodic texture, chained tracks that drifted) fits an
+  // essential matrix with few inliers and absurd, large angles: the angle only counts up to
+  // max_init_angle_deg, and most correspondences must be inliers.
+  if (good < options.min_init_inlier_ratio * static_cast<double>(pa.size())) return pair;
+  pair.score = good * std::min(pair.median_angle_deg, options.max_init_angle_deg);
   pair.R = Re;
   pair.t = te;
   return pair;
@@ -150,7 +154,7 @@ bool register_image(SfmState& state, int image, const IncrementalOptions& option
                           cv::SOLVEPNP_EPNP))
     return false;
   if (static_cast<int>(inliers.size()) < options.min_pnp_inliers ||
-      inliers.size() < 0.25 * object.size())
+      inliers.size() < options.min_pnp_inlier_ratio * object.size())
     return false;
   std::vector<cv::Point3d> in_obj;
   std::vector<cv::Point2d> in_pix;
@@ -213,7 +217,63 @@ int register_remaining(SfmState& state, const IncrementalOptions& options, int* 
   return added;
 }
 
+// Essential-matrix inliers (tight threshold) of pair (a, b) when the focal length is f.
+int essential_inliers(const SfmState& state, int a, int b, double f, double px) {
+  std::vector<cv::Point2d> pa, pb;
+  for (const auto& track : state.tracks) {
+    const SfmObservation *oa = nullptr, *ob = nullptr;
+    for (const auto& o : track.obs) {
+      if (o.image == a) oa = &o;
+      if (o.image == b) ob = &o;
+    }
+    if (!oa || !ob) continue;
+    pa.emplace_back((oa->xy.x() - state.camera.cx) / f, (oa->xy.y() - state.camera.cy) / f);
+    pb.emplace_back((ob->xy.x() - state.camera.cx) / f, (ob->xy.y() - state.camera.cy) / f);
+  }
+  if (pa.size() < 30) return 0;
+  cv::Mat mask;
+  cv::setRNGSeed(1);
+  cv::Mat E = cv::findEssentialMat(pa, pb, 1.0, cv::Point2d(0, 0), cv::RANSAC, 0.999, px / f, mask);
+  if (E.empty()) return 0;
+  return cv::countNonZero(mask);
+}
+
 }  // namespace
+
+double estimate_focal(const SfmState& state, int pairs, double px) {
+  const int n = static_cast<int>(state.poses.size());
+  std::vector<int> common(n * n, 0);
+  for (const auto& track : state.tracks)
+    for (size_t i = 0; i < track.obs.size(); ++i)
+      for (size_t j = i + 1; j < track.obs.size(); ++j) ++common[track.obs[i].image * n + track.obs[j].image];
+  std::vector<std::pair<int, int>> best;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if (common[a * n + b] >= 50) best.push_back({a, b});
+  std::sort(best.begin(), best.end(),
+            [&](auto x, auto y) { return common[x.first * n + x.second] > common[y.first * n + y.second]; });
+  if (best.size() > static_cast<size_t>(pairs)) best.resize(pairs);
+  if (best.empty()) return state.camera.f;
+  const double side = std::max(state.camera.width, state.camera.height);
+  auto score = [&](double f) {
+    long sum = 0;
+    for (auto [a, b] : best) sum += essential_inliers(state, a, b, f, px);
+    return sum;
+  };
+  // Coarse geometric sweep (hfov ~ 110 .. 20 deg), then a finer one around the best value.
+  double f_best = state.camera.f;
+  long s_best = -1;
+  for (double m = 0.35; m <= 2.85; m *= 1.1) {
+    const long s = score(m * side);
+    if (s > s_best) s_best = s, f_best = m * side;
+  }
+  const double centre = f_best;
+  for (double m = 0.95; m <= 1.051; m += 0.01) {
+    const long s = score(m * centre);
+    if (s > s_best) s_best = s, f_best = m * centre;
+  }
+  return f_best;
+}
 
 int filter_reprojection(SfmState& state, double max_px, double min_angle_deg) {
   int dropped = 0;

@@ -13,10 +13,13 @@ namespace prism3d::sfm {
 
 struct IncrementalOptions {
   double min_init_angle_deg = 3.0;  // preferred median angle of the initial pair
+  double max_init_angle_deg = 8.0;  // larger median angles do not raise a pair's score
+  double min_init_inlier_ratio = 0.7;
   double min_tri_angle_deg = 1.5;
   double essential_px = 1.0;        // RANSAC threshold of the essential matrix
   double pnp_px = 4.0;
   int min_pnp_inliers = 15;
+  double min_pnp_inlier_ratio = 0.5;  // of the image's 2D-3D matches: fewer means wrong tracks
   int min_init_inliers = 30;
   std::vector<double> filter_px{4.0, 2.0};
   int max_refine_rounds = 4;
@@ -38,6 +41,12 @@ struct IncrementalReport {
 // state.camera and state.tracks must be filled; poses are sized to the image count. Throws
 // prism3d::Error when no initial pair can be found.
 IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOptions& options);
+
+// Focal length (px, working resolution) that lets the essential matrices of the `pairs` pairs
+// with most common tracks explain the most correspondences within px: without EXIF, a default
+// focal length far from the truth sends the initial two-view geometry into a wrong minimum
+// that bundle adjustment does not leave.
+double estimate_focal(const SfmState& state, int pairs = 6, double px = 0.5);
 
 // Drops observations with reprojection error above max_px and points left with fewer than two
 // observations or a largest ray angle below min_angle_deg. Returns the observations dropped.

@@ -193,11 +193,19 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
 
   std::vector<std::pair<int, int>> edges;
   const int n = static_cast<int>(images.size());
+  const cv::Mat similarity = thumbnail_similarity(work.grey);
   if (options.view_graph == ViewGraphMode::kSequential) {
-    edges = sequential_pairs(n, options.sequence_offsets);
+    // Name order, plus the most similar views elsewhere in the sequence (loop closures: a path
+    // around a scene comes back to where it started).
+    edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
+    const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
+    edges.insert(edges.end(), extra.begin(), extra.end());
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   } else {
-    edges = similarity_pairs(thumbnail_similarity(work.grey), options.unordered_neighbours);
+    edges = similarity_pairs(similarity, options.unordered_neighbours);
   }
+  timer.stage("view graph", std::to_string(edges.size()) + " pairs");
   TrackingOptions topt;
   topt.query_frames = options.query_frames;
   topt.grid_spacing = options.grid_spacing;
@@ -206,6 +214,16 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   TrackingResult tracking = track_dense(work.grey, edges, topt);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
+  if (!options.quiet) {
+    std::string line = "pair consistency:";
+    char buf[48];
+    for (const auto& p : tracking.pairs) {
+      std::snprintf(buf, sizeof buf, " %d-%d:%.2f/%.2f%s", p.a, p.b, p.consistent_fraction, p.triangle_score,
+                    p.kept ? "" : "x");
+      line += buf;
+    }
+    timer.log(line);
+  }
   timer.stage("tracking", std::to_string(edges.size()) + " pairs, " + std::to_string(tracking.flows) + " flows, " +
                               std::to_string(tracking.tracks.size()) + " tracks, mean FB error " +
                               std::to_string(tracking.mean_fb_error) + " px");
@@ -220,6 +238,11 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   state.poses.resize(n);
   state.tracks = std::move(tracking.tracks);
 
+  if (options.focal_px <= 0) {
+    state.camera.f = estimate_focal(state);
+    timer.stage("focal", "estimated " + std::to_string(state.camera.f * 0.5 * (work.sx + work.sy)) +
+                             " px (full resolution) from the essential matrices of the best pairs");
+  }
   IncrementalOptions iopt;
   iopt.min_tri_angle_deg = options.min_tri_angle_deg;
   iopt.bundle.refine_focal = options.refine_focal;

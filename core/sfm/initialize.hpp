@@ -22,10 +22,13 @@ struct InitOptions {
   InitMethod method = InitMethod::kBuiltin;
   // builtin
   ViewGraphMode view_graph = ViewGraphMode::kSequential;  // sequences: name order
-  std::vector<int> sequence_offsets{1, 2, 4};             // pairs (k, k+d)
+  std::vector<int> sequence_offsets{1, 2, 3};             // pairs (k, k+d)
+  bool sequence_wrap = true;          // also pairs across the end of the sequence (orbits)
+  int sequence_extra_neighbours = 2;  // sequences: also each image's most similar images ...
+  double min_similarity = 0.5;        // ... when their thumbnail NCC reaches this
   int unordered_neighbours = 5;                           // most similar images per image
   int max_side = 640;               // working resolution (px, longest side)
-  int query_frames = 3;
+  int query_frames = 0;             // 0: every image seeds tracks where none reach yet
   int grid_spacing = 10;            // px at working resolution
   double fb_threshold_px = 1.0;     // at working resolution
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium

@@ -1,6 +1,8 @@
 // View graphs for sequences and for unordered sets.
 #include "core/sfm/view_graph.hpp"
 
+#include "core/sfm/pair_flow.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -8,39 +10,26 @@
 
 namespace prism3d::sfm {
 
-std::vector<std::pair<int, int>> sequential_pairs(int count, const std::vector<int>& offsets) {
+std::vector<std::pair<int, int>> sequential_pairs(int count, const std::vector<int>& offsets, bool wrap) {
   std::set<std::pair<int, int>> pairs;
   for (int d : offsets)
     for (int k = 0; d > 0 && k + d < count; ++k) pairs.insert({k, k + d});
+  for (int d : offsets)
+    for (int k = count - d; wrap && d > 0 && 2 * d < count && k < count; ++k)
+      if (k >= 0) pairs.insert({(k + d) % count, k});
   return {pairs.begin(), pairs.end()};
 }
 
 cv::Mat thumbnail_similarity(const std::vector<cv::Mat>& grey) {
-  constexpr int kW = 32, kH = 24, kShift = 3;
   const int n = static_cast<int>(grey.size());
-  std::vector<cv::Mat> thumbs(n);
-  for (int i = 0; i < n; ++i) {
-    cv::Mat t;
-    cv::resize(grey[i], t, cv::Size(kW, kH), 0, 0, cv::INTER_AREA);
-    t.convertTo(thumbs[i], CV_32F);
-  }
-  // Correlate the central window of one thumbnail against shifted windows of the other.
-  const cv::Rect inner(kShift, kShift, kW - 2 * kShift, kH - 2 * kShift);
   cv::Mat sim(n, n, CV_64F, cv::Scalar(1.0));
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      cv::Mat r1, r2;
-      cv::matchTemplate(thumbs[j], thumbs[i](inner), r1, cv::TM_CCOEFF_NORMED);
-      cv::matchTemplate(thumbs[i], thumbs[j](inner), r2, cv::TM_CCOEFF_NORMED);
-      double m1 = 0, m2 = 0;
-      cv::minMaxLoc(r1, nullptr, &m1);
-      cv::minMaxLoc(r2, nullptr, &m2);
-      sim.at<double>(i, j) = sim.at<double>(j, i) = 0.5 * (m1 + m2);
-    }
+    for (int j = i + 1; j < n; ++j) sim.at<double>(i, j) = sim.at<double>(j, i) = thumbnail_shift(grey[i], grey[j]).ncc;
   return sim;
 }
 
-std::vector<std::pair<int, int>> similarity_pairs(const cv::Mat& similarity, int neighbours) {
+std::vector<std::pair<int, int>> similarity_pairs(const cv::Mat& similarity, int neighbours, bool spanning_tree,
+                                                  double min_similarity) {
   const int n = similarity.rows;
   std::set<std::pair<int, int>> pairs;
   auto add = [&](int a, int b) { pairs.insert({std::min(a, b), std::max(a, b)}); };
@@ -50,8 +39,10 @@ std::vector<std::pair<int, int>> similarity_pairs(const cv::Mat& similarity, int
       if (j != i) idx.push_back(j);
     std::sort(idx.begin(), idx.end(),
               [&](int a, int b) { return similarity.at<double>(i, a) > similarity.at<double>(i, b); });
-    for (int k = 0; k < std::min<int>(neighbours, idx.size()); ++k) add(i, idx[k]);
+    for (int k = 0; k < std::min<int>(neighbours, idx.size()); ++k)
+      if (similarity.at<double>(i, idx[k]) >= min_similarity) add(i, idx[k]);
   }
+  if (!spanning_tree) return {pairs.begin(), pairs.end()};
   // Prim's maximum spanning tree.
   std::vector<bool> in(n, false);
   std::vector<double> best(n, -1e9);

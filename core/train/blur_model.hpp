@@ -33,4 +33,13 @@ BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaus
                               std::span<const float> d_blurred, render::GaussianGrads& grads,
                               render::ScreenStats* stats);
 
+// backward_blurred with an extra per-view image gradient (each view gets (1/n)·d_blurred +
+// d_views[k]); one rasterizer backward per view, as backward_blurred.
+BlurBackward backward_blurred_with_view_grads(render::Rasterizer& rasterizer, const render::Gaussians& g,
+                                              std::span<const render::Camera> views,
+                                              const render::RenderOptions& opt, const BlurRender& fwd,
+                                              std::span<const float> d_blurred,
+                                              const std::vector<std::vector<float>>& d_views,
+                                              render::GaussianGrads& grads, render::ScreenStats* stats);
+
 }  // namespace prism3d::train

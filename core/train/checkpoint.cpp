@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/common/crc32.hpp"
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
 
@@ -14,16 +15,6 @@ namespace {
 
 constexpr char kMagic[8] = {'P', '3', 'D', 'C', 'K', 'P', 'T', '\n'};
 enum class Kind : std::uint8_t { kF32 = 1, kF64 = 2, kI64 = 3, kBytes = 4 };
-
-std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
 
 template <typename T>
 void put(std::string& out, const T& v) {
@@ -95,13 +86,7 @@ const typename M::mapped_type& lookup(const M& m, const std::string& key) {
 
 }  // namespace
 
-std::uint32_t crc32(const void* data, std::size_t size) {
-  static const auto table = make_crc_table();
-  std::uint32_t c = 0xFFFFFFFFu;
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
+std::uint32_t crc32(const void* data, std::size_t size) { return prism3d::crc32(data, size); }
 
 const std::vector<float>& CheckpointArchive::get_f32(const std::string& k) const { return lookup(f32, k); }
 const std::vector<double>& CheckpointArchive::get_f64(const std::string& k) const { return lookup(f64, k); }

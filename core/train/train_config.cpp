@@ -32,6 +32,9 @@ io::Json config_to_json(const TrainConfig& c) {
   j["init"] = c.init;
   j["events"] = c.events;
   j["event_loss"] = c.event_loss;
+  j["event_c"] = c.event_c;
+  j["event_weight"] = c.event_weight;
+  j["init_model"] = c.init_model;
   j["sh_degree"] = c.sh_degree;
   j["seed"] = static_cast<double>(c.seed);
   j["threads"] = c.threads;
@@ -39,6 +42,7 @@ io::Json config_to_json(const TrainConfig& c) {
   j["eval_every"] = c.eval_every;
   j["publish_every"] = c.publish_every;
   j["pose_lr"] = c.pose_lr;
+  j["straight_warmup"] = c.straight_warmup;
   j["nvs_pose_steps"] = c.nvs_pose_steps;
   j["bg"] = c.bg;
   return j;
@@ -60,6 +64,9 @@ TrainConfig config_from_json(const io::Json& j) {
   field(j, "init", [&](const io::Json& v) { c.init = v.as_string(); });
   field(j, "events", [&](const io::Json& v) { c.events = v.as_bool(); });
   field(j, "event_loss", [&](const io::Json& v) { c.event_loss = v.as_bool(); });
+  field(j, "event_c", [&](const io::Json& v) { c.event_c = v.as_number(); });
+  field(j, "event_weight", [&](const io::Json& v) { c.event_weight = v.as_number(); });
+  field(j, "init_model", [&](const io::Json& v) { c.init_model = v.as_string(); });
   field(j, "sh_degree", [&](const io::Json& v) { c.sh_degree = static_cast<int>(v.as_int()); });
   field(j, "seed", [&](const io::Json& v) { c.seed = static_cast<std::uint64_t>(v.as_int()); });
   field(j, "threads", [&](const io::Json& v) { c.threads = static_cast<int>(v.as_int()); });
@@ -67,6 +74,7 @@ TrainConfig config_from_json(const io::Json& j) {
   field(j, "eval_every", [&](const io::Json& v) { c.eval_every = static_cast<int>(v.as_int()); });
   field(j, "publish_every", [&](const io::Json& v) { c.publish_every = static_cast<int>(v.as_int()); });
   field(j, "pose_lr", [&](const io::Json& v) { c.pose_lr = v.as_number(); });
+  field(j, "straight_warmup", [&](const io::Json& v) { c.straight_warmup = v.as_number(); });
   field(j, "nvs_pose_steps", [&](const io::Json& v) { c.nvs_pose_steps = static_cast<int>(v.as_int()); });
   field(j, "bg", [&](const io::Json& v) { c.bg = v.as_string(); });
   return c;

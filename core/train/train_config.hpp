@@ -19,6 +19,10 @@ struct TrainConfig {
   std::string init = "builtin";   // builtin | colmap | import | gt-oracle
   bool events = false;
   bool event_loss = false;
+  double event_c = 0;             // --event-loss threshold (0: none; the app sets the EDI estimate)
+  double event_weight = 0.1;      // --event-weight
+  std::string init_model;         // COLMAP model dir used instead of running `init` (--events: the
+                                  // model initialized from the EDI images)
   int sh_degree = 3;
   std::uint64_t seed = 0;
   int threads = 0;                // 0 = all cores
@@ -26,6 +30,7 @@ struct TrainConfig {
   int eval_every = 0;
   int publish_every = 10;         // snapshot period in iterations
   double pose_lr = 1e-3;
+  double straight_warmup = 0.25;   // fraction of the run with exposure curves kept straight
   int nvs_pose_steps = 200;
   std::string bg = "random";      // random | black | white
   std::string resume;             // run folder to resume from

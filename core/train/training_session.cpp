@@ -10,6 +10,7 @@
 #include "core/render/cpu/cpu_rasterizer.hpp"
 #include "core/train/adc.hpp"
 #include "core/train/blur_model.hpp"
+#include "core/train/event_loss.hpp"
 #include "core/train/init_gaussians.hpp"
 #include "core/train/lr_schedule.hpp"
 #include "core/train/mcmc.hpp"
@@ -53,7 +54,8 @@ void subsample_points(std::vector<Eigen::Vector3d>& pts, std::vector<std::array<
 }
 
 std::filesystem::path resumed_model_dir(const TrainConfig& c) {
-  if (c.resume.empty()) return {};
+  // --events: the model the app initialized from the EDI images replaces running `init` here.
+  if (c.resume.empty()) return c.init_model.empty() ? std::filesystem::path() : std::filesystem::path(c.init_model);
   std::filesystem::path p = std::filesystem::path(c.resume) / "sparse";
   return std::filesystem::is_directory(p) ? p : std::filesystem::path();
 }
@@ -77,6 +79,13 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
   scene_scale_ = scene_scale(centres);
   if (!(scene_scale_ > 1e-9)) scene_scale_ = 1.0;
   init_fresh();
+  if (config_.event_loss) {
+    if (!(config_.event_c > 0)) throw Error("--event-loss needs a contrast threshold > 0 (config event_c)");
+    std::vector<std::string> names;
+    for (const auto& v : dataset_.views) names.push_back(v.name);
+    event_targets_ = load_event_targets(dataset_.scene, names, config_.virtual_views - 1, dataset_.camera.width,
+                                        dataset_.camera.height);
+  }
   if (!config_.resume.empty()) load_checkpoint(std::filesystem::path(config_.resume) / "checkpoint.p3d");
 }
 
@@ -168,6 +177,11 @@ void TrainingSession::step_trajectory(int image, const std::vector<double>& grad
   std::vector<float> gr(grad.begin(), grad.end());
   traj_adam_[image].step(p, gr);
   for (size_t i = 0; i < params.size(); ++i) params[i] = p[i];
+  // Blur fixes which poses an exposure visits, not their order: a free curve opening from a
+  // single pose tends to fold (out and back), which puts u = ½ at one end of the motion and
+  // the deblurred render off the exposure's centre (tests/core/train/trajectory_recovery_test).
+  if (iteration_ < static_cast<int>(config_.straight_warmup * config_.iterations))
+    trajectories_[image]->project_to_straight_motion();
 }
 
 IterationStats TrainingSession::run_iteration() {
@@ -196,7 +210,21 @@ IterationStats TrainingSession::run_iteration() {
   double total = loss.value;
   if (config_.densify == "mcmc") total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
   render::ScreenStats* stats = config_.densify == "adc" ? &screen_stats_ : nullptr;
-  BlurBackward bb = backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats);
+  std::vector<std::vector<float>> event_grads;
+  if (!event_targets_.empty()) {  // --event-loss (PRISM3D-E ablation)
+    std::vector<const float*> renders;
+    for (const auto& v : fwd.views) renders.push_back(v.color.data());
+    EventLossOptions eo;
+    eo.c = config_.event_c;
+    eo.weight = config_.event_weight;
+    EventLossResult el = event_loss(renders, fwd.width, fwd.height, event_targets_[k], eo);
+    total += el.value;
+    event_grads = std::move(el.d_renders);
+  }
+  BlurBackward bb = event_grads.empty()
+                        ? backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats)
+                        : backward_blurred_with_view_grads(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image,
+                                                           event_grads, grads_, stats);
   std::vector<math::Vector6d> deps;
   for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));
   const auto us = math::Trajectory::sample_times(config_.virtual_views);

@@ -11,6 +11,7 @@
 #include "core/train/adam.hpp"
 #include "core/train/background.hpp"
 #include "core/train/dataset.hpp"
+#include "core/train/event_loss.hpp"
 #include "core/train/loss.hpp"
 #include "core/train/rng.hpp"
 #include "core/train/snapshot.hpp"
@@ -92,6 +93,7 @@ class TrainingSession {
   int nan_skipped_ = 0;
   double seconds_ = 0;         // accumulated training wall time (survives resume)
   std::uint64_t gaussians_version_ = 1;
+  std::vector<EventTargets> event_targets_;  // per view, --event-loss only
 };
 
 }  // namespace prism3d::train

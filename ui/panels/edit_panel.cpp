@@ -69,9 +69,12 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
   }
   const auto h_opac = histogram(opac, 0, 1, 32);
   const auto h_scale = histogram(scale, -4, 1, 32);
-  ImGui::PlotHistogram("opacity", h_opac.data(), 32, 0, "0 .. 1", 0, FLT_MAX, ImVec2(-70, 40));
+  // ImGui 1.86's PlotEx takes the frame size literally (no "negative = fill" rule as for other
+  // widgets), so a negative width drew nothing: give it the width that is left for the label.
+  const ImVec2 hist_size(plot_width(100.0f), 40);
+  ImGui::PlotHistogram("opacity", h_opac.data(), 32, 0, "0 .. 1", 0, FLT_MAX, hist_size);
   ImGui::SliderFloat("opacity <", &state.select_max_opacity, 0.0f, 1.0f, "%.3f");
-  ImGui::PlotHistogram("log10 scale", h_scale.data(), 32, 0, "-4 .. 1", 0, FLT_MAX, ImVec2(-70, 40));
+  ImGui::PlotHistogram("log10 scale", h_scale.data(), 32, 0, "-4 .. 1", 0, FLT_MAX, hist_size);
   ImGui::SliderFloat("scale > 10^", &state.select_min_log10_scale, -4.0f, 3.0f, "%.2f");
   if (ImGui::Button("Select")) {
     state.selected.assign(n, 0);

@@ -9,6 +9,12 @@ namespace prism3d::ui {
 
 class Viewport;
 
+// Width for an ImGui PlotLines/PlotHistogram frame that leaves label_room pixels for its label:
+// ImGui 1.86 plots take their size literally, so ImVec2(-1, h) gives an empty frame.
+float plot_width(float label_room);
+// Records the last ImGui item's rectangle as state.widget_rects[name].
+void remember_item_rect(StudioState& state, const char* name);
+
 void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state);
 void draw_scene_panel(const train::Snapshot& snap, StudioState& state, Viewport& viewport);
 void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state);

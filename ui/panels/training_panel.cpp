@@ -1,11 +1,19 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "ui/panels/panels.hpp"
 
 namespace prism3d::ui {
+
+void remember_item_rect(StudioState& state, const char* name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  state.widget_rects[name] = WidgetRect{a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+float plot_width(float label_room) { return std::max(40.0f, ImGui::GetContentRegionAvail().x - label_room); }
 
 void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state) {
   ImGui::Text("state: %s", source.trainable() ? state_name(snap.state) : "static scene (no trainer)");
@@ -15,14 +23,18 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
     ImGui::BeginDisabled(!source.can_start() && !paused);
     if (ImGui::Button(paused ? "Resume" : "Start")) paused ? source.resume() : source.start();
     ImGui::EndDisabled();
+    remember_item_rect(state, "start");
     ImGui::SameLine();
     ImGui::BeginDisabled(!source.can_pause());
     if (ImGui::Button("Pause")) source.pause();
     ImGui::EndDisabled();
+    remember_item_rect(state, "pause");
     ImGui::SameLine();
     if (ImGui::Button("Step")) source.step(1);
+    remember_item_rect(state, "step");
     ImGui::SameLine();
     if (ImGui::Button("Stop")) source.stop();
+    remember_item_rect(state, "stop");
   }
   const float frac = snap.total_iterations > 0 ? float(snap.iteration) / float(snap.total_iterations) : 0.0f;
   char overlay[96];
@@ -36,13 +48,19 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
     return;
   }
   std::vector<float> loss, psnr, count, speed;
+  // A non-finite sample (it/s of a zero-length interval, the PSNR of a perfect fit) makes ImGui's
+  // auto-scaled plot emit NaN/inf vertices, on which llvmpipe stalls for minutes: hold the last
+  // finite value instead.
+  auto push = [](std::vector<float>& v, double x) {
+    v.push_back(std::isfinite(x) ? float(x) : (v.empty() ? 0.0f : v.back()));
+  };
   for (const auto& p : snap.history) {
-    loss.push_back(p.loss);
-    psnr.push_back(p.psnr_blur);
-    count.push_back(float(p.gaussians));
-    speed.push_back(p.iters_per_second);
+    push(loss, p.loss);
+    push(psnr, p.psnr_blur);
+    push(count, double(p.gaussians));
+    push(speed, p.iters_per_second);
   }
-  const ImVec2 size(-1, 48);
+  const ImVec2 size(plot_width(80.0f), 48);  // PlotLines takes the size literally (see plot_width)
   char label[64];
   std::snprintf(label, sizeof label, "%.4f", loss.back());
   ImGui::PlotLines("loss", loss.data(), int(loss.size()), 0, label, FLT_MAX, FLT_MAX, size);
@@ -52,7 +70,6 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
   ImGui::PlotLines("Gaussians", count.data(), int(count.size()), 0, label, 0.0f, FLT_MAX, size);
   std::snprintf(label, sizeof label, "%.1f it/s", speed.back());
   ImGui::PlotLines("it/s", speed.data(), int(speed.size()), 0, label, 0.0f, FLT_MAX, size);
-  (void)state;
 }
 
 }  // namespace prism3d::ui

@@ -7,6 +7,7 @@
 
 #include "core/common/error.hpp"
 #include "core/io/colmap_model.hpp"
+#include "core/io/json.hpp"
 #include "core/io/ply.hpp"
 #include "ui/scene/scene_source.hpp"
 
@@ -30,14 +31,16 @@ namespace {
 
 class StaticSource final : public SceneSource {
  public:
-  StaticSource(std::shared_ptr<train::Snapshot> snap, std::string label)
-      : snap_(std::move(snap)), label_(std::move(label)) {}
+  StaticSource(std::shared_ptr<train::Snapshot> snap, std::string label, fs::path scene_dir = {})
+      : snap_(std::move(snap)), label_(std::move(label)), scene_dir_(std::move(scene_dir)) {}
 
   std::shared_ptr<const train::Snapshot> snapshot() const override {
     std::lock_guard lock(mutex_);
     return snap_;
   }
   std::string label() const override { return label_; }
+  fs::path scene_dir() const override { return scene_dir_; }
+  void set_scene_dir(fs::path dir) { scene_dir_ = std::move(dir); }
 
   void delete_gaussians(std::vector<int> indices) override {
     std::lock_guard lock(mutex_);
@@ -73,7 +76,28 @@ class StaticSource final : public SceneSource {
   mutable std::mutex mutex_;
   std::shared_ptr<const train::Snapshot> snap_;
   std::string label_;
+  fs::path scene_dir_;
 };
+
+// The scene a run was trained on (RUN/config.json "scene"), so the strip can show its blurry
+// inputs and GT: as written (relative to the working directory), else relative to an ancestor
+// of the run. Empty when unknown or gone; a broken config.json only loses the input images.
+fs::path scene_of_run(const fs::path& run) {
+  if (!fs::exists(run / "config.json")) return {};
+  try {
+    const fs::path scene = io::read_json_file(run / "config.json").string_or("scene", "");
+    if (scene.empty()) return {};
+    if (fs::is_directory(scene / "images")) return scene;
+    if (scene.is_absolute()) return {};
+    // Relative to the directory training ran in: some ancestor of the run folder.
+    for (fs::path a = fs::absolute(run).parent_path(); !a.empty(); a = a.parent_path()) {
+      if (fs::is_directory(a / scene / "images")) return a / scene;
+      if (a == a.root_path()) break;
+    }
+  } catch (const std::exception&) {
+  }
+  return {};
+}
 
 Eigen::Matrix4d pose_from_tum(const double v[7]) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -189,6 +213,7 @@ std::shared_ptr<SceneSource> open_static_source(const fs::path& path) {
       }
     }
     auto src = make_static_source(std::move(pg.gaussians), pg.sh_degree, path.string(), std::move(trajectories), intr);
+    static_cast<StaticSource&>(*src).set_scene_dir(scene_of_run(path));
     // SfM points go into the one snapshot before anyone can see it.
     auto snap = std::const_pointer_cast<train::Snapshot>(src->snapshot());
     snap->sfm_points = std::move(points);

@@ -8,6 +8,7 @@
 
 #include "core/common/error.hpp"
 #include "ui/headless.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/render/projection.hpp"
 #include "ui/scene/exposure_pose.hpp"
 #if defined(PRISM3D_HAVE_CPU_RASTERIZER)
@@ -129,14 +130,17 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
   ImGui::Text("%s", tr.name.c_str());
   ImGui::SameLine();
   if (ImGui::Button(state.playing ? "Pause##scrub" : "Play##scrub")) state.playing = !state.playing;
+  remember_item_rect(state, "play");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 140.0f));
   ImGui::SliderFloat("u (exposure time)", &state.u, 0.0f, 1.0f, "%.3f");
+  remember_item_rect(state, "u_slider");
   ImGui::Checkbox("look through", &state.look_through);
   ImGui::SameLine();
   ImGui::Checkbox("auto refresh", &auto_refresh_);
   ImGui::SameLine();
-  const bool refresh = ImGui::Button("Refresh");
+  const bool refresh = ImGui::Button("Refresh") || state.refresh_strip;
+  state.refresh_strip = false;
   if (state.playing) state.u = std::fmod(state.u + 0.25f * ImGui::GetIO().DeltaTime, 1.0f);
 
   const double now = ImGui::GetTime();

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "ui/headless.hpp"
 #include "ui/render/projection.hpp"
@@ -98,6 +99,8 @@ void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& sta
 GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, int width, int height) {
   width = std::max(width, 8);
   height = std::max(height, 8);
+  if (timed_) glFinish();
+  const auto t0 = std::chrono::steady_clock::now();
   update(snap, state);
   const render::Camera cam = current_camera(snap, state, width, height);
   gl::FramebufferScope keep;
@@ -114,6 +117,10 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
   build_overlay(snap, state);
   display_.bind();
   overlay_renderer_.draw(overlay_, cam, 0.01f * float(nav_.scale()), 1000.0f * float(nav_.scale()));
+  if (timed_) {
+    glFinish();
+    last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
   return display_.texture();
 }
 

@@ -26,6 +26,12 @@ class Viewport {
   // The ImGui widget: image + mouse navigation. Call inside a window.
   void draw_widget(const train::Snapshot& snap, StudioState& state);
   io::Image read_image() const;
+  // With timing on, render() brackets itself with glFinish and records its wall time (ms): the
+  // cost of one viewport frame (upload when changed, sort, splats, overlays) for frame stats.
+  void set_timed(bool on) { timed_ = on; }
+  double last_render_ms() const { return last_render_ms_; }
+  int width() const { return display_.width(); }
+  int height() const { return display_.height(); }
 
   NavCamera& nav() { return nav_; }
   render::Camera current_camera(const train::Snapshot& snap, const StudioState& state, int w, int h) const;
@@ -42,6 +48,8 @@ class Viewport {
   std::uint64_t uploaded_version_ = 0;
   bool framed_ = false;
   std::uint64_t mask_key_ = ~0ull;
+  bool timed_ = false;
+  double last_render_ms_ = 0;
 };
 
 }  // namespace prism3d::ui

@@ -2,9 +2,10 @@
 //
 // Binning is exact with respect to the compositing rule: a Gaussian is listed in a tile when
 // the tile lies in its 3-sigma tile rectangle (METHOD §2.2) AND some pixel centre of the tile
-// can reach alpha >= 1/255, i.e. sigma <= ln(255 o); tiles where that cannot happen would only
-// contribute skipped Gaussians. Sorting once globally by (depth, index) and filling tiles in
-// that order gives depth-sorted tile lists without a per-tile sort.
+// can reach alpha >= 1/255, i.e. sigma <= ln(255 o) (up to a small conservative margin); tiles
+// where that cannot happen would only contribute skipped Gaussians. Sorting once globally by
+// (depth, index) and filling tiles in that order gives depth-sorted tile lists without a
+// per-tile sort.
 #include "core/render/cpu/cpu_frame.hpp"
 
 #include <omp.h>
@@ -28,31 +29,6 @@ void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint32_t>& tmp,
     for (uint32_t id : ids) tmp[count[(key_of_id[id] >> shift) & (kBuckets - 1)]++] = id;
     ids.swap(tmp);
   }
-}
-
-// Lowest sigma over the pixel-centre rectangle [x0,x1]x[y0,y1] of a splat with conic (a,b,c):
-// zero inside, otherwise the minimum over the four edges (a 1-D quadratic on each).
-float min_sigma_on_rect(const Splat& s, float x0, float x1, float y0, float y1) {
-  const float mx = s.mx, my = s.my;
-  if (mx >= x0 && mx <= x1 && my >= y0 && my <= y1) return 0.f;
-  auto sig = [&](float px, float py) {
-    const float dx = mx - px, dy = my - py;
-    return 0.5f * (s.a * dx * dx + s.c * dy * dy) + s.b * dx * dy;
-  };
-  float best = 3.4e38f;
-  for (float py : {y0, y1}) {  // horizontal edges: minimise over px
-    const float dy = my - py;
-    float dx = -s.b * dy / s.a;  // argmin of 0.5 a dx^2 + b dx dy
-    const float px = std::clamp(mx - dx, x0, x1);
-    best = std::min(best, sig(px, py));
-  }
-  for (float px : {x0, x1}) {
-    const float dx = mx - px;
-    float dy = -s.b * dx / s.c;
-    const float py = std::clamp(my - dy, y0, y1);
-    best = std::min(best, sig(px, py));
-  }
-  return best;
 }
 
 using TileSpan = CpuFrame::TileSpan;
@@ -89,6 +65,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   f.tiles_x = (cam.width + splat::kTile - 1) / splat::kTile;
   f.tiles_y = (cam.height + splat::kTile - 1) / splat::kTile;
   f.splats.resize(n);
+  f.proj.resize(n);
   f.visible.assign(n, 0);
   f.radius.assign(n, 0.f);
   f.depth_key.resize(n);
@@ -100,7 +77,8 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   const auto c = splat::cast_camera<float>(cam);
   const float log255 = std::log(255.f);
 
-#pragma omp parallel for num_threads(threads) schedule(static, 512)
+  // Dynamic: on a shared machine a preempted thread must not hold up the other's static share.
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1024)
   for (std::size_t i = 0; i < n; ++i) {
     if (surely_outside(g, i, c, opt.near_plane, opt.eps2d)) continue;
     const auto pr = splat::project<float>(g, i, c, opt.near_plane, opt.far_plane, opt.eps2d);
@@ -116,6 +94,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     s.opacity = o;
     const auto col = splat::sh_color_raw<float>(g, i, opt.sh_degree, c.center);
     s.r = std::max(col[0], 0.f), s.g = std::max(col[1], 0.f), s.bl = std::max(col[2], 0.f);
+    s.positive = float((col[0] > 0.f ? 1 : 0) | (col[1] > 0.f ? 2 : 0) | (col[2] > 0.f ? 4 : 0));
     s.z = pr.p.z();
     // Extents of {sigma <= tau}: sqrt(2 tau Sigma_yy), with a margin for rounding.
     s.ext_y = std::sqrt(2.f * tau * pr.cov2d(1, 1)) * 1.001f + 0.01f;
@@ -127,7 +106,8 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     sp.ty1 = std::min(pr.tile_max[1], int(std::floor((s.my + s.ext_y - 0.5f) / 16.f)) + 1);
     if (sp.tx0 >= sp.tx1 || sp.ty0 >= sp.ty1) continue;
     span[i] = sp;
-    s.pad[0] = tau;
+    f.proj[i] = pr;
+    s.tau = tau;
     uint32_t bits;
     std::memcpy(&bits, &s.z, 4);
     depth_key[i] = bits;
@@ -140,22 +120,48 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     if (binned[i]) order.push_back(uint32_t(i));
   radix_sort_by_key(order, f.sort_tmp, depth_key);
 
-  // The tiles of one splat, in raster order, that pass the exact ellipse test.
+  // The tiles of one splat, in raster order, that its region {sigma <= tau} reaches (tau with a
+  // margin for rounding). Per band of tile rows the region's x-extent is one interval: its left
+  // end is at the band row closest to the region's leftmost point, its right end likewise, so one
+  // interval per band (not one ellipse test per tile) decides the tiles.
   const int W = cam.width, H = cam.height;
   auto for_each_tile = [&](uint32_t id, auto&& fn) {
     const Splat& s = f.splats[id];
     const TileSpan& sp = span[id];
-    const float tau = s.pad[0] * 1.0001f + 1e-4f;
-    const bool single = sp.tx1 - sp.tx0 == 1 && sp.ty1 - sp.ty0 == 1;
-    for (int ty = sp.ty0; ty < sp.ty1; ++ty)
+    if (sp.tx1 - sp.tx0 == 1 && sp.ty1 - sp.ty0 == 1) {
+      fn(sp.ty0 * f.tiles_x + sp.tx0);
+      return;
+    }
+    const float tau = s.tau * 1.0001f + 1e-4f;
+    const float det = s.a * s.c - s.b * s.b;  // > 0: the conic is positive definite
+    if (!(det > 0.f)) {
+      for (int ty = sp.ty0; ty < sp.ty1; ++ty)
+        for (int tx = sp.tx0; tx < sp.tx1; ++tx) fn(ty * f.tiles_x + tx);
+      return;
+    }
+    const float inv_a = 1.f / s.a, ba = s.b * inv_a;
+    const float ext_x = std::sqrt(2.f * tau * s.c / det);
+    // Rows of the leftmost (dx = +ext_x) and rightmost points: dy = -b dx / c, y = my - dy.
+    const float y_left = s.my + s.b * ext_x / s.c, y_right = s.my - s.b * ext_x / s.c;
+    const float margin = 0.01f + 1e-4f * (ext_x + std::abs(s.mx));
+    auto x_at = [&](float py, float sign, float& x) {
+      const float dy = s.my - py;
+      const float disc = dy * dy * (s.b * s.b - s.a * s.c) + 2.f * s.a * tau;
+      if (disc < 0.f) return false;
+      x = s.mx + ba * dy + sign * std::sqrt(disc) * inv_a;
+      return true;
+    };
+    for (int ty = sp.ty0; ty < sp.ty1; ++ty) {
+      const float y0 = ty * 16 + 0.5f, y1 = std::min(ty * 16 + 15, H - 1) + 0.5f;
+      float xl, xr;
+      if (!x_at(std::clamp(y_left, y0, y1), -1.f, xl)) continue;
+      if (!x_at(std::clamp(y_right, y0, y1), 1.f, xr)) continue;
+      xl -= margin, xr += margin;
       for (int tx = sp.tx0; tx < sp.tx1; ++tx) {
-        if (!single) {
-          const float x0 = tx * 16 + 0.5f, x1 = std::min(tx * 16 + 15, W - 1) + 0.5f;
-          const float y0 = ty * 16 + 0.5f, y1 = std::min(ty * 16 + 15, H - 1) + 0.5f;
-          if (min_sigma_on_rect(s, x0, x1, y0, y1) > tau) continue;
-        }
-        fn(ty * f.tiles_x + tx);
+        const float x0 = tx * 16 + 0.5f, x1 = std::min(tx * 16 + 15, W - 1) + 0.5f;
+        if (x1 >= xl && x0 <= xr) fn(ty * f.tiles_x + tx);
       }
+    }
   };
 
   // Binning in contiguous chunks of the depth order: per-chunk tile counts give every chunk its

@@ -207,8 +207,10 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
         sg.color[0] += s[6], sg.color[1] += s[7], sg.color[2] += s[8];
         sg.depth += s[9];
       }
-      const auto pr = splat::project<float>(g, i, c, opt.near_plane, opt.far_plane, opt.eps2d);
-      acc += splat::projection_backward<float>(g, i, c, pr, opt.sh_degree, sg, grads)
+      const splat::Projection<float>& pr = f->proj[i];  // binned: saved by forward
+      // The clamp mask saved by forward spares recomputing the colour.
+      const int positive = int(f->splats[i].positive);
+      acc += splat::projection_backward<float>(g, i, c, pr, opt.sh_degree, sg, grads, positive)
                  .cast<double>();
       if (stats) stats->mean2d_grad_norm[i] += std::hypot(sg.mean2d[0], sg.mean2d[1]);
     }

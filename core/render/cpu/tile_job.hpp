@@ -14,7 +14,9 @@ struct alignas(64) Splat {
   float r, g, bl;      // clamped colour
   float z;             // camera depth
   float ext_y;         // half height (pixels) of the region where alpha >= 1/255 can hold
-  float pad[5];
+  float tau;           // sigma <= tau  <=>  opacity e^-sigma >= 1/255
+  float positive;      // bit ch set where the raw colour channel ch was > 0 (not clamped)
+  float pad[3];
 };
 
 struct TileImages {

@@ -39,7 +39,10 @@ template <int kL>
 // inv_a = 1 / s.a, hoisted out of the row loop (the margin absorbs its rounding).
 inline ChunkRange row_chunks(const Splat& s, float dyf, float inv_a, const TileJob& job) {
   constexpr int kCpr = 16 / kL;
-  const float tau = s.pad[0] * 1.0001f + 1e-4f;
+  // With one chunk per row the scalar root test costs about as much as evaluating the row,
+  // and rows_of() already bounds the rows: evaluate it (the alpha mask does the rest).
+  if constexpr (kCpr == 1) return {0, 1};
+  const float tau = s.tau * 1.0001f + 1e-4f;
   const float disc = dyf * dyf * (s.b * s.b - s.a * s.c) + 2.f * s.a * tau;
   if (disc < 0.f) return {0, 0};
   const float half = __builtin_sqrtf(disc) * inv_a;
@@ -109,13 +112,14 @@ void forward_tile_impl(const TileJob& job, const TileImages& img) {
         const F tn = V::mul(tv, V::sub(one, alpha));
         const M stop = V::and_(m, V::le(tn, t_stop));
         const M add = V::andnot(m, stop);
-        const F w = V::mul(alpha, tv);
-        V::store(cr + ci * L, V::madd_m(V::load(cr + ci * L), add, V::mul(w, colr)));
-        V::store(cg + ci * L, V::madd_m(V::load(cg + ci * L), add, V::mul(w, colg)));
-        V::store(cb + ci * L, V::madd_m(V::load(cb + ci * L), add, V::mul(w, colb)));
-        V::store(dz + ci * L, V::madd_m(V::load(dz + ci * L), add, V::mul(w, z)));
-        V::store(tp, V::select(add, tn, tv));
-        V::store(last + ci * L, V::select(add, kv, V::load(last + ci * L)));
+        // Zero weight outside `add`: acc + 0 * colour leaves those lanes unchanged.
+        const F w = V::maskz_mul(add, alpha, tv);
+        V::store(cr + ci * L, V::fmadd(w, colr, V::load(cr + ci * L)));
+        V::store(cg + ci * L, V::fmadd(w, colg, V::load(cg + ci * L)));
+        V::store(cb + ci * L, V::fmadd(w, colb, V::load(cb + ci * L)));
+        V::store(dz + ci * L, V::fmadd(w, z, V::load(dz + ci * L)));
+        V::mask_store(tp, add, tn);
+        V::mask_store(last + ci * L, add, kv);
         if (V::any(stop)) {
           active[ci] = V::andnot(active[ci], stop);
           if (!V::any(active[ci])) done[ci] = true, ++n_done;
@@ -139,39 +143,52 @@ void forward_tile_impl(const TileJob& job, const TileImages& img) {
     }
 }
 
-template <class V>
+// Backward per pixel keeps T (un-composited by division) and q = T_final dL/dalpha_out -
+// sum_{j behind} dL/dC . w_j c_j: then dL/dalpha_k = T_k (c_k . dL/dC) + q / (1 - alpha_k), so
+// no per-channel suffix sums are needed. Per Gaussian, the lanes accumulate u = vis dL/dalpha
+// and its moments in dx, dy; d sigma = -o u turns them into the mean and conic gradients at the
+// end. kDepth is false when no depth gradient comes in (the trainer's case).
+template <class V, bool kDepth>
 void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGradIn& gin,
                         TileGradOut& out) {
   using F = typename V::F;
   using M = typename V::M;
   constexpr int L = V::L, kCpr = 16 / L, kChunks = 256 / L;
-  alignas(64) float t_buf[256], sr[256], sg[256], sb[256], sz[256], last[256];
-  alignas(64) float gr[256], gg[256], gb[256], gn[256], tfa[256];
+  alignas(64) float t_buf[256], q_buf[256], last[256];
+  alignas(64) float gr[256], gg[256], gb[256], gn[kDepth ? 256 : L];
   float chunk_last[kChunks];
   int k_max = 0;
   double bg0 = 0, bg1 = 0, bg2 = 0;
-  for (int i = 0; i < 256; ++i) {
-    const int row = i / 16, x = i % 16;
-    t_buf[i] = 1.f, last[i] = 0.f, gr[i] = gg[i] = gb[i] = gn[i] = tfa[i] = 0.f;
-    sr[i] = sg[i] = sb[i] = sz[i] = 0.f;
-    if (row >= job.h || x >= job.w) continue;
-    const long pix = long(job.y0 + row) * img.width + job.x0 + x;
-    const float tf = img.t_final[pix];
-    const int nc = img.n_contrib[pix];
-    t_buf[i] = tf, last[i] = float(nc);
-    k_max = nc > k_max ? nc : k_max;
-    const float c0 = gin.d_color ? gin.d_color[3 * pix] : 0.f;
-    const float c1 = gin.d_color ? gin.d_color[3 * pix + 1] : 0.f;
-    const float c2 = gin.d_color ? gin.d_color[3 * pix + 2] : 0.f;
-    const float ga = gin.d_alpha ? gin.d_alpha[pix] : 0.f;
-    const float gd = gin.d_depth ? gin.d_depth[pix] : 0.f;
-    const float a_out = 1.f - tf;
-    gr[i] = c0, gg[i] = c1, gb[i] = c2;
-    gn[i] = gd / (a_out > kMinDepthAlphaF ? a_out : kMinDepthAlphaF);
-    float g_a = ga - (job.bg[0] * c0 + job.bg[1] * c1 + job.bg[2] * c2);
-    if (a_out > kMinDepthAlphaF) g_a -= gd * gin.depth[pix] / a_out;
-    tfa[i] = tf * g_a;
-    bg0 += double(tf) * c0, bg1 += double(tf) * c1, bg2 += double(tf) * c2;
+  for (int row = 0; row < 16; ++row) {
+    const bool in_rows = row < job.h;
+    const long pix0 = long(job.y0 + row) * img.width + job.x0;
+    for (int x = 0; x < 16; ++x) {
+      const int i = row * 16 + x;
+      if (!in_rows || x >= job.w) {
+        t_buf[i] = 1.f, last[i] = 0.f, q_buf[i] = 0.f, gr[i] = gg[i] = gb[i] = 0.f;
+        if (kDepth) gn[i] = 0.f;
+        continue;
+      }
+      const long pix = pix0 + x;
+      const float tf = img.t_final[pix];
+      const int nc = img.n_contrib[pix];
+      t_buf[i] = tf, last[i] = float(nc);
+      k_max = nc > k_max ? nc : k_max;
+      const float c0 = gin.d_color ? gin.d_color[3 * pix] : 0.f;
+      const float c1 = gin.d_color ? gin.d_color[3 * pix + 1] : 0.f;
+      const float c2 = gin.d_color ? gin.d_color[3 * pix + 2] : 0.f;
+      const float ga = gin.d_alpha ? gin.d_alpha[pix] : 0.f;
+      gr[i] = c0, gg[i] = c1, gb[i] = c2;
+      float g_a = ga - (job.bg[0] * c0 + job.bg[1] * c1 + job.bg[2] * c2);
+      if (kDepth) {
+        const float gd = gin.d_depth[pix];
+        const float a_out = 1.f - tf;
+        gn[i] = gd / (a_out > kMinDepthAlphaF ? a_out : kMinDepthAlphaF);
+        if (a_out > kMinDepthAlphaF) g_a -= gd * gin.depth[pix] / a_out;
+      }
+      q_buf[i] = tf * g_a;
+      bg0 += double(tf) * c0, bg1 += double(tf) * c1, bg2 += double(tf) * c2;
+    }
   }
   out.d_bg[0] = bg0, out.d_bg[1] = bg1, out.d_bg[2] = bg2;
   for (int ci = 0; ci < kChunks; ++ci) {
@@ -183,7 +200,7 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
   for (int c = 0; c < kCpr; ++c)
     pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
   const F max_alpha = V::set1(kMaxAlphaF), min_alpha = V::set1(kMinAlphaF);
-  const F one = V::set1(1.f), zero = V::zero(), half = V::set1(0.5f);
+  const F one = V::set1(1.f), zero = V::zero();
   for (int k = job.count - 1; k >= k_max; --k)
     for (int j = 0; j < kSlotFloats; ++j) out.slots[long(out.row[k]) * kSlotFloats + j] = 0.f;
   for (int k = k_max - 1; k >= 0; --k) {
@@ -191,10 +208,10 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
     if (k >= kPrefetch) __builtin_prefetch(&job.splats[job.list[k - kPrefetch]]);
     const Splat& s = job.splats[job.list[k]];
     const RowRange<V> rr = rows_of<V>(s, job);
-    F acc_mx = zero, acc_my = zero, acc_a = zero, acc_b = zero, acc_c = zero, acc_o = zero;
-    F acc_r = zero, acc_g = zero, acc_bl = zero, acc_z = zero;
+    // acc[]: u, u dx, u dx^2, u dy, u dx dy, u dy^2, w dL/dr, w dL/dg | w dL/db, w dL/dz.
+    F acc[8] = {zero, zero, zero, zero, zero, zero, zero, zero};
+    F acc_b = zero, acc_z = zero;
     const F mx = V::set1(s.mx), a2 = V::set1(0.5f * s.a), op = V::set1(s.opacity);
-    const F ca = V::set1(s.a), cbv = V::set1(s.b), ccv = V::set1(s.c);
     const F colr = V::set1(s.r), colg = V::set1(s.g), colb = V::set1(s.bl), z = V::set1(s.z);
     const F kv = V::set1(float(k));
     const float kf = float(k);
@@ -203,14 +220,14 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
       const float dyf = s.my - (float(job.y0 + row) + 0.5f);
       const ChunkRange cr_ = row_chunks<L>(s, dyf, inv_a, job);
       if (cr_.c0 >= cr_.c1) continue;
-      const F dy = V::set1(dyf);
+      const F dy = V::set1(dyf), dy2 = V::set1(dyf * dyf);
       const F bdy = V::set1(s.b * dyf), cdy = V::set1(0.5f * s.c * dyf * dyf);
       for (int cc = cr_.c0; cc < cr_.c1; ++cc) {
         const int ci = row * kCpr + cc;
         if (!(kf < chunk_last[ci])) continue;
         const int o = ci * L;
         const F dx = V::sub(mx, pxs[cc]);
-        const F sigma = V::fmadd(V::fmadd(a2, dx, bdy), dx, cdy);
+        const F sigma = V::fmadd(V::fmadd(a2, dx, bdy), dx, cdy);  // exactly as forward
         const F vis = V::exp_neg(sigma);
         const F ov = V::mul(op, vis);
         const F alpha = V::min(max_alpha, ov);
@@ -218,41 +235,51 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
                             V::and_(V::ge(sigma, zero), V::ge(alpha, min_alpha)));
         if (!V::any(m)) continue;
         const F inv = V::div(one, V::sub(one, alpha));
-        const F tv = V::select(m, V::mul(V::load(t_buf + o), inv), V::load(t_buf + o));
+        const F t_old = V::load(t_buf + o);
+        const F tv = V::select(m, V::mul(t_old, inv), t_old);
         V::store(t_buf + o, tv);
-        const F w = V::mul(alpha, tv);
+        const F w = V::maskz_mul(m, alpha, tv);
         const F g_r = V::load(gr + o), g_g = V::load(gg + o), g_b = V::load(gb + o);
-        const F g_n = V::load(gn + o);
-        acc_r = V::madd_m(acc_r, m, V::mul(w, g_r));
-        acc_g = V::madd_m(acc_g, m, V::mul(w, g_g));
-        acc_bl = V::madd_m(acc_bl, m, V::mul(w, g_b));
-        acc_z = V::madd_m(acc_z, m, V::mul(w, g_n));
-        const F s_r = V::load(sr + o), s_g = V::load(sg + o), s_b = V::load(sb + o);
-        const F s_z = V::load(sz + o);
-        F d_alpha = V::mul(V::load(tfa + o), inv);
-        d_alpha = V::fmadd(V::sub(V::mul(colr, tv), V::mul(s_r, inv)), g_r, d_alpha);
-        d_alpha = V::fmadd(V::sub(V::mul(colg, tv), V::mul(s_g, inv)), g_g, d_alpha);
-        d_alpha = V::fmadd(V::sub(V::mul(colb, tv), V::mul(s_b, inv)), g_b, d_alpha);
-        d_alpha = V::fmadd(V::sub(V::mul(z, tv), V::mul(s_z, inv)), g_n, d_alpha);
-        V::store(sr + o, V::madd_m(s_r, m, V::mul(colr, w)));
-        V::store(sg + o, V::madd_m(s_g, m, V::mul(colg, w)));
-        V::store(sb + o, V::madd_m(s_b, m, V::mul(colb, w)));
-        V::store(sz + o, V::madd_m(s_z, m, V::mul(z, w)));
-        const M mu = V::and_(m, V::le(ov, max_alpha));
-        acc_o = V::madd_m(acc_o, mu, V::mul(vis, d_alpha));
-        const F d_sigma = V::select(mu, V::mul(V::sub(zero, ov), d_alpha), zero);
-        acc_mx = V::fmadd(d_sigma, V::fmadd(ca, dx, V::mul(cbv, dy)), acc_mx);
-        acc_my = V::fmadd(d_sigma, V::fmadd(cbv, dx, V::mul(ccv, dy)), acc_my);
-        const F hds = V::mul(half, d_sigma);
-        acc_a = V::fmadd(V::mul(dx, dx), hds, acc_a);
-        acc_b = V::fmadd(V::mul(dx, dy), d_sigma, acc_b);
-        acc_c = V::fmadd(V::mul(dy, dy), hds, acc_c);
+        F cgv = V::fmadd(colb, g_b, V::fmadd(colg, g_g, V::mul(colr, g_r)));
+        if (kDepth) {
+          const F g_n = V::load(gn + o);
+          cgv = V::fmadd(z, g_n, cgv);
+          acc_z = V::fmadd(w, g_n, acc_z);
+        }
+        acc[6] = V::fmadd(w, g_r, acc[6]);
+        acc[7] = V::fmadd(w, g_g, acc[7]);
+        acc_b = V::fmadd(w, g_b, acc_b);
+        const F q = V::load(q_buf + o);
+        const F d_alpha = V::fmadd(tv, cgv, V::mul(inv, q));
+        V::store(q_buf + o, V::fnmadd(w, cgv, q));
+        const M mu = V::and_(m, V::le(ov, max_alpha));  // the clamp stops the gradient
+        const F u = V::maskz_mul(mu, vis, d_alpha);
+        const F ux = V::mul(u, dx);
+        acc[0] = V::add(acc[0], u);
+        acc[1] = V::add(acc[1], ux);
+        acc[2] = V::fmadd(ux, dx, acc[2]);
+        acc[3] = V::fmadd(u, dy, acc[3]);
+        acc[4] = V::fmadd(ux, dy, acc[4]);
+        acc[5] = V::fmadd(u, dy2, acc[5]);
       }
     }
-    slot[0] = V::reduce(acc_mx), slot[1] = V::reduce(acc_my);
-    slot[2] = V::reduce(acc_a), slot[3] = V::reduce(acc_b), slot[4] = V::reduce(acc_c);
-    slot[5] = V::reduce(acc_o);
-    slot[6] = V::reduce(acc_r), slot[7] = V::reduce(acc_g), slot[8] = V::reduce(acc_bl);
-    slot[9] = V::reduce(acc_z);
+    alignas(32) float r[8];
+    V::reduce8(acc, r);
+    const float nop = -s.opacity;  // d sigma = -o u
+    slot[0] = nop * (s.a * r[1] + s.b * r[3]);
+    slot[1] = nop * (s.b * r[1] + s.c * r[3]);
+    slot[2] = 0.5f * nop * r[2];
+    slot[3] = nop * r[4];
+    slot[4] = 0.5f * nop * r[5];
+    slot[5] = r[0];
+    slot[6] = r[6], slot[7] = r[7], slot[8] = V::reduce(acc_b);
+    slot[9] = kDepth ? V::reduce(acc_z) : 0.f;
   }
+}
+
+template <class V>
+void backward_tile_dispatch(const TileJob& job, const TileImages& img, const TileGradIn& gin,
+                            TileGradOut& out) {
+  if (gin.d_depth) backward_tile_impl<V, true>(job, img, gin, out);
+  else backward_tile_impl<V, false>(job, img, gin, out);
 }

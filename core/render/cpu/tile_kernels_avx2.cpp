@@ -28,6 +28,20 @@ struct Avx2 {
   static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
   static F select(M m, F a, F b) { return _mm256_blendv_ps(b, a, m); }
   static F madd_m(F acc, M m, F x) { return _mm256_add_ps(acc, _mm256_and_ps(m, x)); }
+  static F fnmadd(F a, F b, F c) { return _mm256_fnmadd_ps(a, b, c); }  // c - a b
+  static F maskz_mul(M m, F a, F b) { return _mm256_and_ps(m, _mm256_mul_ps(a, b)); }
+  static void mask_store(float* p, M m, F v) {
+    _mm256_store_ps(p, _mm256_blendv_ps(_mm256_load_ps(p), v, m));
+  }
+  // Sums of eight vectors at once (out[j] = sum of v[j]'s lanes), a horizontal-add tree.
+  static void reduce8_256(const __m256* y, float* out) {
+    const __m256 t0 = _mm256_hadd_ps(y[0], y[1]), t1 = _mm256_hadd_ps(y[2], y[3]);
+    const __m256 t2 = _mm256_hadd_ps(y[4], y[5]), t3 = _mm256_hadd_ps(y[6], y[7]);
+    const __m256 u0 = _mm256_hadd_ps(t0, t1), u1 = _mm256_hadd_ps(t2, t3);
+    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20),
+                                       _mm256_permute2f128_ps(u0, u1, 0x31)));
+  }
+  static void reduce8(const F* v, float* out) { reduce8_256(v, out); }
   static F lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
   static M first_lanes(int n) {
     return _mm256_castsi256_ps(
@@ -67,7 +81,7 @@ void forward_tile_avx2(const TileJob& job, const TileImages& img) {
 }
 void backward_tile_avx2(const TileJob& job, const TileImages& img, const TileGradIn& gin,
                         TileGradOut& out) {
-  backward_tile_impl<Avx2>(job, img, gin, out);
+  backward_tile_dispatch<Avx2>(job, img, gin, out);
 }
 
 }  // namespace prism3d::render::cpu

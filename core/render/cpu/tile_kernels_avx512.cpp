@@ -34,6 +34,23 @@ struct Avx512 {
   static bool any(M m) { return m != 0; }
   static F select(M m, F a, F b) { return _mm512_mask_blend_ps(m, b, a); }
   static F madd_m(F acc, M m, F x) { return _mm512_mask_add_ps(acc, m, acc, x); }
+  static F fnmadd(F a, F b, F c) { return _mm512_fnmadd_ps(a, b, c); }  // c - a b
+  static F maskz_mul(M m, F a, F b) { return _mm512_maskz_mul_ps(m, a, b); }
+  static void mask_store(float* p, M m, F v) { _mm512_mask_store_ps(p, m, v); }
+  // Sums of eight vectors at once (out[j] = sum of v[j]'s lanes), a horizontal-add tree.
+  static void reduce8_256(const __m256* y, float* out) {
+    const __m256 t0 = _mm256_hadd_ps(y[0], y[1]), t1 = _mm256_hadd_ps(y[2], y[3]);
+    const __m256 t2 = _mm256_hadd_ps(y[4], y[5]), t3 = _mm256_hadd_ps(y[6], y[7]);
+    const __m256 u0 = _mm256_hadd_ps(t0, t1), u1 = _mm256_hadd_ps(t2, t3);
+    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20),
+                                       _mm256_permute2f128_ps(u0, u1, 0x31)));
+  }
+  static void reduce8(const F* v, float* out) {
+    __m256 y[8];
+    for (int j = 0; j < 8; ++j)
+      y[j] = _mm256_add_ps(_mm512_castps512_ps256(v[j]), _mm512_extractf32x8_ps(v[j], 1));
+    reduce8_256(y, out);
+  }
   static F lane_offsets() {
     return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   }
@@ -65,7 +82,7 @@ void forward_tile_avx512(const TileJob& job, const TileImages& img) {
 }
 void backward_tile_avx512(const TileJob& job, const TileImages& img, const TileGradIn& gin,
                           TileGradOut& out) {
-  backward_tile_impl<Avx512>(job, img, gin, out);
+  backward_tile_dispatch<Avx512>(job, img, gin, out);
 }
 
 }  // namespace prism3d::render::cpu

@@ -89,6 +89,39 @@ INSTANTIATE_TEST_SUITE_P(Scenes, CpuVsReference,
                                             ::testing::Values(0, 1, 3),
                                             ::testing::Values(CpuIsa::kAvx2, CpuIsa::kAvx512)));
 
+// The trainer passes only dL/dcolor (no alpha or depth gradient), which takes the kernels'
+// colour-only path; it must agree with the reference as the full path does.
+TEST(CpuVsReferenceColourOnly, GradientsMatch) {
+  for (CpuIsa isa : {CpuIsa::kAvx2, CpuIsa::kAvx512}) {
+    if (isa == CpuIsa::kAvx512 && !cpu_has_avx512()) continue;
+    std::mt19937 rng(77);
+    const Camera cam = test::make_camera(64, 48, 55, {0.02, -0.1, 0.03}, {-0.1, 0.1, 0.2});
+    const Gaussians g = test::random_scene(rng, cam, 300);
+    RenderOptions opt;
+    opt.background = Eigen::Vector3f(0.2f, 0.4f, 0.7f);
+    ReferenceRasterizer ref;
+    CpuRasterizer fast(2, isa);
+    const Render rr = ref.forward(g, cam, opt);
+    const Render rf = fast.forward(g, cam, opt);
+    const test::Upstream up = test::random_upstream(rng, cam.width, cam.height);
+    const RenderGradIn in{up.d_color.data(), nullptr, nullptr};
+    GaussianGrads gr, gf;
+    gr.resize(g.size()), gf.resize(g.size());
+    gr.set_zero(), gf.set_zero();
+    const BackwardResult br = ref.backward(g, cam, opt, rr, in, gr);
+    const BackwardResult bf = fast.backward(g, cam, opt, rf, in, gf);
+    for (auto member : {&Gaussians::means, &Gaussians::quats, &Gaussians::log_scales,
+                        &Gaussians::opacity_logits, &Gaussians::sh0, &Gaussians::sh_rest})
+      EXPECT_LE(test::rel_err(gf.*member, gr.*member), 1e-3);
+    std::vector<float> pf(6), pr(6);
+    for (int k = 0; k < 6; ++k) pf[k] = float(bf.d_pose[k]), pr[k] = float(br.d_pose[k]);
+    EXPECT_LE(test::rel_err(pf, pr), 1e-3);
+    const std::vector<float> bgf(bf.d_background.data(), bf.d_background.data() + 3);
+    const std::vector<float> bgr(br.d_background.data(), br.d_background.data() + 3);
+    EXPECT_LE(test::rel_err(bgf, bgr), 1e-3);
+  }
+}
+
 Gaussians determinism_scene(Camera& cam) {
   std::mt19937 rng(42);
   cam = test::make_camera(96, 72, 80, {0.02, -0.05, 0.01}, {0.0, 0.1, 0.2});

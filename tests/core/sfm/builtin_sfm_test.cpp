@@ -155,7 +155,8 @@ TEST(BuiltinSfm, UnorderedShuffledImagesWithSimpleRadial) {
   EXPECT_EQ(r.model.cameras.at(1).model, math::CameraModel::kSimpleRadial);
   // k1 is weakly observable from a sideways sweep (the structure absorbs part of it): only bounded.
   EXPECT_LT(std::abs(r.model.cameras.at(1).params[3]), 0.2);
-  EXPECT_NEAR(r.stats.focal_px, kFocal, 0.05 * kFocal);
+  // ... and so is the focal length together with k1 (PINHOLE tests hold it to 5 %).
+  EXPECT_NEAR(r.stats.focal_px, kFocal, 0.10 * kFocal);
   const auto ape = ape_of(r.model, s.names, s.views);
   EXPECT_LT(ape.relative_rmse, 0.03) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
 }

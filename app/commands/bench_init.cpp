@@ -1,0 +1,182 @@
+// `prism3d bench init SCENE...`: initialization methods against the ground-truth poses of synth
+// scene folders (gt/sparse): registered images, points, track length, reprojection error,
+// Sim(3)-aligned camera-centre RMSE relative to the GT scene radius, rotation errors, seconds.
+// One JSON line per scene and method, then a readable table.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/args.hpp"
+#include "core/common/error.hpp"
+#include "core/eval/pose_error.hpp"
+#include "core/io/colmap_model.hpp"
+#include "core/math/so3.hpp"
+#include "core/sfm/initialize.hpp"
+
+namespace prism3d::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct Row {
+  std::string scene, method, error;
+  int registered = 0, total = 0;
+  size_t points = 0;
+  double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, seconds = 0, focal = 0;
+};
+
+Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
+  const Eigen::Matrix3d R = math::quaternion_to_rotation<double>(img.qvec);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R.transpose();
+  T.topRightCorner<3, 1>() = -R.transpose() * img.tvec;
+  return T;
+}
+
+// Pose errors of `model` against the GT model, matched by image name. The radius is that of all
+// GT training cameras, so a model that drops images is not judged on a smaller scene.
+void fill_pose_errors(Row& row, const io::ColmapModel& model, const io::ColmapModel& gt, bool verbose) {
+  std::vector<Eigen::Vector3d> all_centres;
+  for (const auto& [id, img] : gt.images) all_centres.push_back(camera_to_world(img).topRightCorner<3, 1>());
+  const double radius = eval::scene_radius(all_centres);
+  std::vector<Eigen::Matrix4d> est, ref;
+  std::vector<std::string> names;
+  for (const auto& [id, img] : model.images) {
+    const io::ColmapImage* g = io::find_image_by_name(gt, img.name);
+    if (!g) continue;
+    names.push_back(img.name);
+    est.push_back(camera_to_world(img));
+    ref.push_back(camera_to_world(*g));
+  }
+  if (est.size() < 3 || !(radius > 0)) return;
+  const eval::ApeResult ape = eval::compute_ape(est, ref, eval::AlignMode::kSim3);
+  row.ape_rel = ape.translation.rmse / radius;
+  row.rot_mean = ape.rotation_deg.mean;
+  row.rot_max = ape.rotation_deg.max;
+  for (size_t i = 0; verbose && i < est.size(); ++i) {
+    const Eigen::Matrix4d T = ape.alignment.apply_pose(est[i]);
+    const Eigen::Matrix3d rel_est = est[i].topLeftCorner<3, 3>().transpose() * est[0].topLeftCorner<3, 3>();
+    const Eigen::Matrix3d rel_gt = ref[i].topLeftCorner<3, 3>().transpose() * ref[0].topLeftCorner<3, 3>();
+    std::fprintf(stderr, "  relative rotation to %s: est %.2f gt %.2f deg, error %.3f\n", names[0].c_str(),
+                 eval::rotation_error_deg(rel_est, Eigen::Matrix3d::Identity()),
+                 eval::rotation_error_deg(rel_gt, Eigen::Matrix3d::Identity()), eval::rotation_error_deg(rel_est, rel_gt));
+    std::fprintf(stderr, "  %s: centre error %.4f (radius %.3f), rotation error %.3f deg\n", names[i].c_str(),
+                 (T.topRightCorner<3, 1>() - ref[i].topRightCorner<3, 1>()).norm(), radius,
+                 eval::rotation_error_deg(T.topLeftCorner<3, 3>(), ref[i].topLeftCorner<3, 3>()));
+  }
+}
+
+std::string json_number(double v, const char* fmt = "%.6g") {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+void print_json(const Row& r) {
+  std::printf(
+      "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
+      "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
+      "\"rot_err_max_deg\":%s,\"focal_px\":%s,\"seconds\":%s%s}\n",
+      json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
+      json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
+      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.focal).c_str(),
+      json_number(r.seconds, "%.2f").c_str(), r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
+  std::fflush(stdout);
+}
+
+std::string cell(double v, const char* fmt) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+int bench_init(Args& a) {
+  std::vector<std::string> scenes(a.positionals().begin() + 1, a.positionals().end());
+  std::stringstream ms(a.get_or("methods", "builtin,colmap"));
+  std::vector<std::string> methods;
+  for (std::string m; std::getline(ms, m, ',');)
+    if (!m.empty()) methods.push_back(m);
+  sfm::InitOptions base;
+  base.threads = a.get_int("threads", base.threads);
+  base.max_side = a.get_int("max-side", base.max_side);
+  const std::string graph = a.get_or("view-graph", "sequential");
+  const std::string out_dir = a.get_or("out", "");
+  // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
+  const std::string import_rel = a.get_or("model", "");
+  const bool verbose = a.flag("verbose");
+  a.finish();
+  if (scenes.empty()) throw UsageError("bench init: give at least one scene folder");
+  if (graph == "unordered") base.view_graph = sfm::ViewGraphMode::kUnordered;
+  else if (graph != "sequential") throw UsageError("--view-graph must be sequential or unordered");
+  base.quiet = !verbose;
+  for (const auto& m : methods) sfm::parse_init_method(m);
+
+  std::vector<Row> rows;
+  for (const std::string& scene : scenes) {
+    const fs::path gt_dir = fs::path(scene) / "gt" / "sparse";
+    if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
+    const io::ColmapModel gt = io::read_colmap_model(gt_dir);
+    for (const std::string& method : methods) {
+      Row row;
+      row.scene = fs::path(scene).filename().string();
+      if (row.scene.empty()) row.scene = fs::path(scene).parent_path().filename().string();
+      row.method = method;
+      row.total = static_cast<int>(sfm::scene_image_paths(scene).size());
+      sfm::InitOptions o = base;
+      o.method = sfm::parse_init_method(method);
+      if (!import_rel.empty()) o.import_model = fs::path(scene) / import_rel;
+      try {
+        const sfm::InitResult r = sfm::initialize(scene, o);
+        row.registered = static_cast<int>(r.model.images.size());
+        row.points = r.model.points.size();
+        size_t obs = 0;
+        for (const auto& [id, p] : r.model.points) obs += p.track.size();
+        row.track_length = row.points ? double(obs) / row.points : 0;
+        row.reproj_px = r.stats.mean_reprojection_error_px;
+        row.focal = r.stats.focal_px;
+        row.seconds = r.stats.seconds;
+        fill_pose_errors(row, r.model, gt, verbose);
+        if (!out_dir.empty()) {
+          const fs::path dir = fs::path(out_dir) / (row.scene + "_" + method);
+          io::write_colmap_model_binary(r.model, dir);
+        }
+      } catch (const std::exception& e) {
+        row.error = e.what();
+      }
+      print_json(row);
+      rows.push_back(row);
+    }
+  }
+  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %8s\n", "scene", "method", "reg", "points", "track",
+              "reproj", "APE/rad%", "rot_mean", "rot_max", "seconds");
+  for (const Row& r : rows)
+    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %8.1f%s\n", r.scene.c_str(), r.method.c_str(),
+                r.registered, r.total, r.points, cell(r.track_length, "%.2f").c_str(),
+                cell(r.reproj_px, "%.3f").c_str(), cell(100 * r.ape_rel, "%.3f").c_str(),
+                cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(), r.seconds,
+                r.error.empty() ? "" : "  (failed)");
+  return 0;
+}
+
+}  // namespace prism3d::app
