@@ -166,6 +166,17 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
   if (ds.views.empty())
     throw Error(model_dir.string() + ": the model names none of the images in " +
                 (scene / "images").string());
+  // A pose without its image is a broken scene (renamed or deleted file), not a skipped view.
+  for (const auto& [name, im] : by_name) {
+    bool found = false;
+    for (const auto& v : ds.views) found = found || v.name == name;
+    if (!found)
+      throw Error(model_dir.string() + ": image " + name + " has a pose in the model but is not in " +
+                  (scene / "images").string());
+  }
+  if (ds.views.size() < 2)
+    throw Error(scene.string() + ": only one registered image (" + ds.views[0].name +
+                "); a 3D reconstruction needs at least two views");
   ds.camera = scaled(*full_cam, downsample, ds.views[0].image.width, ds.views[0].image.height);
 
   for (const auto& [id, p] : model.points) {

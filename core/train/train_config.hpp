@@ -29,7 +29,11 @@ struct TrainConfig {
   int checkpoint_every = 1000;
   int eval_every = 0;
   int publish_every = 10;         // snapshot period in iterations
-  double pose_lr = 1e-3;
+  // 5e-3, not BAD-Gaussians' 1e-3: their single Adam over all images' knots keeps moving an
+  // image's knots with momentum on the iterations that do not visit it (about 7x the step per
+  // visit with 20 images); ours steps an image only when it is visited. Measured on the strong-
+  // shake room at level 7, 3k its: deblur +2.15 dB over the input at 1e-3, +3.59 dB at 5e-3.
+  double pose_lr = 5e-3;
   double straight_warmup = 0.25;   // fraction of the run with exposure curves kept straight
   int nvs_pose_steps = 200;
   std::string bg = "random";      // random | black | white
