@@ -72,6 +72,7 @@ std::string train_options_help() {
       "  --seed S              RNG seed (0)\n"
       "  --threads N           rasterizer threads (0 = all cores)\n"
       "  --checkpoint-every N  checkpoint period (1000)\n"
+      "  --eval-every N        append deblur/novel PSNR to RUN/eval.csv every N iterations (0: off)\n"
       "  --pose-lr LR          trajectory Adam lr, decays x0.01 (5e-3)\n"
       "  --straight-warmup F   keep exposure curves straight for this fraction of the run (0.25)\n"
       "  --nvs-pose-steps N    test-pose refinement steps at evaluation (200)\n"

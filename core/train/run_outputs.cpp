@@ -3,8 +3,10 @@
 #include <sys/resource.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -31,6 +33,25 @@ RunOutputs::RunOutputs(fs::path dir, const TrainingSession& s) : dir_(std::move(
 void RunOutputs::after_iteration(TrainingSession& s) {
   const int every = s.config().checkpoint_every;
   if (every > 0 && s.iteration() % every == 0 && !s.finished()) write_checkpoint(s);
+  const int eval_every = s.config().eval_every;
+  if (eval_every > 0 && s.iteration() % eval_every == 0) write_progress_eval(s);
+}
+
+// Deblur and novel-view quality while training (no test-pose refinement, no images written):
+// shows when a run stops improving without waiting for the end.
+void RunOutputs::write_progress_eval(TrainingSession& s) {
+  EvalOptions o;
+  o.nvs_pose_steps = 0;
+  const Metrics m = evaluate_session(s, o);
+  auto f = [](const std::optional<double>& v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4f", v.value_or(std::nan("")));
+    return std::string(b);
+  };
+  if (eval_csv_.empty()) eval_csv_ = "iteration,deblur_psnr,deblur_ssim,input_psnr,novel_psnr,novel_ssim,ape_rel\n";
+  eval_csv_ += std::to_string(s.iteration()) + "," + f(m.deblur_psnr) + "," + f(m.deblur_ssim) + "," +
+               f(m.input_psnr) + "," + f(m.novel_psnr) + "," + f(m.novel_ssim) + "," + f(m.ape_rmse_rel) + "\n";
+  io::write_file_atomic(dir_ / "eval.csv", eval_csv_);
 }
 
 void RunOutputs::write_checkpoint(const TrainingSession& s) {

@@ -1,7 +1,7 @@
 #pragma once
 // The run folder of `prism3d train` (FORMATS.md §4): config.json, checkpoint.p3d, log.csv at
 // checkpoints; point_cloud.ply, sparse/, trajectories.tum, deblurred/, novel/, metrics.json at
-// the end. Every file is written atomically.
+// the end; eval.csv every --eval-every iterations. Every file is written atomically.
 #include <filesystem>
 
 #include "core/io/json.hpp"
@@ -20,7 +20,9 @@ class RunOutputs {
  private:
   void write_log(const TrainingSession& session);
   void write_trajectories(const TrainingSession& session);
+  void write_progress_eval(TrainingSession& session);
   std::filesystem::path dir_;
+  std::string eval_csv_;  // eval.csv so far (--eval-every)
 };
 
 io::Json metrics_to_json(const Metrics& m, const TrainingSession& s, double peak_rss_mib);
