@@ -34,15 +34,7 @@ const char* kUsage =
     "  --display     apply EDI to the sRGB-encoded values (default: decode to linear light first)\n";
 
 double parse_c(const std::string& v, const std::string& option) {
-  try {
-    size_t used = 0;
-    const double c = std::stod(v, &used);
-    if (used != v.size() || !(c > 0) || !std::isfinite(c)) throw std::invalid_argument("bad");
-    return c;
-  } catch (const std::exception&) {
-    throw UsageError("option --" + option + " expects " + (option == "c" ? "'auto', 'scene' or " : "") +
-                     "a positive number, got '" + v + "'");
-  }
+  return parse_positive_option(v, option, option == "c" ? "'auto', 'scene' or " : "");
 }
 
 int edi_main(Args& a) {

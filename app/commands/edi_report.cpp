@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "app/args.hpp"
 
 #include "core/eval/image_metrics.hpp"
 #include "core/io/image.hpp"
@@ -82,6 +86,17 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
   fs::create_directories(json_path.parent_path());
   io::write_json_file(json_path, report);
   return r;
+}
+
+double parse_positive_option(const std::string& value, const std::string& option, const std::string& words) {
+  try {
+    size_t used = 0;
+    const double c = std::stod(value, &used);
+    if (used != value.size() || !(c > 0) || !std::isfinite(c)) throw std::invalid_argument("bad");
+    return c;
+  } catch (const std::exception&) {
+    throw UsageError("option --" + option + " expects " + words + "a positive number, got '" + value + "'");
+  }
 }
 
 }  // namespace prism3d::app

@@ -5,6 +5,8 @@
 
 #include "core/events/edi.hpp"
 
+#include <string>
+
 namespace prism3d::app {
 
 struct EdiReport {
@@ -17,5 +19,9 @@ struct EdiReport {
 EdiReport write_edi_report(const std::filesystem::path& scene, const std::filesystem::path& out_dir,
                            const events::EdiResult& result, const events::EdiOptions& options,
                            const std::filesystem::path& json_path);
+
+// A threshold option's value: a finite number > 0, else a UsageError naming --option and what it
+// accepts (`words`, e.g. "'auto', 'scene' or ", precedes "a positive number").
+double parse_positive_option(const std::string& value, const std::string& option, const std::string& words);
 
 }  // namespace prism3d::app

@@ -14,18 +14,6 @@
 namespace prism3d::app {
 namespace fs = std::filesystem;
 
-namespace {
-double parse_positive(const std::string& v, const std::string& option) {
-  try {
-    size_t used = 0;
-    const double c = std::stod(v, &used);
-    if (used != v.size() || !(c > 0) || !std::isfinite(c)) throw std::invalid_argument("bad");
-    return c;
-  } catch (const std::exception&) {
-    throw UsageError("option --" + option + " expects 'auto', 'scene' or a positive number, got '" + v + "'");
-  }
-}
-}  // namespace
 
 events::EdiOptions parse_edi_options(Args& a) {
   events::EdiOptions o;
@@ -40,7 +28,7 @@ events::EdiOptions parse_edi_options(Args& a) {
   if (c == "scene")
     o.share_c = true;
   else if (c != "auto")
-    o.c = parse_positive(c, "edi-c");
+    o.c = parse_positive_option(c, "edi-c", "'auto', 'scene' or ");
   return o;
 }
 

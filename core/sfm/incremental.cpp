@@ -29,20 +29,28 @@ void say(const IncrementalOptions& o, const std::string& line) {
   if (o.log) o.log(line);
 }
 
-InitialPair evaluate_pair(const SfmState& state, int a, int b, const IncrementalOptions& options) {
-  InitialPair pair;
-  pair.a = a;
-  pair.b = b;
-  std::vector<cv::Point2d> pa, pb;
+// Pixel positions (in a, in b) of every track seen by both images.
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> shared_observations(const SfmState& state, int a, int b) {
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> out;
   for (const auto& track : state.tracks) {
     const SfmObservation *oa = nullptr, *ob = nullptr;
     for (const auto& o : track.obs) {
       if (o.image == a) oa = &o;
       if (o.image == b) ob = &o;
     }
-    if (!oa || !ob) continue;
-    const Eigen::Vector2d na = pixel_to_normalized(state.camera, oa->xy);
-    const Eigen::Vector2d nb = pixel_to_normalized(state.camera, ob->xy);
+    if (oa && ob) out.emplace_back(oa->xy, ob->xy);
+  }
+  return out;
+}
+
+InitialPair evaluate_pair(const SfmState& state, int a, int b, const IncrementalOptions& options) {
+  InitialPair pair;
+  pair.a = a;
+  pair.b = b;
+  std::vector<cv::Point2d> pa, pb;
+  for (const auto& [xa, xb] : shared_observations(state, a, b)) {
+    const Eigen::Vector2d na = pixel_to_normalized(state.camera, xa);
+    const Eigen::Vector2d nb = pixel_to_normalized(state.camera, xb);
     pa.emplace_back(na.x(), na.y());
     pb.emplace_back(nb.x(), nb.y());
   }
@@ -220,15 +228,9 @@ int register_remaining(SfmState& state, const IncrementalOptions& options, int* 
 // Essential-matrix inliers (tight threshold) of pair (a, b) when the focal length is f.
 int essential_inliers(const SfmState& state, int a, int b, double f, double px) {
   std::vector<cv::Point2d> pa, pb;
-  for (const auto& track : state.tracks) {
-    const SfmObservation *oa = nullptr, *ob = nullptr;
-    for (const auto& o : track.obs) {
-      if (o.image == a) oa = &o;
-      if (o.image == b) ob = &o;
-    }
-    if (!oa || !ob) continue;
-    pa.emplace_back((oa->xy.x() - state.camera.cx) / f, (oa->xy.y() - state.camera.cy) / f);
-    pb.emplace_back((ob->xy.x() - state.camera.cx) / f, (ob->xy.y() - state.camera.cy) / f);
+  for (const auto& [xa, xb] : shared_observations(state, a, b)) {
+    pa.emplace_back((xa.x() - state.camera.cx) / f, (xa.y() - state.camera.cy) / f);
+    pb.emplace_back((xb.x() - state.camera.cx) / f, (xb.y() - state.camera.cy) / f);
   }
   if (pa.size() < 30) return 0;
   cv::Mat mask;
