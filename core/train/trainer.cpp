@@ -140,7 +140,11 @@ class TrainerImpl {
       while (true) {
         apply_commands();
         if (edited_) publish_session(true), edited_ = false;
-        if (state_ == TrainerState::kStopping || (state_ == TrainerState::kRunning && session_->finished())) break;
+        // A resumed run whose checkpoint is already final (killed while writing its outputs)
+        // has nothing to wait for: it goes straight to writing the outputs again.
+        if (state_ == TrainerState::kStopping || state_ == TrainerState::kCompleted ||
+            (state_ == TrainerState::kRunning && session_->finished()))
+          break;
         if (state_ != TrainerState::kRunning) {
           std::unique_lock lk(mu_);
           if (quit_ && queue_.empty()) break;

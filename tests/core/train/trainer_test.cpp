@@ -2,9 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <thread>
 
+#include "core/train/training_session.hpp"
 #include "session_test_util.hpp"
 
 using namespace prism3d::train;
@@ -79,6 +86,40 @@ TEST(Trainer, StopEndsEarly) {
   auto s = t.snapshot();
   EXPECT_EQ(s->state, TrainerState::kCompleted);
   EXPECT_LT(s->iteration, 100000);
+}
+
+// Found by the kill -9 test: a run killed after its final checkpoint but before its outputs were
+// complete resumed into Completed and then waited for a command forever.
+TEST(Trainer, ResumingAFinishedRunCompletesInsteadOfWaiting) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("prism3d_trainer_done_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto cfg = fixtures::tiny_config();
+  cfg.iterations = 4;
+  {
+    TrainingSession s(cfg, fixtures::make_tiny_dataset(1));
+    for (int i = 0; i < 4; ++i) s.run_iteration();
+    s.save_checkpoint(dir / "checkpoint.p3d");
+  }
+  cfg.resume = dir.string();
+  Trainer t(cfg, fixtures::make_tiny_dataset(1));
+  t.start();
+  auto done = wait_for(t, TrainerState::kCompleted, 30000);
+  ASSERT_TRUE(done) << "state " << to_string(t.snapshot()->state);
+  EXPECT_EQ(done->iteration, 4);
+  // wait() has no timeout: a watchdog turns a hang into a failure with a message.
+  std::atomic<bool> returned{false};
+  std::thread watchdog([&] {
+    for (int i = 0; i < 600 && !returned; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!returned) {
+      std::fprintf(stderr, "Trainer::wait() did not return within 30 s for a finished resumed run\n");
+      std::abort();
+    }
+  });
+  t.wait();
+  returned = true;
+  watchdog.join();
+  fs::remove_all(dir);
 }
 
 }  // namespace
