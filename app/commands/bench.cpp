@@ -188,7 +188,7 @@ int bench_raster(Args& a) {
         }
         std::vector<double> batch;
         const int batch_runs = std::max(3, runs / 5);
-        for (int r = 0; r < batch_runs + 1; ++r) {
+        for (int r = 0; batch_views > 0 && r < batch_runs + 1; ++r) {
           const double tb = time_ms([&] { (void)rast.forward_batch(g, cams, opt); });
           if (r > 0) batch.push_back(tb / batch_views);
         }

@@ -18,17 +18,21 @@ namespace prism3d::render::cpu {
 namespace {
 
 // Stable LSD radix sort of ids by a positive float key (bit patterns sort like the values).
-void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint32_t>& tmp,
-                       const std::vector<uint32_t>& key_of_id) {
-  tmp.resize(ids.size());
+// The keys travel with the ids (key << 32 | id), so every pass streams instead of looking the
+// key up at random.
+void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint64_t>& a,
+                       std::vector<uint64_t>& b, const std::vector<uint32_t>& key_of_id) {
+  a.resize(ids.size()), b.resize(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) a[k] = uint64_t(key_of_id[ids[k]]) << 32 | ids[k];
   constexpr int kBits = 11, kBuckets = 1 << kBits;
-  for (int shift = 0; shift < 32; shift += kBits) {
+  for (int shift = 32; shift < 64; shift += kBits) {
     uint32_t count[kBuckets + 1] = {};
-    for (uint32_t id : ids) ++count[((key_of_id[id] >> shift) & (kBuckets - 1)) + 1];
-    for (int b = 0; b < kBuckets; ++b) count[b + 1] += count[b];
-    for (uint32_t id : ids) tmp[count[(key_of_id[id] >> shift) & (kBuckets - 1)]++] = id;
-    ids.swap(tmp);
+    for (uint64_t v : a) ++count[((v >> shift) & (kBuckets - 1)) + 1];
+    for (int bk = 0; bk < kBuckets; ++bk) count[bk + 1] += count[bk];
+    for (uint64_t v : a) b[count[(v >> shift) & (kBuckets - 1)]++] = v;
+    a.swap(b);
   }
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = uint32_t(a[k]);
 }
 
 using TileSpan = CpuFrame::TileSpan;
@@ -118,7 +122,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   order.clear();
   for (std::size_t i = 0; i < n; ++i)
     if (binned[i]) order.push_back(uint32_t(i));
-  radix_sort_by_key(order, f.sort_tmp, depth_key);
+  radix_sort_by_key(order, f.sort_a, f.sort_b, depth_key);
 
   // The tiles of one splat, in raster order, that its region {sigma <= tau} reaches (tau with a
   // margin for rounding). Per band of tile rows the region's x-extent is one interval: its left
@@ -182,7 +186,13 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     uint32_t* cnt = f.chunk_counts.data() + std::size_t(k) * n_tiles;
     std::vector<uint32_t>& tiles = f.chunk_tiles[k];
     tiles.clear();
-    for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
+    const std::size_t o_end = chunk_begin(k + 1);
+    for (std::size_t o = chunk_begin(k); o < o_end; ++o) {
+      // The depth order visits the records in random memory order: fetch ahead.
+      if (o + 8 < o_end) {
+        __builtin_prefetch(&f.splats[order[o + 8]]);
+        __builtin_prefetch(&span[order[o + 8]]);
+      }
       const uint32_t id = order[o];
       const std::size_t before = tiles.size();
       for_each_tile(id, [&](int t) { ++cnt[t], tiles.push_back(uint32_t(t)); });
@@ -209,7 +219,9 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     uint32_t* cursor = f.chunk_counts.data() + std::size_t(k) * n_tiles;
     const uint32_t* tiles = f.chunk_tiles[k].data();
     std::size_t q = 0;
-    for (std::size_t o = chunk_begin(k); o < chunk_begin(k + 1); ++o) {
+    const std::size_t o_end = chunk_begin(k + 1);
+    for (std::size_t o = chunk_begin(k); o < o_end; ++o) {
+      if (o + 8 < o_end) __builtin_prefetch(&f.g_offsets[order[o + 8]]);
       const uint32_t id = order[o];
       for (uint32_t j = f.g_offsets[id]; j < f.g_offsets[id + 1]; ++j) {
         const uint32_t slot = cursor[tiles[q++]]++;

@@ -30,7 +30,8 @@ struct CpuFrame final : RenderState {
     int tx0, tx1, ty0, ty1;  // [tx0, tx1) x [ty0, ty1)
   };
   std::vector<TileSpan> span;
-  std::vector<uint32_t> depth_key, order, sort_tmp, chunk_counts;
+  std::vector<uint32_t> depth_key, order, chunk_counts;
+  std::vector<uint64_t> sort_a, sort_b;  // (depth key << 32 | id) while sorting
   std::vector<std::vector<uint32_t>> chunk_tiles;  // per binning chunk: tiles of its pairs
   std::vector<uint8_t> binned;
 };
