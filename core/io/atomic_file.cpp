@@ -1,10 +1,12 @@
 #include "core/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -107,6 +109,37 @@ void write_file_atomic_via(const fs::path& path,
   if (!fs::is_regular_file(temp, ec)) fail(path, "the writer produced no file", 0);
   fsync_path(temp, false);
   commit(temp, path);
+}
+
+namespace {
+// The PID of a name written by prepare_temp_path(), or -1 when the name is not one.
+long temp_file_pid(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return -1;
+  const std::size_t at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return -1;
+  const std::string rest = name.substr(at + 5);  // PID.N
+  const std::size_t dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || dot + 1 == rest.size()) return -1;
+  for (std::size_t k = 0; k < rest.size(); ++k)
+    if (k != dot && (rest[k] < '0' || rest[k] > '9')) return -1;
+  return std::strtol(rest.substr(0, dot).c_str(), nullptr, 10);
+}
+}  // namespace
+
+int remove_stale_temp_files(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec);
+  for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const long pid = temp_file_pid(it->path().filename().string());
+    if (pid <= 0) continue;
+    // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it exists).
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    if (fs::remove(it->path(), rm)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace prism3d::io

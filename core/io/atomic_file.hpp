@@ -18,4 +18,9 @@ void write_file_atomic(const std::filesystem::path& path,
 void write_file_atomic_via(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temp)>& writer);
 
+// Removes the temporary files (".NAME.tmp.PID.N") that writers killed mid-write left under dir
+// (recursively), when process PID no longer exists; a live writer's files are kept. Returns how
+// many were removed. Never throws: a folder that cannot be read is left as it is.
+int remove_stale_temp_files(const std::filesystem::path& dir);
+
 }  // namespace prism3d::io

@@ -25,6 +25,8 @@ RunOutputs::RunOutputs(fs::path dir, const TrainingSession& s) : dir_(std::move(
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw Error(dir_.string() + ": cannot create the run folder: " + ec.message());
+  // A run killed in the middle of a write (kill -9, power loss) leaves its temporary file.
+  io::remove_stale_temp_files(dir_);
   io::write_json_file(dir_ / "config.json", config_to_json(s.config()));
   if (!s.dataset().init_model.images.empty())
     io::write_colmap_model_binary(s.dataset().init_model, dir_ / "sparse");

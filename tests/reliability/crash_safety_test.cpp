@@ -154,6 +154,8 @@ TEST(CrashSafety, KillNineAtRandomMomentsNeverTearsTheRunAndResumeFinishes) {
   ASSERT_EQ(fin.exit_code, 0) << fin.output;
   const FolderCheck fc = check_run_folder(run);
   EXPECT_EQ(fc.checkpoint_iteration, iters);
+  // Every resume clears the temporaries of the killed writers, and the last run leaves none.
+  EXPECT_EQ(fc.temp_files, 0);
   EXPECT_GE(kills, 3) << "most kills should land while the child runs";
   EXPECT_GE(resumes, 2);
   ASSERT_TRUE(fs::exists(run / "metrics.json"));

@@ -2,6 +2,7 @@
 // file.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "core/io/atomic_file.hpp"
@@ -76,6 +77,31 @@ TEST(AtomicFile, WriterThatProducesNoFileIsAnError) {
   write_file_atomic(dir / "a.txt", "old");
   EXPECT_THROW(write_file_atomic_via(dir / "a.txt", [](const fs::path&) {}), Error);  // no file produced
   EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
+}
+
+// A writer killed mid-write leaves ".NAME.tmp.PID.N"; only those of processes that no longer
+// exist are removed, anywhere under the folder, and nothing else is touched.
+TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemoved) {
+  ScratchDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // reaped: the PID names no process now
+  const std::string dead = std::to_string(child), live = std::to_string(::getpid());
+  fs::create_directories(dir / "sparse");
+  const std::vector<fs::path> stale = {dir / (".checkpoint.p3d.tmp." + dead + ".0"),
+                                       dir / "sparse" / (".images.bin.tmp." + dead + ".7")};
+  const std::vector<fs::path> kept = {dir / (".log.csv.tmp." + live + ".3"),  // a live writer
+                                      dir / "checkpoint.p3d",
+                                      dir / (".notes.tmp." + dead),           // no counter
+                                      dir / (".x.tmp.12a.0"),                 // not a PID
+                                      dir / ("plain.tmp." + dead + ".0")};    // not hidden
+  for (const auto& p : stale) write_file_atomic(p, "torn");
+  for (const auto& p : kept) write_file_atomic(p, "keep");
+  EXPECT_EQ(remove_stale_temp_files(dir.path()), 2);
+  for (const auto& p : stale) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const auto& p : kept) EXPECT_TRUE(fs::exists(p)) << p;
+  EXPECT_EQ(remove_stale_temp_files(dir / "no-such-folder"), 0);
 }
 
 }  // namespace
