@@ -27,7 +27,16 @@ if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM3D_SANITIZE=ON -DPRISM3D_GUI=OFF \
     -DPRISM3D_CUDA=OFF
   cmake --build build-asan --target "${targets[@]}" -j"${JOBS:-$(nproc)}"
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  # LeakSanitizer stops the process's threads with ptrace; where the machine forbids that (some
+  # containers) it aborts every run with "LeakSanitizer has encountered a fatal error". Probe once:
+  # there, leak checking alone is turned off (and said so); ASan and UBSan still fail the run.
+  leaks=1
+  probe=$(ASAN_OPTIONS=detect_leaks=1 build-asan/tests/"${targets[0]}" --gtest_list_tests 2>&1 >/dev/null || true)
+  if printf '%s' "$probe" | grep -q "LeakSanitizer has encountered a fatal error\|LeakSanitizer does not work under ptrace"; then
+    echo "sanitize: LeakSanitizer cannot run on this machine (ptrace refused): leak checking off"
+    leaks=0
+  fi
+  export ASAN_OPTIONS=detect_leaks=$leaks:abort_on_error=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   for t in "${targets[@]}"; do
     echo "sanitize: $t"

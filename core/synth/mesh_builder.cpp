@@ -98,6 +98,11 @@ MeshBuilder& MeshBuilder::ellipsoid(const Eigen::Vector3d& c, const Eigen::Vecto
   return *this;
 }
 
+MeshBuilder& MeshBuilder::scale_uv(double s) {
+  for (auto& t : uv_) t *= s;
+  return *this;
+}
+
 vtkSmartPointer<vtkPolyData> MeshBuilder::build() const {
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();

@@ -23,6 +23,8 @@ class MeshBuilder {
   // Ellipsoid with semi-axes r; the texture wraps `repeats` times around.
   MeshBuilder& ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& r, double repeats,
                          int segments = 48);
+  // Multiplies every texture coordinate by s (s < 1: fewer, larger texture repeats).
+  MeshBuilder& scale_uv(double s);
   vtkSmartPointer<vtkPolyData> build() const;
 
  private:

@@ -129,9 +129,13 @@ Rgb shade(TextureKind kind, double u, double v, std::uint64_t s, const Rgb& a, c
       const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
       const double fx = x - i, fy = y - j;
       const double grout = std::min({fx, 1 - fx, fy, 1 - fy});
-      const double noise = fbm(u, v, 32, 4, s);
-      const Rgb tile = scale((i + j) % 2 ? a : b, 0.8 + 0.3 * noise + 0.15 * hash01(s, i, j));
-      return mix(Rgb{0.3, 0.3, 0.3}, tile, smooth(0.02, 0.05, grout));
+      // Each tile its own mottling, tint and brightness, and soft grout: identical tiles with
+      // strong grout edges are a lattice that feature matchers confuse with itself.
+      const double h = hash01(s, i, j), h2 = hash01(s + 9, i, j);
+      const double fine = fbm(u, v, 64, 4, s), blotch = fbm(u, v, 16, 3, s + 2);
+      const Rgb base = (i + j) % 2 ? a : b, other = (i + j) % 2 ? b : a;
+      const Rgb tile = scale(mix(base, other, 0.3 * h2), 0.5 + 0.5 * fine + 0.4 * (blotch - 0.5) + 0.25 * h);
+      return mix(Rgb{0.45, 0.44, 0.42}, tile, smooth(0.01, 0.03, grout));
     }
     case TextureKind::kPatches: {
       const auto [d, id] = cells(u, v, 10, s);
