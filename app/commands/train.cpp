@@ -30,8 +30,16 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
                  cfg.iterations, cfg.virtual_views, cfg.traj.c_str(), cfg.densify.c_str());
   trainer.start();
   Progress bar("train", cfg.iterations, quiet);
+  bool ceiling_said = false;
+  auto say_ceiling = [&](const train::Snapshot& s) {
+    if (ceiling_said || s.gaussian_ceiling_iteration < 0) return;
+    ceiling_said = true;
+    std::fprintf(stderr, "\ntrain: reached --max-gaussians %d at iteration %d: densification adds no more Gaussians\n",
+                 cfg.max_gaussians, s.gaussian_ceiling_iteration);
+  };
   while (true) {
     snap = trainer.snapshot();
+    say_ceiling(*snap);
     if (snap->state == train::TrainerState::kCompleted || snap->state == train::TrainerState::kError) break;
     char extra[128] = "";
     if (!snap->history.empty()) {
@@ -46,6 +54,7 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
   if (snap->state == train::TrainerState::kError) throw Error(snap->error_message);
   bar.update(snap->iteration);
   bar.finish();
+  say_ceiling(*snap);
   if (snap->nan_steps_skipped > 0)
     std::fprintf(stderr, "train: %d non-finite steps were skipped and undone\n", snap->nan_steps_skipped);
   return 0;

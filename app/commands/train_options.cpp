@@ -26,6 +26,10 @@ train::TrainConfig parse_train_options(Args& a, train::TrainConfig c) {
   c.densify = a.get_or("densify", c.densify);
   require_one_of("densify", c.densify, {"mcmc", "adc"});
   c.cap_max = a.get_int("cap-max", c.cap_max);
+  c.max_gaussians = a.get_int("max-gaussians", c.max_gaussians);
+  if (c.max_gaussians < 0) throw UsageError("--max-gaussians must be >= 0 (0: no ceiling)");
+  c.max_image_mb = a.get_int("max-image-mb", c.max_image_mb);
+  if (c.max_image_mb < 0) throw UsageError("--max-image-mb must be >= 0 (0: no limit)");
   c.init = a.get_or("init", c.init);
   require_one_of("init", c.init, {"builtin", "colmap", "import", "gt-oracle"});
   c.events = a.flag("events") || c.events;
@@ -62,6 +66,8 @@ std::string train_options_help() {
       "  --recentre            pin mid-exposure to the initial pose\n"
       "  --densify KIND        mcmc | adc (mcmc)\n"
       "  --cap-max N           MCMC Gaussian cap (250000)\n"
+      "  --max-gaussians N     memory ceiling for any densifier, ADC included (0: none)\n"
+      "  --max-image-mb MB     refuse training images that decode to more than MB (0: none)\n"
       "  --init METHOD         builtin (dense-flow SfM) | colmap (COLMAP 3.8 baseline) | import (SCENE/sparse)\n"
       "                        | gt-oracle (gt/sparse poses+points: the oracle baseline) (builtin)\n"
       "  --events              PRISM3D-E: initialize from EDI pseudo-sharp images (events/), train on the\n"

@@ -66,6 +66,29 @@ StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam&
       if (!(grad >= threshold)) continue;
       (max_scale(g, i) <= dense ? clone : split).push_back(i);
     }
+    // Memory ceiling: a clone adds one row, a split split_count before its original is pruned;
+    // the candidates with the largest gradients keep their place.
+    const std::size_t ns_rows = std::size_t(options_.split_count);
+    if (options_.max_gaussians > 0 && n0 + clone.size() + ns_rows * split.size() > options_.max_gaussians) {
+      r.capped = true;
+      auto grad_of = [&](std::size_t i) { return st.mean2d_grad_norm[i] / st.visible_count[i]; };
+      std::vector<std::pair<std::size_t, bool>> cand;  // (index, is a split)
+      for (std::size_t i : clone) cand.push_back({i, false});
+      for (std::size_t i : split) cand.push_back({i, true});
+      std::stable_sort(cand.begin(), cand.end(), [&](const auto& a, const auto& b) {
+        return grad_of(a.first) > grad_of(b.first);
+      });
+      clone.clear(), split.clear();
+      std::size_t rows = n0;
+      for (const auto& [i, is_split] : cand) {
+        const std::size_t cost = is_split ? ns_rows : 1;
+        if (rows + cost > options_.max_gaussians) continue;
+        rows += cost;
+        (is_split ? split : clone).push_back(i);
+      }
+      std::sort(clone.begin(), clone.end());
+      std::sort(split.begin(), split.end());
+    }
 
     // Clones: exact copies with fresh (zero) optimiser state.
     append_gaussian_rows(g, clone);

@@ -26,6 +26,7 @@ struct AdcOptions {
   float max_screen_radius = 20.0f; // after it > reset_every: prune radius > this (pixels)
   float max_world_scale = 0.1f;    // ... or max(s) > this * extent
   int split_count = 2;             // samples per split; new scale s / (0.8 * split_count)
+  std::size_t max_gaussians = 0;   // never more rows than this, even before pruning (0: none)
 };
 
 class AdcStrategy final : public Strategy {

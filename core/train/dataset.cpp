@@ -94,7 +94,7 @@ io::Image downsample_image(const io::Image& image, int factor) {
 }
 
 TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample,
-                                const fs::path& model_override) {
+                                const fs::path& model_override, std::size_t max_image_bytes) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -137,6 +137,21 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
   const auto image_paths = io::list_images(scene / "images");
   if (image_paths.empty())
     throw Error((scene / "images").string() + ": missing, or contains no PNG/JPEG images");
+  if (max_image_bytes > 0) {
+    std::size_t bytes = 0, n = 0;
+    for (const auto& path : image_paths) {
+      if (!by_name.count(path.filename().string())) continue;
+      const io::ImageSize sz = io::read_image_size(path);
+      bytes += std::size_t(sz.width / downsample) * std::size_t(sz.height / downsample) * 3 * sizeof(float);
+      ++n;
+    }
+    if (bytes > max_image_bytes) {
+      const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20); };
+      throw Error((scene / "images").string() + ": the " + std::to_string(n) + " training images need " + mb(bytes) +
+                  " MB decoded at --downsample " + std::to_string(downsample) + ", over --max-image-mb " +
+                  mb(max_image_bytes) + " (raise --downsample or the limit)");
+    }
+  }
   for (const auto& path : image_paths) {
     const std::string name = path.filename().string();
     auto it = by_name.find(name);

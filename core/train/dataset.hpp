@@ -49,8 +49,11 @@ struct TrainDataset {
 // ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error naming the file.
 // model_override: read the initial model from there instead of running `init` again (a resumed
 // or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
+// max_image_bytes > 0: the decoded training images (float RGB at the training resolution) must
+// fit, checked from the file headers before anything is decoded.
 TrainDataset load_train_dataset(const std::filesystem::path& scene, const std::string& init,
-                                int downsample, const std::filesystem::path& model_override = {});
+                                int downsample, const std::filesystem::path& model_override = {},
+                                std::size_t max_image_bytes = 0);
 
 // Camera-to-world from a COLMAP world-to-camera (qvec w,x,y,z; tvec) and back.
 Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& qvec, const Eigen::Vector3d& tvec);

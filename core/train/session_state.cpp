@@ -67,6 +67,7 @@ std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, boo
   s->iteration = iteration_;
   s->total_iterations = config_.iterations;
   s->nan_steps_skipped = nan_skipped_;
+  s->gaussian_ceiling_iteration = ceiling_iteration_;
   s->sh_degree = active_sh_degree();
   s->gaussians_version = gaussians_version_;
   if (include_gaussians) s->gaussians = std::make_shared<const render::Gaussians>(gaussians_);

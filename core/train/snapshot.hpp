@@ -42,6 +42,7 @@ struct Snapshot {
   int total_iterations = 0;
   double eta_seconds = 0;
   int nan_steps_skipped = 0;
+  int gaussian_ceiling_iteration = -1;  // first iteration that hit --max-gaussians (-1: never)
   int sh_degree = 0;
   std::shared_ptr<const render::Gaussians> gaussians;
   std::vector<Eigen::Vector3f> sfm_points;      // initial point cloud

@@ -38,6 +38,7 @@ struct StrategyStepResult {
   bool noise_applied = false;   // MCMC SGLD position noise
   bool opacity_reset = false;   // ADC
   bool refined = false;         // a refine (relocate/add or clone/split/prune) step ran
+  bool capped = false;          // ADC: growth was cut to stay within max_gaussians
   // True when rows were added, removed or overwritten: gradients of this iteration no longer
   // line up with the parameters.
   bool topology_changed() const { return relocated || added || cloned || split || pruned; }

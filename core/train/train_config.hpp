@@ -16,6 +16,8 @@ struct TrainConfig {
   bool recentre = false;
   std::string densify = "mcmc";   // mcmc | adc
   int cap_max = 250000;
+  int max_gaussians = 0;          // hard ceiling for any strategy, incl. ADC (0: none)
+  int max_image_mb = 0;           // decoded training images above this are an error (0: none)
   std::string init = "builtin";   // builtin | colmap | import | gt-oracle
   bool events = false;
   bool event_loss = false;

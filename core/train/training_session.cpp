@@ -64,7 +64,8 @@ std::filesystem::path resumed_model_dir(const TrainConfig& c) {
 
 TrainingSession::TrainingSession(TrainConfig config)
     : TrainingSession(config, load_train_dataset(config.scene, config.init, config.downsample,
-                                                 resumed_model_dir(config))) {}
+                                                 resumed_model_dir(config),
+                                                 std::size_t(std::max(0, config.max_image_mb)) << 20)) {}
 
 TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
     : config_(std::move(config)), dataset_(std::move(dataset)), rng_(config_.seed) {
@@ -98,12 +99,12 @@ void TrainingSession::init_fresh() {
   io.init_scale = mcmc ? 0.1f : 1.0f;
   auto pts = dataset_.points;
   auto rgb = dataset_.colors;
-  subsample_points(pts, rgb, static_cast<size_t>(config_.cap_max), rng_);
+  subsample_points(pts, rgb, growth_ceiling(), rng_);
   if (pts.empty()) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (const auto& v : dataset_.views) centre += v.T_wc_init.block<3, 1>(0, 3);
     centre /= static_cast<double>(dataset_.views.size());
-    size_t n = std::min<size_t>(100000, config_.cap_max);
+    size_t n = std::min<size_t>(100000, growth_ceiling());
     gaussians_ = random_gaussians(n, centre, 3.0 * scene_scale_, rng_, io);
   } else {
     gaussians_ = gaussians_from_points(pts, rgb, io);
@@ -131,7 +132,7 @@ void TrainingSession::init_common() {
   }
   if (config_.densify == "mcmc") {
     McmcOptions o;
-    o.cap_max = static_cast<size_t>(config_.cap_max);
+    o.cap_max = growth_ceiling();
     // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500 for the
     // 7k default; shorter runs keep the same proportions so they still grow.
     const int T = config_.iterations;
@@ -140,7 +141,9 @@ void TrainingSession::init_common() {
     o.noise_stop_before_end = std::min(500, T / 14);
     strategy_ = std::make_unique<McmcStrategy>(o);
   } else {
-    strategy_ = std::make_unique<AdcStrategy>();
+    AdcOptions o;
+    o.max_gaussians = config_.max_gaussians > 0 ? std::size_t(config_.max_gaussians) : 0;
+    strategy_ = std::make_unique<AdcStrategy>(o);
     reset_screen_stats(screen_stats_, gaussians_.size());
   }
   rasterizer_ = render::make_cpu_rasterizer(config_.threads);
@@ -251,6 +254,9 @@ IterationStats TrainingSession::run_iteration() {
     ctx.image_width = fwd.width;
     ctx.image_height = fwd.height;
     st.strategy = strategy_->step(iteration_, gaussians_, *adam_, ctx);
+    if (ceiling_iteration_ < 0 && config_.max_gaussians > 0 &&
+        (st.strategy.capped || gaussians_.size() >= std::size_t(config_.max_gaussians)))
+      ceiling_iteration_ = iteration_ + 1;
     ++gaussians_version_;
   }
   image_loss_[k] = static_cast<float>(loss.value);

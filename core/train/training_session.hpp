@@ -3,6 +3,7 @@
 // their optimisers, the densification strategy and the RNG. The Trainer runs it on a thread;
 // tests and benchmarks call it directly. Not thread-safe by itself.
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -47,6 +48,13 @@ class TrainingSession {
   const std::vector<std::unique_ptr<math::Trajectory>>& trajectories() const { return trajectories_; }
   render::Rasterizer& rasterizer() { return *rasterizer_; }
   int nan_steps_skipped() const { return nan_skipped_; }
+  int gaussian_ceiling_iteration() const { return ceiling_iteration_; }
+  // The most Gaussians any step may leave: cap_max (MCMC) and --max-gaussians, whichever is lower.
+  std::size_t growth_ceiling() const {
+    std::size_t c = std::size_t(std::max(1, config_.cap_max));
+    if (config_.max_gaussians > 0) c = std::min(c, std::size_t(config_.max_gaussians));
+    return c;
+  }
   int active_sh_degree() const;
   double seconds() const { return seconds_; }
   const std::vector<LossPoint>& history() const { return history_; }
@@ -91,6 +99,7 @@ class TrainingSession {
   double scene_scale_ = 1;
   int iteration_ = 0;
   int nan_skipped_ = 0;
+  int ceiling_iteration_ = -1;  // first iteration whose growth --max-gaussians held back
   double seconds_ = 0;         // accumulated training wall time (survives resume)
   std::uint64_t gaussians_version_ = 1;
   std::vector<EventTargets> event_targets_;  // per view, --event-loss only

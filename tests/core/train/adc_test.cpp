@@ -86,6 +86,32 @@ TEST(AdcStrategy, ClonesSplitsAndPrunes) {
   EXPECT_NE(g.means[9], g.means[12]);
 }
 
+// --max-gaussians: never more rows than the ceiling, even before pruning; the largest
+// gradients keep their place. Here 0 (clone, 3.2e-4) and 1 (split, 3.2e-4 too) compete; a
+// ceiling of 5 leaves room for the clone (1 row) but not also the split (2 rows).
+TEST(AdcStrategy, MaxGaussiansCutsGrowthToTheCeiling) {
+  auto s = make_scene();
+  s.stats.mean2d_grad_norm[0] = 4e-5f;  // the largest gradient: kept
+  GaussianAdam opt(4, GaussianLearningRates{}, 1.0f);
+  AdcOptions o;
+  o.max_gaussians = 5;
+  AdcStrategy adc(o);
+  Rng rng(1);
+  const auto r = adc.step(600, s.g, opt, context(rng, s.stats));
+  EXPECT_TRUE(r.capped);
+  EXPECT_EQ(r.cloned, 1u);
+  EXPECT_EQ(r.split, 0u);
+  EXPECT_LE(s.g.size(), 5u);
+  EXPECT_EQ(opt.size(), s.g.size());
+  // Without a ceiling the same step grows to 5 after pruning (6 rows before).
+  auto s2 = make_scene();
+  GaussianAdam opt2(4, GaussianLearningRates{}, 1.0f);
+  AdcStrategy free_adc;
+  const auto r2 = free_adc.step(600, s2.g, opt2, context(rng, s2.stats));
+  EXPECT_FALSE(r2.capped);
+  EXPECT_EQ(r2.cloned + r2.split, 2u);
+}
+
 TEST(AdcStrategy, ThresholdIsDividedByVirtualViews) {
   auto s = make_scene();
   // 3.2e-5 NDC is below 2e-4 but above 2e-4 / 15 = 1.33e-5.

@@ -75,6 +75,25 @@ TEST(TrainDataset, LoadsImportedModelAndDownsamples) {
   EXPECT_NEAR(ds.views[0].T_wc_init(0, 3), -0.1, 1e-12);
 }
 
+// --max-image-mb: checked from the headers before decoding; the message says what is needed.
+TEST(TrainDataset, ImageMemoryLimitIsAClearError) {
+  TempScene s;
+  for (const char* n : {"a.png", "b.png"}) io::write_image(s.dir / "images" / n, gradient(40, 30));
+  io::write_colmap_model_text(model_for({"a.png", "b.png"}, 40, 30), s.dir / "sparse" / "0");
+  // 2 images x 40x30 x 3 floats = 28800 bytes at downsample 1, 7200 at 2.
+  EXPECT_NO_THROW(train::load_train_dataset(s.dir, "import", 1, {}, 28800));
+  EXPECT_NO_THROW(train::load_train_dataset(s.dir, "import", 2, {}, 7200));
+  try {
+    train::load_train_dataset(s.dir, "import", 1, {}, 28799);
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("images"), std::string::npos) << m;
+    EXPECT_NE(m.find("--max-image-mb"), std::string::npos) << m;
+    EXPECT_NE(m.find("--downsample 1"), std::string::npos) << m;
+  }
+}
+
 TEST(TrainDataset, ErrorsNameTheProblem) {
   TempScene s;
   io::write_image(s.dir / "images" / "a.png", gradient(40, 30));

@@ -27,6 +27,26 @@ TEST(TrainingSession, LossDecreasesOnABlurryScene) {
   EXPECT_EQ(s.nan_steps_skipped(), 0);
 }
 
+// --max-gaussians bounds the initial model and every later step, and the session says when.
+TEST(TrainingSession, MaxGaussiansIsAHardCeiling) {
+  const std::size_t n0 = TrainingSession(fixtures::tiny_config(), fixtures::make_tiny_dataset()).gaussians().size();
+  ASSERT_GE(n0, 4u);
+  for (const char* densify : {"mcmc", "adc"}) {
+    SCOPED_TRACE(densify);
+    auto cfg = fixtures::tiny_config();
+    cfg.densify = densify;
+    cfg.iterations = 40;
+    cfg.max_gaussians = static_cast<int>(n0 / 2);
+    TrainingSession s(cfg, fixtures::make_tiny_dataset());
+    EXPECT_LE(s.gaussians().size(), n0 / 2);
+    for (int i = 0; i < 40; ++i) {
+      s.run_iteration();
+      ASSERT_LE(s.gaussians().size(), n0 / 2) << "iteration " << i;
+    }
+    if (std::string(densify) == "mcmc") EXPECT_GE(s.gaussian_ceiling_iteration(), 1);
+  }
+}
+
 TEST(TrainingSession, ResumeIsBitForBit) {
   auto cfg = fixtures::tiny_config();
   cfg.iterations = 24;
