@@ -54,6 +54,9 @@ int demo_main(Args& a) {
   so.height = 180;
   so.seed = static_cast<std::uint64_t>(a.get_int("seed", 1));
   so.points = 3000;
+  // The demo stays a mild, quick case (the benchmark default shakes 2.5x harder).
+  so.shake_rot_deg = 2.0;
+  so.shake_trans = 0.04;
   if (!quiet) so.progress = [](const std::string& line) { std::fprintf(stderr, "synth: %s\n", line.c_str()); };
 
   train::TrainConfig tc;

@@ -42,7 +42,7 @@ const char* kUsage =
     "usage: prism3d synth --out DIR [--preset room|object|forward|all] [--mesh FILE]\n"
     "                     [--views 20] [--subframes 11] [--levels 1,3,5,7,9,11] [--test-views 5]\n"
     "                     [--events [--events-txt]] [--seed S] [--size WxH] [--supersample 2]\n"
-    "                     [--shake-trans 0.04] [--shake-rot 2.0] [--exposure 0.1] [--gap 0.1]\n"
+    "                     [--shake-trans 0.1] [--shake-rot 5.0] [--exposure 0.1] [--gap 0.1]\n"
     "                     [--points 4000] [--c-pos 0.2] [--c-neg 0.2] [--quiet]\n"
     "Renders each view as a burst of sharp sub-frames along a random smooth 6-DoF shake and\n"
     "writes one scene folder per blur level, DIR/<scene>_L<level>/ (level L = mean of the L\n"

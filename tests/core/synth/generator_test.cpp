@@ -46,6 +46,7 @@ SynthOptions tiny(const fs::path& out) {
   o.events_txt = true;
   o.seed = 5;
   o.shake_rot_deg = 3.0;
+  o.shake_trans = 0.04;
   return o;
 }
 
