@@ -3,7 +3,7 @@
 #   studio_live.png               the studio while training runs (headless, EGL/OSMesa)
 #   studio_scrubber_u{0,050,1}.png  the exposure scrubber of one view at u = 0, 0.5, 1
 #   studio_scrubber.png           the three stacked
-#   synth_{room,object,forward}.png  one view at blur levels 1..11 next to its sharp GT
+#   synth_{room,object,forward}.jpg  one view at blur levels 1..11 next to its sharp GT
 # Needs a PRISM3D_GUI=ON build (PRISM3D=path/to/prism3d, default build/app/prism3d), xvfb-run
 # (scene synthesis uses VTK) and ImageMagick's convert. Work files go to $WORK (out/docs_images).
 # The pictures are deterministic up to the live one, which is taken at the first frame whose
@@ -47,7 +47,7 @@ STRIP=$WORK/strip
 if [ ! -d "$STRIP/room_L11" ]; then
   "${XVFB[@]}" "$PRISM3D" synth --out "$STRIP" --preset all --views 3 --size 240x180 --test-views 1 --seed 3 --quiet
 fi
-label() { convert "$1" -gravity NorthWest -fill white -undercolor '#000000a0' -pointsize 15 -annotate +3+3 " $2 " "$3"; }
+label() { convert "$1" -font DejaVu-Sans -gravity NorthWest -fill white -undercolor '#000000a0' -pointsize 15 -annotate +3+3 " $2 " "$3"; }
 for p in room object forward; do
   tiles=("$WORK/tile_${p}_gt.png")
   label "$STRIP/${p}_L1/gt/sharp/view_001.png" "sharp (GT)" "${tiles[0]}"
@@ -55,6 +55,6 @@ for p in room object forward; do
     label "$STRIP/${p}_L$l/images/view_001.png" "level $l" "$WORK/tile_${p}_$l.png"
     tiles+=("$WORK/tile_${p}_$l.png")
   done
-  convert "${tiles[@]}" -background '#202020' -splice 2x0 +append -chop 2x0 "$IMG/synth_$p.png"
+  convert "${tiles[@]}" -background '#202020' -splice 2x0 +append -chop 2x0 -quality 85 "$IMG/synth_$p.jpg"
 done
-echo "wrote $IMG/studio_live.png $IMG/studio_scrubber*.png $IMG/synth_*.png"
+echo "wrote $IMG/studio_live.png $IMG/studio_scrubber*.png $IMG/synth_*.jpg"
