@@ -37,32 +37,10 @@ void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint64_t>& a,
 
 using TileSpan = CpuFrame::TileSpan;
 
-// A conservative screen-radius bound from the largest scale alone, so that most Gaussians
-// outside the view are rejected before their covariance is formed. Uses
-// lambda_max(Sigma2D) <= tr(Sigma2D) <= s_max^2 |J|_F^2 + 2 eps2d and the 0.1 floor.
-bool surely_outside(const Gaussians& g, std::size_t i, const splat::Cam<float>& c,
-                    float near_plane, float eps2d) {
-  const float* m = &g.means[3 * i];
-  const float px = c.R(0, 0) * m[0] + c.R(0, 1) * m[1] + c.R(0, 2) * m[2] + c.t[0];
-  const float py = c.R(1, 0) * m[0] + c.R(1, 1) * m[1] + c.R(1, 2) * m[2] + c.t[1];
-  const float pz = c.R(2, 0) * m[0] + c.R(2, 1) * m[1] + c.R(2, 2) * m[2] + c.t[2];
-  if (!(pz >= near_plane * 0.999f)) return true;  // margin: project() decides exactly
-  const float* ls = &g.log_scales[3 * i];
-  const float s_max = std::exp(std::max(ls[0], std::max(ls[1], ls[2])));
-  const float tan_fx = 0.5f * c.width / c.fx, tan_fy = 0.5f * c.height / c.fy;
-  const float lx = std::max((c.width - c.cx) / c.fx, c.cx / c.fx) + 0.3f * tan_fx;
-  const float ly = std::max((c.height - c.cy) / c.fy, c.cy / c.fy) + 0.3f * tan_fy;
-  const float tx = std::min(std::abs(px / pz), lx), ty = std::min(std::abs(py / pz), ly);
-  const float j2 = (c.fx * c.fx * (1 + tx * tx) + c.fy * c.fy * (1 + ty * ty)) / (pz * pz);
-  const float r = 3.f * std::sqrt(s_max * s_max * j2 + 2.f * eps2d + 0.33f) * 1.01f + 2.f;
-  const float mx = c.fx * px / pz + c.cx, my = c.fy * py / pz + c.cy;
-  return mx + r <= 0 || mx - r >= c.width || my + r <= 0 || my - r >= c.height;
-}
-
 }  // namespace
 
 void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt, int threads,
-                 CpuFrame& f) {
+                 bool avx512, CpuFrame& f) {
   const std::size_t n = g.size();
   f.camera = cam;
   f.options = opt;
@@ -81,41 +59,92 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   const auto c = splat::cast_camera<float>(cam);
   const float log255 = std::log(255.f);
 
+  ProjectIn pin;
+  pin.means = g.means.data(), pin.quats = g.quats.data(), pin.log_scales = g.log_scales.data();
+  pin.opacity_logits = g.opacity_logits.data(), pin.sh0 = g.sh0.data(), pin.sh_rest = g.sh_rest.data();
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) pin.R[3 * r + k] = c.R(r, k);
+    pin.t[r] = c.t[r], pin.center[r] = c.center[r];
+  }
+  pin.fx = c.fx, pin.fy = c.fy, pin.cx = c.cx, pin.cy = c.cy;
+  pin.width = float(c.width), pin.height = float(c.height);
+  {
+    const float tan_fx = 0.5f * c.width / c.fx, tan_fy = 0.5f * c.height / c.fy;
+    pin.lim_xp = (c.width - c.cx) / c.fx + 0.3f * tan_fx;
+    pin.lim_xn = c.cx / c.fx + 0.3f * tan_fx;
+    pin.lim_yp = (c.height - c.cy) / c.fy + 0.3f * tan_fy;
+    pin.lim_yn = c.cy / c.fy + 0.3f * tan_fy;
+  }
+  pin.near_plane = opt.near_plane, pin.far_plane = opt.far_plane, pin.eps2d = opt.eps2d;
+  pin.lambda_floor = float(splat::kLambdaFloor);
+  pin.sh_degree = opt.sh_degree;
+  const std::size_t n_blocks = (n + kProjectLanes - 1) / kProjectLanes;
+
   // Dynamic: on a shared machine a preempted thread must not hold up the other's static share.
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (surely_outside(g, i, c, opt.near_plane, opt.eps2d)) continue;
-    const auto pr = splat::project<float>(g, i, c, opt.near_plane, opt.far_plane, opt.eps2d);
-    if (!pr.visible) continue;
-    f.visible[i] = 1;
-    f.radius[i] = pr.radius;
-    const float o = pr.opacity;
-    const float tau = std::log(o) + log255;  // sigma <= tau  <=>  o e^-sigma >= 1/255
-    if (!(tau > 0.f)) continue;
-    Splat& s = f.splats[i];
-    s.mx = pr.mean2d[0], s.my = pr.mean2d[1];
-    s.a = pr.conic[0], s.b = pr.conic[1], s.c = pr.conic[2];
-    s.opacity = o;
-    const auto col = splat::sh_color_raw<float>(g, i, opt.sh_degree, c.center);
-    s.r = std::max(col[0], 0.f), s.g = std::max(col[1], 0.f), s.bl = std::max(col[2], 0.f);
-    s.positive = float((col[0] > 0.f ? 1 : 0) | (col[1] > 0.f ? 2 : 0) | (col[2] > 0.f ? 4 : 0));
-    s.z = pr.p.z();
-    // Extents of {sigma <= tau}: sqrt(2 tau Sigma_yy), with a margin for rounding.
-    s.ext_y = std::sqrt(2.f * tau * pr.cov2d(1, 1)) * 1.001f + 0.01f;
-    const float ext_x = std::sqrt(2.f * tau * pr.cov2d(0, 0)) * 1.001f + 0.01f;
-    TileSpan sp;
-    sp.tx0 = std::max(pr.tile_min[0], int(std::ceil((s.mx - ext_x - 15.5f) / 16.f)));
-    sp.tx1 = std::min(pr.tile_max[0], int(std::floor((s.mx + ext_x - 0.5f) / 16.f)) + 1);
-    sp.ty0 = std::max(pr.tile_min[1], int(std::ceil((s.my - s.ext_y - 15.5f) / 16.f)));
-    sp.ty1 = std::min(pr.tile_max[1], int(std::floor((s.my + s.ext_y - 0.5f) / 16.f)) + 1);
-    if (sp.tx0 >= sp.tx1 || sp.ty0 >= sp.ty1) continue;
-    span[i] = sp;
-    f.proj[i] = pr;
-    s.tau = tau;
-    uint32_t bits;
-    std::memcpy(&bits, &s.z, 4);
-    depth_key[i] = bits;
-    binned[i] = 1;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+  for (std::size_t blk = 0; blk < n_blocks; ++blk) {
+    const std::size_t i0 = blk * kProjectLanes;
+    const int count = int(std::min<std::size_t>(kProjectLanes, n - i0));
+    ProjectLanes pl;
+    if (avx512) project_block_avx512(pin, i0, count, pl);
+    else project_block_avx2(pin, i0, count, pl);
+    for (uint32_t bits = pl.valid; bits != 0; bits &= bits - 1) {
+      const int l = __builtin_ctz(bits);
+      const std::size_t i = i0 + std::size_t(l);
+      // The tile rectangle of project() (METHOD §2.2).
+      const float mx = pl.mean2d[0][l], my = pl.mean2d[1][l], r = pl.radius[l];
+      int tile_min[2], tile_max[2];
+      tile_min[0] = std::clamp(int(std::floor((mx - r) / splat::kTile)), 0, f.tiles_x);
+      tile_max[0] = std::clamp(int(std::ceil((mx + r) / splat::kTile)), 0, f.tiles_x);
+      tile_min[1] = std::clamp(int(std::floor((my - r) / splat::kTile)), 0, f.tiles_y);
+      tile_max[1] = std::clamp(int(std::ceil((my + r) / splat::kTile)), 0, f.tiles_y);
+      if (tile_min[0] >= tile_max[0] || tile_min[1] >= tile_max[1]) continue;
+      f.visible[i] = 1;
+      f.radius[i] = r;
+      const float o = pl.opacity[l];
+      const float tau = std::log(o) + log255;  // sigma <= tau  <=>  o e^-sigma >= 1/255
+      if (!(tau > 0.f)) continue;
+      Splat& s = f.splats[i];
+      s.mx = mx, s.my = my;
+      s.a = pl.conic[0][l], s.b = pl.conic[1][l], s.c = pl.conic[2][l];
+      s.opacity = o;
+      const float c0 = pl.color[0][l], c1 = pl.color[1][l], c2 = pl.color[2][l];
+      s.r = std::max(c0, 0.f), s.g = std::max(c1, 0.f), s.bl = std::max(c2, 0.f);
+      s.positive = float((c0 > 0.f ? 1 : 0) | (c1 > 0.f ? 2 : 0) | (c2 > 0.f ? 4 : 0));
+      s.z = pl.pz[l];
+      // Extents of {sigma <= tau}: sqrt(2 tau Sigma_yy), with a margin for rounding.
+      s.ext_y = std::sqrt(2.f * tau * pl.cov2d[2][l]) * 1.001f + 0.01f;
+      const float ext_x = std::sqrt(2.f * tau * pl.cov2d[0][l]) * 1.001f + 0.01f;
+      TileSpan sp;
+      sp.tx0 = std::max(tile_min[0], int(std::ceil((s.mx - ext_x - 15.5f) / 16.f)));
+      sp.tx1 = std::min(tile_max[0], int(std::floor((s.mx + ext_x - 0.5f) / 16.f)) + 1);
+      sp.ty0 = std::max(tile_min[1], int(std::ceil((s.my - s.ext_y - 15.5f) / 16.f)));
+      sp.ty1 = std::min(tile_max[1], int(std::floor((s.my + s.ext_y - 0.5f) / 16.f)) + 1);
+      if (sp.tx0 >= sp.tx1 || sp.ty0 >= sp.ty1) continue;
+      span[i] = sp;
+      // What backward reads (projection_backward), the fields of splat::project.
+      splat::Projection<float>& pr = f.proj[i];
+      pr.visible = true;
+      pr.p = {pl.px[l], pl.py[l], pl.pz[l]};
+      for (int k = 0; k < 9; ++k) pr.rot(k / 3, k % 3) = pl.rot[k][l];
+      pr.scale = {pl.scale[0][l], pl.scale[1][l], pl.scale[2][l]};
+      const float* cc[6] = {pl.cov_cam[0], pl.cov_cam[1], pl.cov_cam[2], pl.cov_cam[3], pl.cov_cam[4], pl.cov_cam[5]};
+      pr.cov_cam << cc[0][l], cc[1][l], cc[2][l], cc[1][l], cc[3][l], cc[4][l], cc[2][l], cc[4][l], cc[5][l];
+      pr.J << pl.j00[l], 0.f, pl.j02[l], 0.f, pl.j11[l], pl.j12[l];
+      pr.clamp_x = (pl.clamp_x >> l) & 1u, pr.clamp_y = (pl.clamp_y >> l) & 1u;
+      pr.tx = pl.tx[l], pr.ty = pl.ty[l];
+      pr.cov2d << pl.cov2d[0][l], pl.cov2d[1][l], pl.cov2d[1][l], pl.cov2d[2][l];
+      pr.mean2d[0] = mx, pr.mean2d[1] = my;
+      pr.conic[0] = s.a, pr.conic[1] = s.b, pr.conic[2] = s.c;
+      pr.opacity = o;
+      pr.radius = r;
+      for (int k = 0; k < 2; ++k) pr.tile_min[k] = tile_min[k], pr.tile_max[k] = tile_max[k];
+      s.tau = tau;
+      uint32_t key;
+      std::memcpy(&key, &s.z, 4);
+      depth_key[i] = key;
+      binned[i] = 1;
+    }
   }
 
   auto& order = f.order;

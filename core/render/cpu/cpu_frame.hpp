@@ -36,8 +36,9 @@ struct CpuFrame final : RenderState {
   std::vector<uint8_t> binned;
 };
 
-// Projects, sorts and bins g for cam (no pixels yet). Reuses f's buffers.
+// Projects, sorts and bins g for cam (no pixels yet). Reuses f's buffers. avx512: the projection
+// kernel to use (the caller checked the CPU).
 void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt, int threads,
-                 CpuFrame& f);
+                 bool avx512, CpuFrame& f);
 
 }  // namespace prism3d::render::cpu

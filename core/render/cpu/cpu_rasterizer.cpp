@@ -113,7 +113,7 @@ Render rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512) {
 Render CpuRasterizer::forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
   check_inputs(g, cam, opt);
   auto f = acquire_frame(pool_);
-  cpu::build_frame(g, cam, opt, threads_, *f);
+  cpu::build_frame(g, cam, opt, threads_, avx512_, *f);
   return rasterize(std::move(f), threads_, avx512_);
 }
 
@@ -136,7 +136,7 @@ std::vector<Render> CpuRasterizer::forward_batch(const Gaussians& g, std::span<c
   const int n_views = int(cams.size());
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int k = 0; k < n_views; ++k) {
-    cpu::build_frame(g, cams[k], opt, 1, *frames[k]);
+    cpu::build_frame(g, cams[k], opt, 1, avx512_, *frames[k]);
     out[k] = rasterize(std::move(frames[k]), 1, avx512_);
   }
   return out;

@@ -2,6 +2,7 @@
 // Plain data passed from the CPU rasterizer to its per-tile SIMD kernels. It holds no library
 // types on purpose: the AVX-512 kernels are compiled under a target pragma and must not
 // instantiate inline library code that the rest of the program could pick up.
+#include <cstddef>
 #include <cstdint>
 
 namespace prism3d::render::cpu {
@@ -52,6 +53,42 @@ struct TileGradOut {
   const uint32_t* row;    // [count]: the slot row of each list entry (grouped by Gaussian)
   double d_bg[3];         // sum over the tile's pixels of T_final * dL/dC
 };
+
+// Projection of a block of Gaussians (METHOD §2.1, §4), lane-parallel: the inputs of splat::project
+// and splat::sh_color_raw for one camera, as plain data.
+struct ProjectIn {
+  const float* means;           // [N][3]
+  const float* quats;           // [N][4] w x y z (not normalised)
+  const float* log_scales;      // [N][3]
+  const float* opacity_logits;  // [N]
+  const float* sh0;             // [N][3]
+  const float* sh_rest;         // [N][15][3]
+  float R[9], t[3], center[3];  // world -> camera (row major), camera centre
+  float fx, fy, cx, cy, width, height;
+  float lim_xp, lim_xn, lim_yp, lim_yn;  // FoV clamp of x/z and y/z (METHOD §2.1)
+  float near_plane, far_plane, eps2d, lambda_floor;
+  int sh_degree;
+};
+
+inline constexpr int kProjectLanes = 16;
+
+// splat::Projection's fields (and the raw SH colour) for kProjectLanes Gaussians, one per lane.
+struct alignas(64) ProjectLanes {
+  alignas(64) float px[16], py[16], pz[16];
+  float rot[9][16], scale[3][16];
+  float cov_cam[6][16];  // xx xy xz yy yz zz
+  float tx[16], ty[16];
+  float j00[16], j02[16], j11[16], j12[16];
+  float cov2d[3][16];    // xx xy yy (eps2d added)
+  float conic[3][16], radius[16], mean2d[2][16], opacity[16];
+  float color[3][16];    // raw SH colour (before the clamp at 0)
+  uint32_t valid;        // bit l: in front (near..far), non-degenerate, radius overlapping the image
+  uint32_t clamp_x, clamp_y;
+};
+
+// Gaussians i0 .. i0 + count - 1 (count <= kProjectLanes) into lanes 0 .. count - 1.
+void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out);
+void project_block_avx512(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out);
 
 void forward_tile_avx2(const TileJob& job, const TileImages& img);
 void backward_tile_avx2(const TileJob& job, const TileImages& img, const TileGradIn& gin,

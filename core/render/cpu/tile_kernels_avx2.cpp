@@ -20,6 +20,11 @@ struct Avx2 {
   static F div(F a, F b) { return _mm256_div_ps(a, b); }
   static F fmadd(F a, F b, F c) { return _mm256_fmadd_ps(a, b, c); }
   static F min(F a, F b) { return _mm256_min_ps(a, b); }
+  static F max(F a, F b) { return _mm256_max_ps(a, b); }
+  static F sqrt(F a) { return _mm256_sqrt_ps(a); }
+  static F ceil(F a) { return _mm256_ceil_ps(a); }
+  static M or_(M a, M b) { return _mm256_or_ps(a, b); }
+  static unsigned bits(M m) { return unsigned(_mm256_movemask_ps(m)); }
   static M ge(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
   static M le(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
   static M lt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
@@ -73,9 +78,13 @@ struct Avx2 {
 };
 
 #include "core/render/cpu/tile_kernels.inl"
+#include "core/render/cpu/project_kernels.inl"
 
 }  // namespace
 
+void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
+  project_block_impl<Avx2>(in, i0, count, out);
+}
 void forward_tile_avx2(const TileJob& job, const TileImages& img) {
   forward_tile_impl<Avx2>(job, img);
 }

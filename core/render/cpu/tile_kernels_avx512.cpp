@@ -5,7 +5,8 @@
 
 #include "core/render/cpu/tile_job.hpp"
 
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in avx512fintrin.h
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positives in avx512fintrin.h
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma,avx2")
 
@@ -26,6 +27,11 @@ struct Avx512 {
   static F div(F a, F b) { return _mm512_div_ps(a, b); }
   static F fmadd(F a, F b, F c) { return _mm512_fmadd_ps(a, b, c); }
   static F min(F a, F b) { return _mm512_min_ps(a, b); }
+  static F max(F a, F b) { return _mm512_max_ps(a, b); }
+  static F sqrt(F a) { return _mm512_sqrt_ps(a); }
+  static F ceil(F a) { return _mm512_roundscale_ps(a, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC); }
+  static M or_(M a, M b) { return M(a | b); }
+  static unsigned bits(M m) { return unsigned(m); }
   static M ge(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_GE_OQ); }
   static M le(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
   static M lt(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }
@@ -74,9 +80,13 @@ struct Avx512 {
 };
 
 #include "core/render/cpu/tile_kernels.inl"
+#include "core/render/cpu/project_kernels.inl"
 
 }  // namespace
 
+void project_block_avx512(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
+  project_block_impl<Avx512>(in, i0, count, out);
+}
 void forward_tile_avx512(const TileJob& job, const TileImages& img) {
   forward_tile_impl<Avx512>(job, img);
 }
