@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <sstream>
@@ -141,6 +142,31 @@ void check_new_observations(SfmState& state, int image, double max_px) {
   }
 }
 
+// Nearest-neighbour distance of every registered camera centre (NaN where unregistered).
+std::vector<double> nn_distances(const SfmState& state) {
+  const int n = static_cast<int>(state.poses.size());
+  std::vector<Eigen::Vector3d> c(n);
+  for (int i = 0; i < n; ++i)
+    if (state.poses[i].registered) c[i] = camera_centre(state.poses[i]);
+  std::vector<double> nn(n, std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < n; ++i) {
+    if (!state.poses[i].registered) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j)
+      if (j != i && state.poses[j].registered) best = std::min(best, (c[i] - c[j]).norm());
+    nn[i] = best;
+  }
+  return nn;
+}
+
+double median_of(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+
 bool register_image(SfmState& state, int image, const IncrementalOptions& options, int* inlier_count) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;
@@ -178,6 +204,12 @@ bool register_image(SfmState& state, int image, const IncrementalOptions& option
   }
   if (!pose.rotation.allFinite() || !pose.translation.allFinite()) return false;
   pose.registered = true;
+  const std::vector<int> far = far_cameras(state, options.max_centre_jump);
+  if (std::find(far.begin(), far.end(), image) != far.end()) {
+    pose.registered = false;
+    say(options, "refused image " + std::to_string(image) + ": PnP put it far from every other camera");
+    return false;
+  }
   *inlier_count = static_cast<int>(inliers.size());
   return true;
 }
@@ -241,6 +273,22 @@ int essential_inliers(const SfmState& state, int a, int b, double f, double px) 
 }
 
 }  // namespace
+
+std::vector<int> far_cameras(const SfmState& state, double factor) {
+  std::vector<int> out;
+  if (!(factor > 0)) return out;
+  const std::vector<double> nn = nn_distances(state);
+  int registered = 0;
+  for (const auto& p : state.poses) registered += p.registered;
+  if (registered < 4) return out;
+  const double med = median_of(nn);
+  if (!(med > 0)) return out;
+  for (int i = 0; i < static_cast<int>(nn.size()); ++i)
+    if (state.poses[i].registered && i != state.gauge_image && i != state.scale_image &&
+        !(nn[i] <= factor * med))
+      out.push_back(i);
+  return out;
+}
 
 double estimate_focal(const SfmState& state, int pairs, double px) {
   const int n = static_cast<int>(state.poses.size());
@@ -337,7 +385,13 @@ IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOpti
   for (double px : options.filter_px) {
     for (int round = 0; round < options.max_refine_rounds; ++round) {
       const BundleReport r = bundle_adjust(state, options.bundle);
-      const int dropped = filter_reprojection(state, px, options.min_tri_angle_deg);
+      int dropped = filter_reprojection(state, px, options.min_tri_angle_deg);
+      // Bundle adjustment can also carry a weakly held camera away: deregister, register again.
+      for (int image : far_cameras(state, options.max_centre_jump)) {
+        state.poses[image].registered = false;  // its observations stay, for the new PnP
+        ++dropped;
+        say(options, "deregistered image " + std::to_string(image) + ": far from every other camera after adjustment");
+      }
       const int added_points = triangulate_missing(state, check_with(options, px));
       const int added_images = register_remaining(state, options, &ba_mark);
       std::ostringstream line;

@@ -23,6 +23,10 @@ struct IncrementalOptions {
   int min_init_inliers = 30;
   std::vector<double> filter_px{4.0, 2.0};
   int max_refine_rounds = 4;
+  // A camera whose centre is farther than this many times the median nearest-neighbour spacing
+  // from every other registered camera is a failed PnP (degenerate points near infinity), not a
+  // view: it is refused, or deregistered after bundle adjustment and tried again (0: off).
+  double max_centre_jump = 8.0;
   BundleOptions bundle;
   std::function<void(const std::string&)> log;  // progress lines; may be empty
 };
@@ -47,6 +51,10 @@ IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOpti
 // focal length far from the truth sends the initial two-view geometry into a wrong minimum
 // that bundle adjustment does not leave.
 double estimate_focal(const SfmState& state, int pairs = 6, double px = 0.5);
+
+// Registered images (other than the gauge and scale images) whose distance to the nearest other
+// registered camera exceeds factor x the median of that distance; empty with fewer than 4.
+std::vector<int> far_cameras(const SfmState& state, double factor);
 
 // Drops observations with reprojection error above max_px and points left with fewer than two
 // observations or a largest ray angle below min_angle_deg. Returns the observations dropped.

@@ -249,7 +249,29 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   iopt.bundle.refine_distortion = options.camera_model == math::CameraModel::kSimpleRadial;
   iopt.bundle.threads = options.threads;
   iopt.log = [&](const std::string& line) { timer.log(line); };
-  const IncrementalReport rep = reconstruct_incremental(state, iopt);
+  const auto tracks0 = state.tracks;  // the passes below change inlier flags
+  const double f_start = state.camera.f;
+  IncrementalReport rep = reconstruct_incremental(state, iopt);
+  // A focal length that the bundle adjustment moved far from where it started also shaped the
+  // early two-view geometry (measured: room at level 11, 104 px estimated, 160 after the first
+  // pass, true 171, 60 % APE): build the model again from the refined value, keep it unless it
+  // registers fewer images.
+  if (options.focal_px <= 0 && options.refine_focal && std::abs(state.camera.f - f_start) > 0.03 * f_start) {
+    SfmState again;
+    again.camera = state.camera;
+    again.poses.assign(n, SfmPose{});
+    again.tracks = tracks0;
+    timer.log("second pass from the refined focal length " +
+              std::to_string(state.camera.f * 0.5 * (work.sx + work.sy)) + " px (full resolution)");
+    const IncrementalReport rep2 = reconstruct_incremental(again, iopt);
+    // Kept only when it agrees with the focal length it started from (a second pass can also
+    // run away: forward preset at level 11, 212 -> 27000 px).
+    const bool agrees = std::abs(again.camera.f - state.camera.f) < 0.1 * state.camera.f;
+    timer.log(std::string("second pass: ") + std::to_string(rep2.registered) + " images, focal " +
+              std::to_string(again.camera.f * 0.5 * (work.sx + work.sy)) + " px: " +
+              (agrees && rep2.registered >= rep.registered ? "kept" : "dropped"));
+    if (agrees && rep2.registered >= rep.registered) state = std::move(again), rep = rep2;
+  }
   timer.stage("reconstruction", std::to_string(rep.registered) + "/" + std::to_string(n) + " images, " +
                                     std::to_string(rep.points) + " points, mean error " +
                                     std::to_string(rep.mean_error_px) + " px (working resolution)");

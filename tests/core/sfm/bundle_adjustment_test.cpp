@@ -122,5 +122,28 @@ TEST(Geometry, DltTriangulationAndDistortionRoundTrip) {
   EXPECT_FALSE(triangulate_track(s, far, TriangulationCheck{1.5 * M_PI / 180, 1.0}));
 }
 
+// A failed PnP puts a camera tens of metres from a ring of cameras 0.3 m apart: that camera
+// alone is flagged; the gauge and scale images never are.
+TEST(FarCameras, FlagsOnlyTheCameraThatJumpedAway) {
+  SfmState s;
+  s.poses.resize(10);
+  for (int i = 0; i < 10; ++i) {
+    const double a = 2 * M_PI * i / 10;
+    const Eigen::Vector3d c(std::cos(a), std::sin(a), 0.1 * i);  // ~0.6 m apart
+    SfmPose& p = s.poses[i];
+    p.rotation = Eigen::Vector3d(0.1 * i, -0.05 * i, 0.02);
+    p.translation = -math::so3_exp<double>(p.rotation) * c;
+    p.registered = i != 9;
+  }
+  s.gauge_image = 0, s.scale_image = 1;
+  EXPECT_TRUE(far_cameras(s, 8.0).empty());
+  const Eigen::Vector3d far_c(46.0, 6.7, -188.0);
+  s.poses[4].translation = -math::so3_exp<double>(s.poses[4].rotation) * far_c;
+  EXPECT_EQ(far_cameras(s, 8.0), std::vector<int>{4});
+  s.poses[0].translation = -math::so3_exp<double>(s.poses[0].rotation) * far_c * 2.0;  // the gauge
+  EXPECT_EQ(far_cameras(s, 8.0), std::vector<int>{4});
+  EXPECT_TRUE(far_cameras(s, 0.0).empty());  // off
+}
+
 }  // namespace
 }  // namespace prism3d::sfm
