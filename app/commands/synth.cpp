@@ -50,7 +50,7 @@ const char* kUsage =
     "and surface points, sub-frame poses, sharp test views), scene.json and, with --events,\n"
     "ESIM-simulated events. --mesh uses an OBJ/PLY/glTF file instead of a preset.\n"
     "--shake-trans is in metres (scaled per preset; for --mesh, in units of the mesh radius),\n"
-    "--shake-rot in degrees over the whole burst. Needs an X display: without one run under\n"
+    "--shake-rot in degrees over the whole burst (x1.8 on forward). Needs an X display: without one run under\n"
     "xvfb-run -a -s \"-screen 0 1280x800x24\" prism3d synth ...";
 
 // Unbraced: the braced form expands to Command{{...}}, which g++ 12 rejects.

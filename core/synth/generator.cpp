@@ -155,7 +155,7 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
   for (int k = 0; k < N; ++k) {
     const auto t_view = std::chrono::steady_clock::now();
     const Eigen::Isometry3d mid = scene.path(static_cast<double>(k) / N);
-    const ShakeCurve shake = random_shake(seed * 1000003ull + k, trans, o.shake_rot_deg);
+    const ShakeCurve shake = random_shake(seed * 1000003ull + k, trans, o.shake_rot_deg * scene.shake_rot_scale);
     const double t0 = k * (o.exposure_s + o.gap_s);
     auto u_of = [&](int f) { return F == 1 ? 0.5 : static_cast<double>(f) / (F - 1); };
     Burst burst;

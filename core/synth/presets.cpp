@@ -145,6 +145,11 @@ Scene make_forward(std::uint64_t seed) {
   Scene s;
   s.name = "forward";
   s.hfov_deg = 60;
+  // Its content is 3-20 m away: the default shake blurred it so little that COLMAP registered all
+  // 20 views at level 11; 1.8x rotation and 2x translation give 20, 20, 0, 0, 0 at levels
+  // 1, 5, 7, 9, 11 (COLMAP 3.8, 240x180, seed 3), the paper's pattern.
+  s.shake_scale = 2.0;
+  s.shake_rot_scale = 1.8;
   s.near_clip = 0.1;
   s.far_clip = 120;
   Rng rng(seed);
