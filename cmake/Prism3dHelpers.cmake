@@ -21,7 +21,9 @@ function(prism3d_add_tests folder)
   string(REPLACE "/" "_" tname "test_${folder}")
   add_executable(${tname} ${srcs})
   target_link_libraries(${tname} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${tname} PRIVATE PRISM3D_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  # The folder itself, not a data/ subfolder: git keeps no empty folders, so a path through a
+  # missing tests/data/.. did not resolve on a clean clone and every golden looked absent.
+  target_compile_definitions(${tname} PRIVATE PRISM3D_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                               PRISM3D_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${tname} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()

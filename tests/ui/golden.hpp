@@ -12,7 +12,7 @@
 
 namespace prism3d::ui::test {
 
-inline std::filesystem::path golden_dir() { return std::filesystem::path(PRISM3D_TEST_DATA) / ".." / "ui" / "data"; }
+inline std::filesystem::path golden_dir() { return std::filesystem::path(PRISM3D_TESTS_DIR) / "ui" / "data"; }
 
 // Tolerance of every golden comparison (8-bit images): mean abs < 2/255, 99th pct < 8/255.
 inline void expect_matches_golden(const io::Image& img, const std::string& name) {
