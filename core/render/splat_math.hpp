@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/render/gaussians.hpp"
+#include "core/render/sh_constants.hpp"
 
 namespace prism3d::render::splat {
 
@@ -19,13 +20,6 @@ inline constexpr int kTile = 16;
 inline constexpr double kLambdaFloor = 0.1;
 inline constexpr double kMinDepthAlpha = 1e-10;
 
-inline constexpr double kC0 = 0.28209479177387814;
-inline constexpr double kC1 = 0.4886025119029199;
-inline constexpr double kC2[5] = {1.0925484305920792, -1.0925484305920792, 0.31539156525252005,
-                                  -1.0925484305920792, 0.5462742152960396};
-inline constexpr double kC3[7] = {-0.5900435899266435, 2.890611442640554, -0.4570457994644658,
-                                  0.3731763325901154,  -0.4570457994644658, 1.445305721320277,
-                                  -0.5900435899266435};
 
 inline int sh_coeffs(int degree) { return (degree + 1) * (degree + 1); }
 
@@ -92,6 +86,30 @@ T sigmoid(T x) {
   return T(1) / (T(1) + std::exp(-x));
 }
 
+// Limits of x/z and y/z used in the perspective Jacobian (the image plus 30 % of its half-width
+// each side; METHOD §2.1): xp/xn right/left, yp/yn down/up, all positive.
+template <class T>
+struct FovLimits {
+  T xp, xn, yp, yn;
+};
+template <class T>
+FovLimits<T> fov_limits(const Cam<T>& cam) {
+  const T tan_fx = T(0.5) * cam.width / cam.fx, tan_fy = T(0.5) * cam.height / cam.fy;
+  return {(cam.width - cam.cx) / cam.fx + T(0.3) * tan_fx, cam.cx / cam.fx + T(0.3) * tan_fx,
+          (cam.height - cam.cy) / cam.fy + T(0.3) * tan_fy, cam.cy / cam.fy + T(0.3) * tan_fy};
+}
+
+// The [min, max) tile rectangle of a splat at (mx, my) with radius r (METHOD §2.2), clamped to
+// the image's tiles; empty when min >= max on either axis.
+template <class T>
+void tile_rect(T mx, T my, T r, int width, int height, int tile_min[2], int tile_max[2]) {
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  tile_min[0] = std::clamp(int(std::floor((mx - r) / kTile)), 0, tiles_x);
+  tile_max[0] = std::clamp(int(std::ceil((mx + r) / kTile)), 0, tiles_x);
+  tile_min[1] = std::clamp(int(std::floor((my - r) / kTile)), 0, tiles_y);
+  tile_max[1] = std::clamp(int(std::ceil((my + r) / kTile)), 0, tiles_y);
+}
+
 // Projection and culling of Gaussian i (METHOD §2.1, §2.2 tile rectangle).
 template <class T>
 Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T near_plane,
@@ -113,11 +131,8 @@ Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T ne
   const M3<T> rc = cam.R * pr.rot * pr.scale.asDiagonal();  // Sigma_c = rc rc^T
   pr.cov_cam = rc * rc.transpose();
 
-  const T tan_fx = T(0.5) * cam.width / cam.fx, tan_fy = T(0.5) * cam.height / cam.fy;
-  const T lim_xp = (cam.width - cam.cx) / cam.fx + T(0.3) * tan_fx;
-  const T lim_xn = cam.cx / cam.fx + T(0.3) * tan_fx;
-  const T lim_yp = (cam.height - cam.cy) / cam.fy + T(0.3) * tan_fy;
-  const T lim_yn = cam.cy / cam.fy + T(0.3) * tan_fy;
+  const FovLimits<T> lim = fov_limits(cam);
+  const T lim_xp = lim.xp, lim_xn = lim.xn, lim_yp = lim.yp, lim_yn = lim.yn;
   const T xz = pr.p.x() / z, yz = pr.p.y() / z;
   pr.clamp_x = xz < -lim_xn || xz > lim_xp;
   pr.clamp_y = yz < -lim_yn || yz > lim_yp;
@@ -142,11 +157,7 @@ Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T ne
   const T mx = pr.mean2d[0], my = pr.mean2d[1], r = pr.radius;
   if (!(r > 0) || mx + r <= 0 || mx - r >= cam.width || my + r <= 0 || my - r >= cam.height)
     return pr;
-  const int tiles_x = (cam.width + kTile - 1) / kTile, tiles_y = (cam.height + kTile - 1) / kTile;
-  pr.tile_min[0] = std::clamp(int(std::floor((mx - r) / kTile)), 0, tiles_x);
-  pr.tile_max[0] = std::clamp(int(std::ceil((mx + r) / kTile)), 0, tiles_x);
-  pr.tile_min[1] = std::clamp(int(std::floor((my - r) / kTile)), 0, tiles_y);
-  pr.tile_max[1] = std::clamp(int(std::ceil((my + r) / kTile)), 0, tiles_y);
+  tile_rect(mx, my, r, cam.width, cam.height, pr.tile_min, pr.tile_max);
   if (pr.tile_min[0] >= pr.tile_max[0] || pr.tile_min[1] >= pr.tile_max[1]) return pr;
   pr.opacity = sigmoid(T(g.opacity_logits[i]));
   pr.visible = true;

@@ -68,13 +68,8 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   }
   pin.fx = c.fx, pin.fy = c.fy, pin.cx = c.cx, pin.cy = c.cy;
   pin.width = float(c.width), pin.height = float(c.height);
-  {
-    const float tan_fx = 0.5f * c.width / c.fx, tan_fy = 0.5f * c.height / c.fy;
-    pin.lim_xp = (c.width - c.cx) / c.fx + 0.3f * tan_fx;
-    pin.lim_xn = c.cx / c.fx + 0.3f * tan_fx;
-    pin.lim_yp = (c.height - c.cy) / c.fy + 0.3f * tan_fy;
-    pin.lim_yn = c.cy / c.fy + 0.3f * tan_fy;
-  }
+  const splat::FovLimits<float> lim = splat::fov_limits(c);
+  pin.lim_xp = lim.xp, pin.lim_xn = lim.xn, pin.lim_yp = lim.yp, pin.lim_yn = lim.yn;
   pin.near_plane = opt.near_plane, pin.far_plane = opt.far_plane, pin.eps2d = opt.eps2d;
   pin.lambda_floor = float(splat::kLambdaFloor);
   pin.sh_degree = opt.sh_degree;
@@ -94,10 +89,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
       // The tile rectangle of project() (METHOD §2.2).
       const float mx = pl.mean2d[0][l], my = pl.mean2d[1][l], r = pl.radius[l];
       int tile_min[2], tile_max[2];
-      tile_min[0] = std::clamp(int(std::floor((mx - r) / splat::kTile)), 0, f.tiles_x);
-      tile_max[0] = std::clamp(int(std::ceil((mx + r) / splat::kTile)), 0, f.tiles_x);
-      tile_min[1] = std::clamp(int(std::floor((my - r) / splat::kTile)), 0, f.tiles_y);
-      tile_max[1] = std::clamp(int(std::ceil((my + r) / splat::kTile)), 0, f.tiles_y);
+      splat::tile_rect(mx, my, r, c.width, c.height, tile_min, tile_max);
       if (tile_min[0] >= tile_max[0] || tile_min[1] >= tile_max[1]) continue;
       f.visible[i] = 1;
       f.radius[i] = r;

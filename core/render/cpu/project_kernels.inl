@@ -6,13 +6,8 @@
 // everything after that is straight-line vector code. Culling is a lane mask: the caller keeps
 // the branches that need integers (tile rectangle, binning).
 
-constexpr float kShC0 = 0.28209479177387814f;
-constexpr float kShC1 = 0.4886025119029199f;
-constexpr float kShC2[5] = {1.0925484305920792f, -1.0925484305920792f, 0.31539156525252005f,
-                            -1.0925484305920792f, 0.5462742152960396f};
-constexpr float kShC3[7] = {-0.5900435899266435f, 2.890611442640554f, -0.4570457994644658f,
-                            0.3731763325901154f,  -0.4570457994644658f, 1.445305721320277f,
-                            -0.5900435899266435f};
+// The SH constants are splat::kC0..kC3 (sh_constants.hpp), rounded to float once here.
+inline float sh_c(double c) { return float(c); }
 
 template <class V>
 void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, ProjectLanes& o) {
@@ -111,29 +106,29 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
   const F x = V::select(has_dir, V::mul(dx0, idn), zero), y = V::select(has_dir, V::mul(dy0, idn), zero);
   const F z = V::select(has_dir, V::mul(dz0, idn), one);
   F col[3];
-  for (int ch = 0; ch < 3; ++ch) col[ch] = V::mul(V::load(f0[ch]), V::set1(kShC0));
+  for (int ch = 0; ch < 3; ++ch) col[ch] = V::mul(V::load(f0[ch]), V::set1(sh_c(splat::kC0)));
   const int n_coeffs = (in.sh_degree + 1) * (in.sh_degree + 1);
   if (n_coeffs > 1) {
     F basis[16];
-    basis[1] = V::mul(V::set1(-kShC1), y), basis[2] = V::mul(V::set1(kShC1), z), basis[3] = V::mul(V::set1(-kShC1), x);
+    basis[1] = V::mul(V::set1(-sh_c(splat::kC1)), y), basis[2] = V::mul(V::set1(sh_c(splat::kC1)), z), basis[3] = V::mul(V::set1(-sh_c(splat::kC1)), x);
     if (in.sh_degree >= 2) {
       const F xx = V::mul(x, x), yy = V::mul(y, y), zz = V::mul(z, z);
       const F xy = V::mul(x, y), yzv = V::mul(y, z), xzv = V::mul(x, z);
-      basis[4] = V::mul(V::set1(kShC2[0]), xy);
-      basis[5] = V::mul(V::set1(kShC2[1]), yzv);
-      basis[6] = V::mul(V::set1(kShC2[2]), V::sub(V::sub(V::mul(two, zz), xx), yy));
-      basis[7] = V::mul(V::set1(kShC2[3]), xzv);
-      basis[8] = V::mul(V::set1(kShC2[4]), V::sub(xx, yy));
+      basis[4] = V::mul(V::set1(sh_c(splat::kC2[0])), xy);
+      basis[5] = V::mul(V::set1(sh_c(splat::kC2[1])), yzv);
+      basis[6] = V::mul(V::set1(sh_c(splat::kC2[2])), V::sub(V::sub(V::mul(two, zz), xx), yy));
+      basis[7] = V::mul(V::set1(sh_c(splat::kC2[3])), xzv);
+      basis[8] = V::mul(V::set1(sh_c(splat::kC2[4])), V::sub(xx, yy));
       if (in.sh_degree >= 3) {
         const F three = V::set1(3.f), four = V::set1(4.f);
-        basis[9] = V::mul(V::mul(V::set1(kShC3[0]), y), V::sub(V::mul(three, xx), yy));
-        basis[10] = V::mul(V::mul(V::set1(kShC3[1]), xy), z);
-        basis[11] = V::mul(V::mul(V::set1(kShC3[2]), y), V::sub(V::sub(V::mul(four, zz), xx), yy));
-        basis[12] = V::mul(V::mul(V::set1(kShC3[3]), z),
+        basis[9] = V::mul(V::mul(V::set1(sh_c(splat::kC3[0])), y), V::sub(V::mul(three, xx), yy));
+        basis[10] = V::mul(V::mul(V::set1(sh_c(splat::kC3[1])), xy), z);
+        basis[11] = V::mul(V::mul(V::set1(sh_c(splat::kC3[2])), y), V::sub(V::sub(V::mul(four, zz), xx), yy));
+        basis[12] = V::mul(V::mul(V::set1(sh_c(splat::kC3[3])), z),
                            V::sub(V::sub(V::mul(two, zz), V::mul(three, xx)), V::mul(three, yy)));
-        basis[13] = V::mul(V::mul(V::set1(kShC3[4]), x), V::sub(V::sub(V::mul(four, zz), xx), yy));
-        basis[14] = V::mul(V::mul(V::set1(kShC3[5]), z), V::sub(xx, yy));
-        basis[15] = V::mul(V::mul(V::set1(kShC3[6]), x), V::sub(xx, V::mul(three, yy)));
+        basis[13] = V::mul(V::mul(V::set1(sh_c(splat::kC3[4])), x), V::sub(V::sub(V::mul(four, zz), xx), yy));
+        basis[14] = V::mul(V::mul(V::set1(sh_c(splat::kC3[5])), z), V::sub(xx, yy));
+        basis[15] = V::mul(V::mul(V::set1(sh_c(splat::kC3[6])), x), V::sub(xx, V::mul(three, yy)));
       }
     }
     alignas(64) float fr[L];
@@ -164,8 +159,9 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
   V::store(o.mean2d[0] + off, m2x), V::store(o.mean2d[1] + off, m2y);
   V::store(o.opacity + off, opacity);
   for (int ch = 0; ch < 3; ++ch) V::store(o.color[ch] + off, V::add(col[ch], half));
-  const uint32_t lanes = count - lane0 >= L ? (L == 32 ? ~0u : (1u << L) - 1u)
-                                            : (count > lane0 ? (1u << (count - lane0)) - 1u : 0u);
+  // Lanes past count repeat the first record and never count (L <= 16, count > lane0).
+  const int used = count - lane0 < L ? count - lane0 : L;
+  const uint32_t lanes = (1u << used) - 1u;
   o.valid |= (uint32_t(V::bits(valid)) & lanes) << lane0;
   o.clamp_x |= (uint32_t(V::bits(clx)) & lanes) << lane0;
   o.clamp_y |= (uint32_t(V::bits(cly)) & lanes) << lane0;

@@ -2,6 +2,7 @@
 #include <immintrin.h>
 
 #include "core/render/cpu/tile_job.hpp"
+#include "core/render/sh_constants.hpp"
 
 namespace prism3d::render::cpu {
 namespace {

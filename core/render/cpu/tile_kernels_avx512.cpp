@@ -4,6 +4,7 @@
 #include <immintrin.h>
 
 #include "core/render/cpu/tile_job.hpp"
+#include "core/render/sh_constants.hpp"
 
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positives in avx512fintrin.h
 #pragma GCC diagnostic ignored "-Wuninitialized"
