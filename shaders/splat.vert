@@ -88,6 +88,13 @@ void main() {
   float mid = 0.5 * (a + c);
   float lambda = mid + sqrt(max(0.1, mid * mid - det));
   float r = ceil(3.0 * sqrt(lambda));
+  // Beyond Mahalanobis distance k the fragment shader discards anyway (alpha < 1/255), so the
+  // quad is the bounding box of the k-ellipse inside the 3-sigma square: the same picture with
+  // far fewer fragments for the many faint Gaussians MCMC keeps (llvmpipe is fill-rate bound).
+  float opacity = t0.w;
+  if (!(opacity * 255.0 >= 1.0)) { cull(); return; }
+  float k = min(3.0, sqrt(2.0 * log(255.0 * opacity)));
+  vec2 half_extent = min(vec2(r), ceil(k * sqrt(vec2(a, c))) + 1.0);
   vec2 m = vec2(fx * p.x / z + cx, fy * p.y / z + cy);
   // Non-finite or absurd quads (a Gaussian that diverged during training) stalled llvmpipe for
   // minutes per frame; nothing finite and on screen is dropped by this.
@@ -96,9 +103,9 @@ void main() {
     return;
   }
   vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-  vec2 pix = m + corner * r;
+  vec2 pix = m + corner * half_extent;
   gl_Position = vec4(2.0 * pix.x / u_size.x - 1.0, 1.0 - 2.0 * pix.y / u_size.y, 0.0, 1.0);
-  v_d = corner * r;
+  v_d = corner * half_extent;
   v_conic = vec3(c / det, -b / det, a / det);
   v_opacity = t0.w;
   v_depth = z;

@@ -66,6 +66,7 @@ struct WindowOptions {
   int width = 1280, height = 800, frames = 0;
   std::string screenshot, state_log;
   bool start = false, frame_stats = false;
+  double viewport_budget_ms = 40;
 };
 
 int run_window(const std::string& in, const train::TrainConfig& tc, const WindowOptions& o) {
@@ -79,8 +80,11 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
   std::fflush(stdout);
   if (o.start && source->can_start()) source->start();
   studio.viewport().set_timed(o.frame_stats);
+  // A window screenshot must not depend on how fast the frames before it were.
+  studio.viewport().set_adaptive(o.screenshot.empty() ? o.viewport_budget_ms : 0.0);
   std::vector<double> frame_ms, viewport_ms;
   size_t gaussians_lo = ~size_t(0), gaussians_hi = 0;
+  double scale_lo = 1.0;
   auto last = std::chrono::steady_clock::now();
   for (int f = 0; !window.should_close(); ++f) {
     window.begin_frame();
@@ -112,6 +116,7 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
     if (o.frame_stats && snap->state == train::TrainerState::kRunning && f > 0) {
       frame_ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
       viewport_ms.push_back(studio.viewport().last_render_ms());
+      scale_lo = std::min(scale_lo, studio.viewport().render_scale());
       const size_t n = snap->gaussians ? snap->gaussians->size() : 0;
       gaussians_lo = std::min(gaussians_lo, n);
       gaussians_hi = std::max(gaussians_hi, n);
@@ -124,9 +129,9 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
     } else {
       std::printf("frame time while training, window %dx%d: %s\n", o.width, o.height,
                   ui::describe(ui::summarize_frame_times(frame_ms)).c_str());
-      std::printf("frame time while training, viewport %dx%d: %s; %zu..%zu Gaussians\n", studio.viewport().width(),
-                  studio.viewport().height(), ui::describe(ui::summarize_frame_times(viewport_ms)).c_str(),
-                  gaussians_lo, gaussians_hi);
+      std::printf("frame time while training, viewport %dx%d: %s; %zu..%zu Gaussians; resolution scale >= %.2f\n",
+                  studio.viewport().width(), studio.viewport().height(),
+                  ui::describe(ui::summarize_frame_times(viewport_ms)).c_str(), gaussians_lo, gaussians_hi, scale_lo);
     }
   }
   window.shutdown_imgui();
@@ -147,6 +152,7 @@ int run_view(Args& a) {
   wo.state_log = a.get_or("state-log", "");
   wo.start = a.flag("start");
   wo.frame_stats = a.flag("frame-stats");
+  wo.viewport_budget_ms = a.get_double("viewport-budget", 40.0);
   const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{});
   a.finish();
   Backend backend = parse_backend(backend_name);
@@ -187,6 +193,8 @@ const CommandRegistrar kViewCommand(Command{"view", "the studio (GUI): a scene f
                  "  p95) measured while training ran; --state-log FILE logs state changes and\n"
                  "  control positions (for scripted input tests). Keys: Space start/pause/resume,\n"
                  "  Left/Right exposure u -/+ 0.1, Escape quit.\n"
+                 "  --viewport-budget MS: the viewport lowers its resolution (to 1/4) to keep\n"
+                 "  its frames near MS while slow (40; 0: always full resolution).\n"
                  "  egl|osmesa: renders N headless studio frames (a smoke test).",
                  run_view});
 

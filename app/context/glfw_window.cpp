@@ -50,7 +50,15 @@ GlfwWindow::~GlfwWindow() {
   glfwTerminate();
 }
 
+void GlfwWindow::on_key(GLFWwindow* w, int key, int, int action, int) {
+  auto* self = static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w));
+  if (self && action == GLFW_PRESS && key >= 0) self->pressed_this_poll_.push_back(key);
+}
+
 void GlfwWindow::init_imgui() {
+  // Installed first: the ImGui backend chains to the callback it finds.
+  glfwSetWindowUserPointer(window_, this);
+  glfwSetKeyCallback(window_, on_key);
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   imgui_ = true;
 }
@@ -65,8 +73,22 @@ bool GlfwWindow::should_close() const { return glfwWindowShouldClose(window_); }
 void GlfwWindow::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 
 void GlfwWindow::begin_frame() {
+  if (imgui_) {
+    ImGuiIO& io = ImGui::GetIO();
+    for (int k : held_for_a_frame_)
+      if (k < int(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[k] = glfwGetKey(window_, k) == GLFW_PRESS;
+  }
+  held_for_a_frame_.clear();
+  pressed_this_poll_.clear();
   glfwPollEvents();
-  if (imgui_) ImGui_ImplGlfw_NewFrame();
+  if (!imgui_) return;
+  ImGui_ImplGlfw_NewFrame();
+  ImGuiIO& io = ImGui::GetIO();
+  for (int k : pressed_this_poll_) {
+    if (k >= int(IM_ARRAYSIZE(io.KeysDown)) || io.KeysDown[k]) continue;
+    io.KeysDown[k] = true;
+    held_for_a_frame_.push_back(k);
+  }
 }
 
 void GlfwWindow::swap() { glfwSwapBuffers(window_); }

@@ -2,6 +2,7 @@
 // A GLFW window with a GL 3.3 core context and ImGui's GLFW platform backend, for `prism3d view`.
 #include <memory>
 #include <string>
+#include <vector>
 
 struct GLFWwindow;
 
@@ -29,8 +30,14 @@ class GlfwWindow {
   std::string description() const;
 
  private:
+  static void on_key(GLFWwindow* w, int key, int scancode, int action, int mods);
+
   GLFWwindow* window_ = nullptr;
   bool imgui_ = false;
+  // ImGui 1.86's GLFW backend sets KeysDown from press/release callbacks, so a key pressed and
+  // released within one poll (a quick tap, xdotool) never reaches a frame: such keys are held
+  // down for one frame, as the backend already does for mouse buttons.
+  std::vector<int> pressed_this_poll_, held_for_a_frame_;
 };
 
 }  // namespace prism3d::app

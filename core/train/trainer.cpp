@@ -138,8 +138,11 @@ class TrainerImpl {
     publish_session(true);
     try {
       while (true) {
+        const TrainerState before = state_;
         apply_commands();
-        if (edited_) publish_session(true), edited_ = false;
+        // A pause (or resume) changes no parameter, but the UI reads the state from the
+        // snapshot: without this it shows "running" for a paused trainer until the next iteration.
+        if (edited_ || state_ != before) publish_session(edited_), edited_ = false;
         // A resumed run whose checkpoint is already final (killed while writing its outputs)
         // has nothing to wait for: it goes straight to writing the outputs again.
         if (state_ == TrainerState::kStopping || state_ == TrainerState::kCompleted ||

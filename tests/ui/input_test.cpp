@@ -177,11 +177,11 @@ class StudioWindowInput : public ::testing::Test {
   pid_t xvfb_ = -1, view_ = -1;
 };
 
-// DISABLED (run with --gtest_also_run_disabled_tests): the Start click is seen (the log shows
-// ready -> running), but a few hundred iterations later the window's frame stalls inside
-// llvmpipe (main thread in ImGui_ImplOpenGL3_RenderDrawData, flushing the viewport's splat pass)
-// on this 2-core machine, so the Pause click is never drawn. Enable once that stall is fixed.
-TEST_F(StudioWindowInput, DISABLED_ClicksAndKeysDriveTrainerAndScrubber) {
+// The Gaussian cap keeps llvmpipe's frames short on a 2-core machine (uncapped, MCMC grows the
+// scene and each software-GL frame gets slower). This test found three bugs: a pause was never
+// published (the studio showed a paused trainer as running), the slider's logged rect included
+// its label, and a key tapped within one event poll never reached ImGui 1.86.
+TEST_F(StudioWindowInput, ClicksAndKeysDriveTrainerAndScrubber) {
   // A small scene folder (4 blurred views, 96x72) with GT poses for the oracle initialisation.
   const fs::path scene = dir_ / "scene" / "object_L5";
   if (!fs::is_directory(scene / "images")) {
@@ -193,7 +193,7 @@ TEST_F(StudioWindowInput, DISABLED_ClicksAndKeysDriveTrainerAndScrubber) {
   log_ = dir_ / "state.log";
   fs::remove(log_);
   view_ = spawn(env() + exe_.string() + " view " + scene.string() +
-                " --backend window --size 1000x700 --init gt-oracle --iters 1000000 --threads 1 --state-log " +
+                " --backend window --size 1000x700 --init gt-oracle --iters 1000000 --cap-max 2000 --threads 1 --state-log " +
                 log_.string() + " > " + (dir_ / "view.out").string() + " 2>&1");
   ASSERT_GT(view_, 0);
 

@@ -1,5 +1,7 @@
 #include <imgui.h>
 
+#include <cmath>
+
 #include "ui/panels/panels.hpp"
 #include "ui/views/viewport.hpp"
 
@@ -31,6 +33,9 @@ void draw_scene_panel(const train::Snapshot& snap, StudioState& state, Viewport&
   ImGui::BeginDisabled(state.selected_image < 0);
   ImGui::Checkbox("look through image", &state.look_through);
   ImGui::EndDisabled();
+  if (viewport.render_scale() < 1.0)
+    ImGui::TextDisabled("viewport at %d%% resolution (%.0f ms/frame)", int(std::lround(100 * viewport.render_scale())),
+                        viewport.last_render_ms());
 }
 
 }  // namespace prism3d::ui

@@ -132,9 +132,11 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
   if (ImGui::Button(state.playing ? "Pause##scrub" : "Play##scrub")) state.playing = !state.playing;
   remember_item_rect(state, "play");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 140.0f));
+  const float slider_width = std::max(80.0f, ImGui::GetContentRegionAvail().x - 140.0f);
+  ImGui::SetNextItemWidth(slider_width);
   ImGui::SliderFloat("u (exposure time)", &state.u, 0.0f, 1.0f, "%.3f");
   remember_item_rect(state, "u_slider");
+  state.widget_rects["u_slider"].w = slider_width;  // the item rect includes the label; clicks there do nothing
   ImGui::Checkbox("look through", &state.look_through);
   ImGui::SameLine();
   ImGui::Checkbox("auto refresh", &auto_refresh_);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "ui/headless.hpp"
 #include "ui/render/projection.hpp"
@@ -97,9 +98,11 @@ void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& sta
 }
 
 GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, int width, int height) {
-  width = std::max(width, 8);
-  height = std::max(height, 8);
-  if (timed_) glFinish();
+  const bool timed = timed_ || adaptive_budget_ms_ > 0;
+  if (adaptive_budget_ms_ <= 0) scale_ = 1.0;
+  width = std::max(int(std::lround(width * scale_)), 8);
+  height = std::max(int(std::lround(height * scale_)), 8);
+  if (timed) glFinish();
   const auto t0 = std::chrono::steady_clock::now();
   update(snap, state);
   const render::Camera cam = current_camera(snap, state, width, height);
@@ -117,9 +120,17 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
   build_overlay(snap, state);
   display_.bind();
   overlay_renderer_.draw(overlay_, cam, 0.01f * float(nav_.scale()), 1000.0f * float(nav_.scale()));
-  if (timed_) {
+  if (timed) {
     glFinish();
     last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (adaptive_budget_ms_ > 0) {
+    // The cost is about proportional to the pixel count (fill-bound), so the scale moves by the
+    // square root of the overrun; upward in small steps, so it does not oscillate.
+    const double over = last_render_ms_ / adaptive_budget_ms_;
+    if (over > 1.2) scale_ *= std::clamp(std::sqrt(1.0 / over), 0.6, 0.95);
+    else if (over < 0.5) scale_ *= 1.08;
+    scale_ = std::clamp(scale_, 0.25, 1.0);
   }
   return display_.texture();
 }
@@ -132,9 +143,10 @@ io::Image Viewport::read_image() const {
 void Viewport::draw_widget(const train::Snapshot& snap, StudioState& state) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const GLuint tex = render(snap, state, int(avail.x), int(avail.y));
-  // GL textures start at the bottom row.
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(float(display_.width()), float(display_.height())),
-               ImVec2(0, 1), ImVec2(1, 0));
+  // GL textures start at the bottom row; a reduced-resolution render is shown stretched.
+  const float shown_w = scale_ < 1.0 ? std::max(avail.x, 8.0f) : float(display_.width());
+  const float shown_h = scale_ < 1.0 ? std::max(avail.y, 8.0f) : float(display_.height());
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(shown_w, shown_h), ImVec2(0, 1), ImVec2(1, 0));
   ImGuiIO& io = ImGui::GetIO();
   if (!ImGui::IsItemHovered()) return;
   const bool fly = nav_.mode == NavCamera::Mode::kFly;

@@ -30,6 +30,11 @@ class Viewport {
   // cost of one viewport frame (upload when changed, sort, splats, overlays) for frame stats.
   void set_timed(bool on) { timed_ = on; }
   double last_render_ms() const { return last_render_ms_; }
+  // Window mode on a slow GL (llvmpipe, or a million splats): keep each viewport frame near
+  // budget_ms by rendering at a lower resolution (down to 1/4 per axis), shown stretched, and
+  // back to full resolution when there is time. Off (0) for screenshots and goldens.
+  void set_adaptive(double budget_ms) { adaptive_budget_ms_ = budget_ms; }
+  double render_scale() const { return scale_; }
   int width() const { return display_.width(); }
   int height() const { return display_.height(); }
 
@@ -50,6 +55,8 @@ class Viewport {
   std::uint64_t mask_key_ = ~0ull;
   bool timed_ = false;
   double last_render_ms_ = 0;
+  double adaptive_budget_ms_ = 0;
+  double scale_ = 1.0;
 };
 
 }  // namespace prism3d::ui

@@ -65,6 +65,27 @@ TEST(Trainer, CommandsDriveTheStateMachine) {
   EXPECT_EQ(done->history.size(), 30u);
 }
 
+// The studio reads the state from snapshots only: a pause must publish one at once, even when
+// snapshots otherwise come every many iterations (a paused trainer stayed "running" in the UI).
+TEST(Trainer, PauseAndResumeArePublishedAtOnce) {
+  auto cfg = fixtures::tiny_config();
+  cfg.iterations = 1000000;
+  cfg.publish_every = 1000000;
+  Trainer t(cfg, fixtures::make_tiny_dataset(2));
+  ASSERT_TRUE(wait_for(t, TrainerState::kReady));
+  t.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  t.pause();
+  auto paused = wait_for(t, TrainerState::kPaused, 20000);
+  ASSERT_TRUE(paused) << "still " << to_string(t.snapshot()->state);
+  EXPECT_GT(paused->iteration, 0);
+  EXPECT_FALSE(t.can_pause());
+  EXPECT_TRUE(t.can_start());
+  t.resume();
+  ASSERT_TRUE(wait_for(t, TrainerState::kRunning, 20000));
+  t.stop();
+}
+
 TEST(Trainer, BadSceneEndsInErrorWithAMessage) {
   TrainConfig cfg;
   cfg.scene = "/nonexistent/scene";
