@@ -1,8 +1,19 @@
 #include "ui/studio_export.hpp"
 
 #include <algorithm>
+#include <sstream>
+
+#include "core/common/error.hpp"
+#include "core/io/tum.hpp"
+#include "ui/headless.hpp"
+#include "ui/render/projection.hpp"
+#include "ui/scene/exposure_pose.hpp"
+#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
+#include "core/render/cpu/cpu_rasterizer.hpp"
+#endif
 
 namespace prism3d::ui {
+namespace fs = std::filesystem;
 
 render::Gaussians apply_crop(const render::Gaussians& g, const CropBox& box) {
   if (!box.enabled) return g;
@@ -30,6 +41,55 @@ render::Gaussians apply_crop(const render::Gaussians& g, const CropBox& box) {
       std::fill_n(&out.sh_rest[k * render::kShRestCoeffs * 3], render::kShRestCoeffs * 3, 0.0f);
   }
   return out;
+}
+
+io::Image render_sharp_view(const render::Gaussians& g, int sh_degree, const render::Camera& cam) {
+#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
+  const std::unique_ptr<render::Rasterizer> cpu = render::make_cpu_rasterizer(0);
+  render::RenderOptions opt;
+  opt.sh_degree = sh_degree;
+  render::Render r = cpu->forward(g, cam, opt);
+  io::Image img;
+  img.width = r.width;
+  img.height = r.height;
+  img.data = std::move(r.color);
+  return img;
+#else
+  SplatStyle style;
+  style.sh_degree = sh_degree;
+  return render_gaussians(g, cam, style, true);
+#endif
+}
+
+std::string trajectories_tum(const train::Snapshot& snap) {
+  std::ostringstream out;
+  out << "# PRISM3D exposure trajectories (studio export, iteration " << snap.iteration
+      << "): t = image_index + u, camera-to-world, OpenCV axes\n";
+  for (size_t k = 0; k < snap.trajectories.size(); ++k) {
+    const auto& tr = snap.trajectories[k];
+    out << "# " << k << " " << tr.name << "\n";
+    const size_t n = tr.virtual_poses.size();
+    for (size_t j = 0; j < n; ++j)
+      out << io::tum_line(double(k) + (n > 1 ? double(j) / double(n - 1) : 0.5), tr.virtual_poses[j]);
+  }
+  return out.str();
+}
+
+int export_deblurred(const train::Snapshot& snap, const CropBox& crop, const fs::path& dir) {
+  if (!snap.gaussians) throw Error(dir.string() + ": nothing to export yet (the trainer has published no Gaussians)");
+  if (snap.intrinsics.width <= 0 || snap.trajectories.empty())
+    throw Error(dir.string() + ": this scene has no training views to deblur");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": cannot create the folder (" + ec.message() + ")");
+  const render::Gaussians g = apply_crop(*snap.gaussians, crop);
+  int n = 0;
+  for (const auto& tr : snap.trajectories) {
+    const render::Camera cam = camera_from_pose(pose_at(tr, 0.5), snap.intrinsics);
+    io::write_image(dir / fs::path(tr.name).filename().replace_extension(".png"), render_sharp_view(g, snap.sh_degree, cam));
+    ++n;
+  }
+  return n;
 }
 
 }  // namespace prism3d::ui

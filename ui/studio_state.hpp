@@ -41,6 +41,8 @@ struct StudioState {
 
   std::string export_path = "export.ply";
   std::string screenshot_path = "screenshot.png";
+  std::string deblurred_dir = "deblurred";
+  std::string tum_path = "trajectories.tum";
   std::string status;  // last message (export done, errors)
 
   bool refresh_strip = false;   // recompute the exposure strip on the next frame (then cleared)

@@ -24,7 +24,7 @@ namespace {
 
 // `--state-log FILE`: one line per change of what a scripted test checks, flushed at once:
 //   rect NAME X Y W H                       where a control was drawn (window pixels)
-//   state S iteration I image K u U playing P
+//   state S iteration I image K u U playing P selected N
 class StateLog {
  public:
   explicit StateLog(const std::string& path) {
@@ -43,13 +43,16 @@ class StateLog {
       wrote = true;
     }
     if (wrote) out_.flush();
-    char line[160];
-    std::snprintf(line, sizeof line, "state %s iteration %d image %d u %.3f playing %d", ui::state_name(snap.state),
-                  snap.iteration, st.selected_image, st.u, int(st.playing));
+    size_t selected = 0;
+    for (auto v : st.selected) selected += v;
+    char line[192];
+    std::snprintf(line, sizeof line, "state %s iteration %d image %d u %.3f playing %d selected %zu",
+                  ui::state_name(snap.state), snap.iteration, st.selected_image, st.u, int(st.playing), selected);
     // The iteration alone changes every few frames while training: log it only with a change
     // of something else, so the file stays small.
-    char key[96];
-    std::snprintf(key, sizeof key, "%s %d %.3f %d", ui::state_name(snap.state), st.selected_image, st.u, int(st.playing));
+    char key[128];
+    std::snprintf(key, sizeof key, "%s %d %.3f %d %zu", ui::state_name(snap.state), st.selected_image, st.u,
+                  int(st.playing), selected);
     if (key != last_) {
       last_ = key;
       out_ << line << std::endl;

@@ -11,6 +11,7 @@
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/ply.hpp"
+#include "core/io/tum.hpp"
 
 namespace prism3d::train {
 namespace fs = std::filesystem;
@@ -78,16 +79,9 @@ void RunOutputs::write_trajectories(const TrainingSession& s) {
   out << "# PRISM3D exposure trajectories: t = image_index + u, camera-to-world, OpenCV axes\n";
   const int n = s.config().virtual_views;
   const auto us = math::Trajectory::sample_times(n);
-  char line[256];
   for (size_t k = 0; k < s.trajectories().size(); ++k) {
     out << "# " << k << " " << s.dataset().views[k].name << "\n";
-    for (double u : us) {
-      Eigen::Matrix4d T = s.trajectories()[k]->pose(u);
-      Eigen::Quaterniond q(Eigen::Matrix3d(T.block<3, 3>(0, 0)));
-      std::snprintf(line, sizeof line, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", k + u, T(0, 3), T(1, 3), T(2, 3),
-                    q.x(), q.y(), q.z(), q.w());
-      out << line;
-    }
+    for (double u : us) out << io::tum_line(k + u, s.trajectories()[k]->pose(u));
   }
   io::write_file_atomic(dir_ / "trajectories.tum", out.str());
 }

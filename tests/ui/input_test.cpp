@@ -80,7 +80,7 @@ struct Rect {
 };
 struct StateLine {
   std::string state;
-  int iteration = 0, image = 0, playing = 0;
+  int iteration = 0, image = 0, playing = 0, selected = 0;
   float u = 0;
 };
 struct Log {
@@ -102,8 +102,9 @@ Log read_log(const fs::path& file) {
       if (ss >> name >> r.x >> r.y >> r.w >> r.h) log.rects[name] = r;
     } else if (kind == "state") {
       StateLine s;
-      std::string k1, k2, k3, k4;
-      if (ss >> s.state >> k1 >> s.iteration >> k2 >> s.image >> k3 >> s.u >> k4 >> s.playing) log.states.push_back(s);
+      std::string k1, k2, k3, k4, k5;
+      if (ss >> s.state >> k1 >> s.iteration >> k2 >> s.image >> k3 >> s.u >> k4 >> s.playing >> k5 >> s.selected)
+        log.states.push_back(s);
     }
   }
   return log;
@@ -232,6 +233,30 @@ TEST_F(StudioWindowInput, ClicksAndKeysDriveTrainerAndScrubber) {
   // Near the left end.
   ASSERT_TRUE(act_until([&] { click(slider, 0.02f, 0.5f); }, [](const StateLine& s) { return s.u < 0.15f; }))
       << std::ifstream(log_).rdbuf();
+
+  // Shift + drag over the whole viewport selects Gaussians (their centres are in view); a plain
+  // click elsewhere in it does not change the selection.
+  ASSERT_TRUE(ready.rects.count("viewport"));
+  {
+    const Rect v = read_log(log_).rects.at("viewport");
+    const auto at = [&](float fx, float fy) {
+      return std::to_string(int(v.x + fx * v.w)) + " " + std::to_string(int(v.y + fy * v.h));
+    };
+    ASSERT_TRUE(act_until(
+        [&] {
+          run("xdotool mousemove --window " + window_ + " " + at(0.02f, 0.02f));
+          std::this_thread::sleep_for(std::chrono::milliseconds(300));
+          run("xdotool keydown shift mousedown 1");
+          std::this_thread::sleep_for(std::chrono::milliseconds(400));
+          run("xdotool mousemove --window " + window_ + " " + at(0.5f, 0.5f));
+          std::this_thread::sleep_for(std::chrono::milliseconds(300));
+          run("xdotool mousemove --window " + window_ + " " + at(0.98f, 0.98f));
+          std::this_thread::sleep_for(std::chrono::milliseconds(400));
+          run("xdotool mouseup 1 keyup shift");
+        },
+        [](const StateLine& s) { return s.selected > 0; }))
+        << std::ifstream(log_).rdbuf();
+  }
 
   // While paused, every logged state had the paused iteration: the trainer did not step on.
   {

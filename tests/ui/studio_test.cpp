@@ -12,6 +12,10 @@
 #include "ui/scene/scene_source.hpp"
 #include "ui/studio.hpp"
 #include "ui/studio_export.hpp"
+#include "ui/scene/box_select.hpp"
+#include "ui/scene/exposure_pose.hpp"
+#include "ui/render/projection.hpp"
+#include "core/io/atomic_file.hpp"
 #if defined(PRISM3D_HAVE_CPU_RASTERIZER)
 #include "core/render/cpu/cpu_rasterizer.hpp"
 #endif
@@ -162,6 +166,91 @@ TEST(StaticSource, TumTrajectoriesGroupPerImageAndReportBadLines) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.tum:2"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace prism3d::ui::test
+
+namespace prism3d::ui::test {
+namespace {
+
+TEST(BoxSelect, PicksTheGaussiansWhoseCentresProjectIntoTheBox) {
+  render::Gaussians g = make_scene(300, 11);
+  const render::Camera cam = make_camera(160, 120);
+  // One Gaussian behind the camera, exactly on the optical axis: it projects nowhere.
+  const Eigen::Vector3d behind = cam.R.transpose() * (Eigen::Vector3d(0, 0, -2) - cam.t);
+  for (int k = 0; k < 3; ++k) g.means[3 * 7 + k] = float(behind[k]);
+  const PixelRect left{80.0f, 0.0f, 0.0f, 120.0f};  // corners in any order
+  const auto sel = select_in_rect(g, cam, left, {}, {}, false);
+  ASSERT_EQ(sel.size(), g.size());
+  size_t n = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = cam.R * Eigen::Vector3d(g.means[3 * i], g.means[3 * i + 1], g.means[3 * i + 2]) + cam.t;
+    const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+    const bool want = p.z() > 0.01 && u >= 0 && u <= 80 && v >= 0 && v <= 120;
+    EXPECT_EQ(bool(sel[i]), want) << i;
+    n += sel[i];
+  }
+  EXPECT_EQ(sel[7], 0);
+  EXPECT_GT(n, 50u);
+  EXPECT_LT(n, 250u);
+
+  // Not selectable (outside the crop box) stays unselected; add keeps the previous selection.
+  std::vector<std::uint8_t> selectable(g.size(), 1), before(g.size(), 0);
+  selectable[0] = selectable[1] = 0;
+  before[2] = 1;
+  const auto all = select_in_rect(g, cam, PixelRect{-1e6f, -1e6f, 1e6f, 1e6f}, selectable, before, true);
+  EXPECT_EQ(all[0], 0);
+  EXPECT_EQ(all[1], 0);
+  EXPECT_EQ(all[2], 1);
+  const PixelRect empty{500, 500, 600, 600};
+  EXPECT_EQ(select_in_rect(g, cam, empty, {}, before, true), before);
+  EXPECT_EQ(select_in_rect(g, cam, empty, {}, before, false), std::vector<std::uint8_t>(g.size(), 0));
+}
+
+TEST(StudioExport, DeblurredImagesAreMidExposureRendersAndTumRoundTrips) {
+  const auto dir = std::filesystem::path(PRISM3D_BINARY_DIR) / "ui_test_export";
+  std::filesystem::remove_all(dir);
+  train::Snapshot snap;
+  snap.gaussians = std::make_shared<render::Gaussians>(make_scene(200, 4, 1));
+  snap.sh_degree = 1;
+  snap.intrinsics = train_intrinsics();
+  snap.trajectories = make_trajectories();
+  snap.iteration = 123;
+
+  CropBox no_crop;
+  ASSERT_EQ(export_deblurred(snap, no_crop, dir / "deblurred"), 5);
+  for (int k : {0, 4}) {
+    const auto& tr = snap.trajectories[k];
+    const io::Image got = io::read_image(dir / "deblurred" / tr.name);
+    const io::Image want = render_sharp_view(*snap.gaussians, 1, camera_from_pose(pose_at(tr, 0.5), snap.intrinsics));
+    ASSERT_EQ(got.width, 160);
+    ASSERT_EQ(got.height, 120);
+    double max_err = 0;
+    for (size_t i = 0; i < got.data.size(); ++i)
+      max_err = std::max(max_err, std::abs(double(got.data[i]) - std::clamp(double(want.data[i]), 0.0, 1.0)));
+    EXPECT_LE(max_err, 0.5 / 255 + 1e-6) << tr.name;  // 8-bit rounding only
+  }
+  // The crop box applies: cropping everything away leaves the background.
+  CropBox none;
+  none.enabled = true;
+  none.min = none.max = Eigen::Vector3f::Constant(100);
+  ASSERT_EQ(export_deblurred(snap, none, dir / "cropped"), 5);
+  const io::Image bg = io::read_image(dir / "cropped" / "view_2.png");
+  EXPECT_EQ(*std::max_element(bg.data.begin(), bg.data.end()), 0.0f);
+
+  io::write_file_atomic(dir / "t.tum", trajectories_tum(snap));
+  const auto back = read_tum_trajectories(dir / "t.tum");
+  ASSERT_EQ(back.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(back[k].name, snap.trajectories[k].name);
+    ASSERT_EQ(back[k].virtual_poses.size(), 7u);
+    for (size_t j = 0; j < 7; ++j)
+      EXPECT_LT((back[k].virtual_poses[j] - snap.trajectories[k].virtual_poses[j]).cwiseAbs().maxCoeff(), 1e-6);
+  }
+
+  train::Snapshot empty;
+  EXPECT_THROW(export_deblurred(empty, no_crop, dir / "x"), Error);
 }
 
 }  // namespace

@@ -62,6 +62,7 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
 
   ImGui::Separator();
   ImGui::TextUnformatted("Select by opacity / scale");
+  ImGui::TextDisabled("or Shift+drag in the viewport (Ctrl+Shift adds)");
   std::vector<float> opac(n), scale(n);
   for (size_t i = 0; i < n; ++i) {
     opac[i] = sigmoid(g.opacity_logits[i]);

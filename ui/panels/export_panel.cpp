@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "core/common/error.hpp"
+#include "core/io/atomic_file.hpp"
 #include "core/io/image.hpp"
 #include "core/io/ply.hpp"
 #include "ui/panels/panels.hpp"
@@ -34,6 +35,29 @@ void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport
       state.status = e.what();
     }
   }
+  input_path("folder", state.deblurred_dir);
+  ImGui::BeginDisabled(snap.trajectories.empty() || !snap.gaussians);
+  if (ImGui::Button("Export deblurred images")) {
+    try {
+      const int n = export_deblurred(snap, state.crop, state.deblurred_dir);
+      state.status = "wrote " + std::to_string(n) + " mid-exposure renders (iteration " + std::to_string(snap.iteration) +
+                     (state.crop.enabled ? ", cropped" : "") + ") to " + state.deblurred_dir;
+    } catch (const std::exception& e) {
+      state.status = e.what();
+    }
+  }
+  ImGui::EndDisabled();
+  input_path("TUM", state.tum_path);
+  ImGui::BeginDisabled(snap.trajectories.empty());
+  if (ImGui::Button("Export trajectories")) {
+    try {
+      io::write_file_atomic(state.tum_path, trajectories_tum(snap));
+      state.status = "wrote " + std::to_string(snap.trajectories.size()) + " exposure trajectories to " + state.tum_path;
+    } catch (const std::exception& e) {
+      state.status = e.what();
+    }
+  }
+  ImGui::EndDisabled();
   input_path("PNG", state.screenshot_path);
   if (ImGui::Button("Save viewport screenshot")) {
     try {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/io/tum.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/io/json.hpp"
 #include "core/io/ply.hpp"
@@ -99,14 +100,6 @@ fs::path scene_of_run(const fs::path& run) {
   return {};
 }
 
-Eigen::Matrix4d pose_from_tum(const double v[7]) {
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);  // TUM stores qx qy qz qw
-  T.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix();
-  T.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
-  return T;
-}
-
 render::Camera pinhole_from(const math::CameraIntrinsics& c) {
   render::Camera cam;
   cam.width = static_cast<int>(c.width);
@@ -131,35 +124,19 @@ render::Camera pinhole_from(const math::CameraIntrinsics& c) {
 }  // namespace
 
 std::vector<train::ImageTrajectory> read_tum_trajectories(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string() + ": cannot open");
+  const io::TumFile tum = io::read_tum(file);
   std::map<int, std::vector<std::pair<double, Eigen::Matrix4d>>> per_image;
-  std::map<int, std::string> names;
-  std::string line;
-  int lineno = 0;
-  int current = -1;  // from a `# K NAME` line (what prism3d writes): t = K + u with u = 1 is still image K
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      std::istringstream hs(line.substr(1));
-      int k;
-      std::string name;
-      if (hs >> k >> name) current = k, names[k] = name;
-      continue;
-    }
-    std::istringstream ss(line);
-    double t, v[7];
-    if (!(ss >> t >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6]))
-      throw Error(file.string() + ":" + std::to_string(lineno) + ": expected 't tx ty tz qx qy qz qw'");
-    const int k = current >= 0 ? current : static_cast<int>(std::floor(t + 1e-9));
-    per_image[k].emplace_back(t - k, pose_from_tum(v));
+  // A `# K NAME` section (what prism3d writes) decides the image: t = K + u with u = 1 is still K.
+  for (const auto& p : tum.poses) {
+    const int k = p.section >= 0 ? p.section : static_cast<int>(std::floor(p.t + 1e-9));
+    per_image[k].emplace_back(p.t - k, p.T_wc);
   }
+  const auto& names = tum.section_names;
   std::vector<train::ImageTrajectory> out;
   for (auto& [k, poses] : per_image) {
     std::stable_sort(poses.begin(), poses.end(), [](auto& a, auto& b) { return a.first < b.first; });
     train::ImageTrajectory tr;
-    tr.name = names.count(k) ? names[k] : "image " + std::to_string(k);
+    tr.name = names.count(k) ? names.at(k) : "image " + std::to_string(k);
     for (auto& p : poses) tr.virtual_poses.push_back(p.second);
     tr.init_pose = tr.virtual_poses[tr.virtual_poses.size() / 2];
     out.push_back(std::move(tr));

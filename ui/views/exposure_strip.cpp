@@ -11,31 +11,14 @@
 #include "ui/panels/panels.hpp"
 #include "ui/render/projection.hpp"
 #include "ui/scene/exposure_pose.hpp"
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
-#include "core/render/cpu/cpu_rasterizer.hpp"
-#endif
+#include "ui/studio_export.hpp"
 
 namespace prism3d::ui {
 namespace fs = std::filesystem;
 namespace {
 
 io::Image render_view(const train::Snapshot& snap, const render::Camera& cam) {
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
-  const std::unique_ptr<render::Rasterizer> cpu = render::make_cpu_rasterizer(0);
-  render::RenderOptions opt;
-  opt.sh_degree = snap.sh_degree;
-  render::Render r = cpu->forward(*snap.gaussians, cam, opt);
-  io::Image img;
-  img.width = r.width;
-  img.height = r.height;
-  img.data = std::move(r.color);
-  return img;
-#else
-  // Without the CPU rasterizer the GL splats give the same picture (see the golden tests).
-  SplatStyle style;
-  style.sh_degree = snap.sh_degree;
-  return render_gaussians(*snap.gaussians, cam, style, true);
-#endif
+  return render_sharp_view(*snap.gaussians, snap.sh_degree, cam);
 }
 
 std::optional<io::Image> load_resized(const fs::path& file, int w, int h) {

@@ -7,7 +7,9 @@
 #include <cmath>
 
 #include "ui/headless.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/render/projection.hpp"
+#include "ui/scene/box_select.hpp"
 #include "ui/scene/exposure_pose.hpp"
 
 namespace prism3d::ui {
@@ -135,6 +137,25 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
   return display_.texture();
 }
 
+void Viewport::finish_box_select(const train::Snapshot& snap, StudioState& state, const Eigen::Vector2f& a,
+                                 const Eigen::Vector2f& b, float shown_w, float shown_h, bool add) {
+  const auto& g = *snap.gaussians;
+  // The render may be at a reduced resolution (adaptive): widget pixels -> render pixels.
+  const float sx = float(display_.width()) / shown_w, sy = float(display_.height()) / shown_h;
+  const render::Camera cam = current_camera(snap, state, display_.width(), display_.height());
+  std::vector<std::uint8_t> selectable;
+  if (state.crop.enabled) {
+    selectable.assign(g.size(), 1);
+    for (size_t i = 0; i < g.size(); ++i) selectable[i] = inside(state.crop, &g.means[3 * i]);
+  }
+  state.selected = select_in_rect(g, cam, PixelRect{a.x() * sx, a.y() * sy, b.x() * sx, b.y() * sy}, selectable,
+                                  state.selected, add, state.style.near_plane);
+  size_t count = 0;
+  for (auto v : state.selected) count += v;
+  state.status = "box: " + std::to_string(count) + " Gaussians selected";
+  ++state.edit_serial;
+}
+
 io::Image Viewport::read_image() const {
   glFinish();
   return image_from_rgba8(display_.read_rgba8(), display_.width(), display_.height());
@@ -147,7 +168,26 @@ void Viewport::draw_widget(const train::Snapshot& snap, StudioState& state) {
   const float shown_w = scale_ < 1.0 ? std::max(avail.x, 8.0f) : float(display_.width());
   const float shown_h = scale_ < 1.0 ? std::max(avail.y, 8.0f) : float(display_.height());
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(shown_w, shown_h), ImVec2(0, 1), ImVec2(1, 0));
+  remember_item_rect(state, "viewport");
   ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 origin = ImGui::GetItemRectMin();
+  const Eigen::Vector2f mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+  // Shift + left drag: box selection (Ctrl adds to the selection), instead of orbiting.
+  if (!box_active_ && ImGui::IsItemHovered() && io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    box_active_ = true;
+    box_from_ = mouse;
+  }
+  if (box_active_) {
+    const Eigen::Vector2f to = mouse.cwiseMax(Eigen::Vector2f::Zero()).cwiseMin(Eigen::Vector2f(shown_w, shown_h));
+    ImGui::GetWindowDrawList()->AddRect(ImVec2(origin.x + std::min(box_from_.x(), to.x()), origin.y + std::min(box_from_.y(), to.y())),
+                                        ImVec2(origin.x + std::max(box_from_.x(), to.x()), origin.y + std::max(box_from_.y(), to.y())),
+                                        IM_COL32(255, 200, 40, 255), 0.0f, 0, 1.5f);
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      box_active_ = false;
+      if (snap.gaussians) finish_box_select(snap, state, box_from_, to, shown_w, shown_h, io.KeyCtrl);
+    }
+    return;
+  }
   if (!ImGui::IsItemHovered()) return;
   const bool fly = nav_.mode == NavCamera::Mode::kFly;
   if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {

@@ -43,6 +43,8 @@ class Viewport {
 
  private:
   void build_overlay(const train::Snapshot& snap, const StudioState& state);
+  void finish_box_select(const train::Snapshot& snap, StudioState& state, const Eigen::Vector2f& a,
+                         const Eigen::Vector2f& b, float shown_w, float shown_h, bool add);
 
   SplatRenderer splats_;
   OverlayRenderer overlay_renderer_;
@@ -57,6 +59,8 @@ class Viewport {
   double last_render_ms_ = 0;
   double adaptive_budget_ms_ = 0;
   double scale_ = 1.0;
+  bool box_active_ = false;  // a Shift-drag box selection is in progress
+  Eigen::Vector2f box_from_ = Eigen::Vector2f::Zero();
 };
 
 }  // namespace prism3d::ui
