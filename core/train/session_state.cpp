@@ -23,12 +23,26 @@ std::vector<float>* gaussian_array(render::Gaussians& g, int i) {
 
 void TrainingSession::delete_gaussians(const std::vector<int>& indices) {
   std::vector<std::uint8_t> mask(gaussians_.size(), 0);
+  size_t n = 0;
   for (int i : indices)
-    if (i >= 0 && static_cast<size_t>(i) < mask.size()) mask[i] = 1;
-  remove_gaussian_rows(gaussians_, mask);
+    if (i >= 0 && static_cast<size_t>(i) < mask.size() && !mask[i]) mask[i] = 1, ++n;
+  if (n == 0) return;
+  deleted_.push_back(take_gaussian_rows(gaussians_, mask));
+  if (deleted_.size() > kUndoDepth) deleted_.erase(deleted_.begin());
   adam_->remove_rows(mask);
   if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
   ++gaussians_version_;
+}
+
+std::size_t TrainingSession::undo_delete() {
+  if (deleted_.empty()) return 0;
+  const render::Gaussians back = std::move(deleted_.back());
+  deleted_.pop_back();
+  append_gaussians(gaussians_, back);
+  adam_->append_rows(back.size());
+  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  ++gaussians_version_;
+  return back.size();
 }
 
 void TrainingSession::crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
@@ -70,6 +84,7 @@ std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, boo
   s->gaussian_ceiling_iteration = ceiling_iteration_;
   s->sh_degree = active_sh_degree();
   s->gaussians_version = gaussians_version_;
+  s->undo_depth = static_cast<int>(deleted_.size());
   if (include_gaussians) s->gaussians = std::make_shared<const render::Gaussians>(gaussians_);
   double rate = iteration_ > 0 ? iteration_ / std::max(1e-9, seconds_) : 0;
   s->eta_seconds = rate > 0 ? (config_.iterations - iteration_) / rate : 0;

@@ -44,6 +44,7 @@ struct Snapshot {
   int nan_steps_skipped = 0;
   int gaussian_ceiling_iteration = -1;  // first iteration that hit --max-gaussians (-1: never)
   int sh_degree = 0;
+  int undo_depth = 0;                // deletes/crops that undo_delete() can put back
   std::shared_ptr<const render::Gaussians> gaussians;
   std::vector<Eigen::Vector3f> sfm_points;      // initial point cloud
   std::vector<Eigen::Matrix<unsigned char, 3, 1>> sfm_colors;

@@ -60,6 +60,10 @@ void copy_gaussian_rows(render::Gaussians& g, std::span<const std::size_t> src,
                         std::span<const std::size_t> dst);
 // Removes the rows whose mask entry is non-zero, keeping the order of the others.
 void remove_gaussian_rows(render::Gaussians& g, std::span<const std::uint8_t> remove);
+// Moves the rows whose mask entry is non-zero out of g, in order, and returns them.
+render::Gaussians take_gaussian_rows(render::Gaussians& g, std::span<const std::uint8_t> take);
+// Appends every row of src at the end of g.
+void append_gaussians(render::Gaussians& g, const render::Gaussians& src);
 
 inline float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 inline float logit(float p) { return std::log(p / (1.0f - p)); }

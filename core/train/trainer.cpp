@@ -36,7 +36,9 @@ struct CmdSet { std::string name; double value; };
 struct CmdDelete { std::vector<int> indices; };
 struct CmdCrop { Eigen::Vector3f lo, hi; };
 struct CmdResetTraj { int image; };
-using Command = std::variant<CmdStart, CmdPause, CmdResume, CmdStep, CmdStop, CmdSet, CmdDelete, CmdCrop, CmdResetTraj>;
+struct CmdUndoDelete {};
+using Command = std::variant<CmdStart, CmdPause, CmdResume, CmdStep, CmdStop, CmdSet, CmdDelete, CmdCrop, CmdResetTraj,
+                             CmdUndoDelete>;
 }  // namespace
 
 class TrainerImpl {
@@ -115,6 +117,8 @@ class TrainerImpl {
         session_->delete_gaussians(d->indices), edited_ = true;
       } else if (auto* d = std::get_if<CmdCrop>(&c)) {
         session_->crop_gaussians(d->lo, d->hi), edited_ = true;
+      } else if (std::holds_alternative<CmdUndoDelete>(c)) {
+        if (session_->undo_delete() > 0) edited_ = true;
       } else if (auto* r = std::get_if<CmdResetTraj>(&c)) {
         session_->reset_trajectory(r->image), edited_ = true;
       }
@@ -210,6 +214,7 @@ void Trainer::step(int n) { impl_->push(CmdStep{std::max(1, n)}); }
 void Trainer::stop() { impl_->push(CmdStop{}); }
 void Trainer::set_parameter(const std::string& name, double value) { impl_->push(CmdSet{name, value}); }
 void Trainer::delete_gaussians(std::vector<int> indices) { impl_->push(CmdDelete{std::move(indices)}); }
+void Trainer::undo_delete() { impl_->push(CmdUndoDelete{}); }
 void Trainer::crop_gaussians(Eigen::Vector3f lo, Eigen::Vector3f hi) { impl_->push(CmdCrop{lo, hi}); }
 void Trainer::reset_trajectory(int image) { impl_->push(CmdResetTraj{image}); }
 bool Trainer::can_start() const {

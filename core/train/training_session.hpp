@@ -62,6 +62,12 @@ class TrainingSession {
   // Edits (applied between iterations by whoever owns the session).
   void delete_gaussians(const std::vector<int>& indices);
   void crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+  // Puts back the Gaussians of the latest delete or crop (appended at the end, fresh optimizer
+  // moments); returns how many, 0 when there is nothing to undo. The last kUndoDepth edits are
+  // kept, in memory only (a checkpoint does not carry them).
+  std::size_t undo_delete();
+  std::size_t undo_depth() const { return deleted_.size(); }
+  static constexpr std::size_t kUndoDepth = 8;
   void reset_trajectory(int image);
   void set_parameter(const std::string& name, double value);
 
@@ -102,6 +108,7 @@ class TrainingSession {
   int ceiling_iteration_ = -1;  // first iteration whose growth --max-gaussians held back
   double seconds_ = 0;         // accumulated training wall time (survives resume)
   std::uint64_t gaussians_version_ = 1;
+  std::vector<render::Gaussians> deleted_;  // undo stack of deleted batches, oldest first
   std::vector<EventTargets> event_targets_;  // per view, --event-loss only
 };
 

@@ -132,6 +132,19 @@ TEST(StaticSource, DeleteBumpsGaussiansVersionAndCropKeepsInside) {
   EXPECT_GT(after->gaussians_version, before->gaussians_version);
   EXPECT_EQ(before->gaussians->size(), 100u);  // published snapshots never change
   EXPECT_EQ(after->gaussians->means[0], before->gaussians->means[3]);
+  EXPECT_EQ(after->undo_depth, 1);
+  source->delete_gaussians({0});
+  source->undo_delete();
+  EXPECT_EQ(source->snapshot()->gaussians->size(), 97u);
+  source->undo_delete();
+  const auto undone = source->snapshot();
+  EXPECT_EQ(undone->gaussians->size(), 100u);
+  EXPECT_EQ(undone->undo_depth, 0);
+  EXPECT_GT(undone->gaussians_version, after->gaussians_version);  // the viewport re-uploads
+  EXPECT_EQ(undone->gaussians->means, before->gaussians->means);
+  source->undo_delete();  // nothing left: no change
+  EXPECT_EQ(source->snapshot()->version, undone->version);
+  source->delete_gaussians({0, 5, 99});
 
   CropBox box;
   box.enabled = true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "ui/panels/panels.hpp"
@@ -98,6 +99,17 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
     state.selected.clear();
     ++state.edit_serial;
     state.status = "deleted " + std::to_string(count) + " Gaussians";
+  }
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(snap.undo_depth == 0);
+  char undo_label[48];
+  std::snprintf(undo_label, sizeof undo_label, "Undo delete (%d)###undo_delete", snap.undo_depth);
+  if (ImGui::Button(undo_label)) {
+    source.undo_delete();
+    state.selected.clear();  // indices change: restored rows come back at the end
+    ++state.edit_serial;
+    state.status = "restored the latest deleted Gaussians";
   }
   ImGui::EndDisabled();
 

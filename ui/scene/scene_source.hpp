@@ -36,6 +36,8 @@ class SceneSource {
 
   // Edits: applied by the trainer between iterations, or at once to a static scene's copy.
   virtual void delete_gaussians(std::vector<int> indices) = 0;
+  // Puts back the latest delete (snapshot.undo_depth says how many can be undone).
+  virtual void undo_delete() = 0;
   virtual void reset_trajectory(int image_index) {}
 };
 

@@ -66,14 +66,31 @@ class StaticSource final : public SceneSource {
                     &kept->sh_rest[k * render::kShRestCoeffs * 3]);
       ++k;
     }
-    auto next = std::make_shared<train::Snapshot>(*snap_);
-    next->gaussians = std::move(kept);
-    next->version = snap_->version + 1;
-    next->gaussians_version = snap_->gaussians_version + 1;
-    snap_ = std::move(next);
+    if (n == g.size()) return;
+    undo_.push_back(snap_->gaussians);  // snapshots are immutable: the old pointer is the undo
+    if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
+    publish(std::move(kept));
+  }
+  void undo_delete() override {
+    std::lock_guard lock(mutex_);
+    if (undo_.empty()) return;
+    auto back = std::move(undo_.back());
+    undo_.pop_back();
+    publish(std::move(back));
   }
 
  private:
+  static constexpr size_t kUndoDepth = 8;
+  void publish(std::shared_ptr<const render::Gaussians> g) {  // mutex_ held
+    auto next = std::make_shared<train::Snapshot>(*snap_);
+    next->gaussians = std::move(g);
+    next->version = snap_->version + 1;
+    next->gaussians_version = snap_->gaussians_version + 1;
+    next->undo_depth = int(undo_.size());
+    snap_ = std::move(next);
+  }
+
+  std::vector<std::shared_ptr<const render::Gaussians>> undo_;
   mutable std::mutex mutex_;
   std::shared_ptr<const train::Snapshot> snap_;
   std::string label_;

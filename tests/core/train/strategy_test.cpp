@@ -51,6 +51,23 @@ TEST(GaussianRows, AppendCopyRemove) {
   EXPECT_THROW(remove_gaussian_rows(g, std::vector<std::uint8_t>{1}), std::invalid_argument);
 }
 
+TEST(GaussianRows, TakeThenAppendRestoresEveryAttribute) {
+  auto g = numbered(5);
+  const std::uint8_t take[] = {0, 1, 0, 1, 0};
+  const render::Gaussians taken = take_gaussian_rows(g, take);
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken.sh_rest.size(), 2u * 45u);
+  expect_row(taken, 0, 1);
+  expect_row(taken, 1, 3);
+  ASSERT_EQ(g.size(), 3u);
+  expect_row(g, 1, 2);
+  append_gaussians(g, taken);
+  ASSERT_EQ(g.size(), 5u);
+  expect_row(g, 3, 1);
+  expect_row(g, 4, 3);
+  EXPECT_THROW(take_gaussian_rows(g, std::vector<std::uint8_t>{1}), std::invalid_argument);
+}
+
 TEST(StrategyStepResult, TopologyChange) {
   StrategyStepResult r;
   EXPECT_FALSE(r.topology_changed());

@@ -86,6 +86,45 @@ TEST(Trainer, PauseAndResumeArePublishedAtOnce) {
   t.stop();
 }
 
+TEST(Trainer, UndoDeletePutsTheDeletedGaussiansBack) {
+  auto cfg = fixtures::tiny_config();
+  cfg.iterations = 50;
+  cfg.publish_every = 1;
+  Trainer t(cfg, fixtures::make_tiny_dataset(2));
+  auto ready = wait_for(t, TrainerState::kReady);
+  ASSERT_TRUE(ready);
+  const auto& g0 = *ready->gaussians;
+  const size_t n = g0.size();
+  ASSERT_GT(n, 4u);
+  t.delete_gaussians({1, 3, 3, -2, int(n) + 5});  // duplicates and out-of-range indices are ignored
+  t.step(1);
+  auto deleted = wait_for(t, TrainerState::kPaused);
+  ASSERT_TRUE(deleted);
+  EXPECT_EQ(deleted->gaussians->size(), n - 2);
+  EXPECT_EQ(deleted->undo_depth, 1);
+  // Restored rows come back at the end, with the parameters they had when deleted (no
+  // iteration ran in between: the undo is applied first, then one step).
+  t.undo_delete();
+  t.delete_gaussians({});
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  auto undone = t.snapshot();
+  for (int i = 0; i < 200 && undone->gaussians->size() != n; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    undone = t.snapshot();
+  }
+  ASSERT_EQ(undone->gaussians->size(), n);
+  EXPECT_EQ(undone->undo_depth, 0);
+  EXPECT_EQ(undone->state, TrainerState::kPaused);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(undone->gaussians->means[3 * (n - 2) + k], g0.means[3 * 1 + k]);
+    EXPECT_EQ(undone->gaussians->means[3 * (n - 1) + k], g0.means[3 * 3 + k]);
+  }
+  t.resume();
+  auto done = wait_for(t, TrainerState::kCompleted);
+  ASSERT_TRUE(done);
+  EXPECT_GE(done->gaussians->size(), n);
+}
+
 TEST(Trainer, BadSceneEndsInErrorWithAMessage) {
   TrainConfig cfg;
   cfg.scene = "/nonexistent/scene";
