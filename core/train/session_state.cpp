@@ -85,6 +85,13 @@ std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, boo
   s->sh_degree = active_sh_degree();
   s->gaussians_version = gaussians_version_;
   s->undo_depth = static_cast<int>(deleted_.size());
+  s->settings.iterations = config_.iterations;
+  s->settings.virtual_views = config_.virtual_views;
+  s->settings.control_points = config_.control_points;
+  s->settings.sh_degree = config_.sh_degree;
+  s->settings.pose_lr = config_.pose_lr;
+  s->settings.traj = config_.traj;
+  s->settings.densify = config_.densify;
   if (include_gaussians) s->gaussians = std::make_shared<const render::Gaussians>(gaussians_);
   double rate = iteration_ > 0 ? iteration_ / std::max(1e-9, seconds_) : 0;
   s->eta_seconds = rate > 0 ? (config_.iterations - iteration_) / rate : 0;

@@ -33,6 +33,13 @@ struct ImageTrajectory {
   float last_loss = 0;                         // latest loss of this image (per-image table)
 };
 
+// The settings a user can read (and some change, Trainer::set_parameter) while training runs.
+struct TrainSettings {
+  int iterations = 0, virtual_views = 0, control_points = 0, sh_degree = 0;
+  double pose_lr = 0;
+  std::string traj, densify;
+};
+
 struct Snapshot {
   std::uint64_t version = 0;         // increases with every publish; the UI re-uploads on change
   std::uint64_t gaussians_version = 0;  // changes only when Gaussians changed
@@ -51,6 +58,7 @@ struct Snapshot {
   std::vector<ImageTrajectory> trajectories;    // one per training image, in image order
   render::Camera intrinsics;                    // training resolution intrinsics (R,t unused)
   std::vector<LossPoint> history;
+  TrainSettings settings;
 };
 
 }  // namespace prism3d::train

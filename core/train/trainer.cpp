@@ -112,7 +112,11 @@ class TrainerImpl {
       } else if (std::holds_alternative<CmdStop>(c)) {
         if (state_ != TrainerState::kCompleted && state_ != TrainerState::kError) state_ = TrainerState::kStopping;
       } else if (auto* s = std::get_if<CmdSet>(&c)) {
-        try { session_->set_parameter(s->name, s->value); } catch (const std::exception&) {}
+        try {
+          session_->set_parameter(s->name, s->value);
+          republish_ = true;
+        } catch (const std::exception&) {
+        }
       } else if (auto* d = std::get_if<CmdDelete>(&c)) {
         session_->delete_gaussians(d->indices), edited_ = true;
       } else if (auto* d = std::get_if<CmdCrop>(&c)) {
@@ -146,7 +150,7 @@ class TrainerImpl {
         apply_commands();
         // A pause (or resume) changes no parameter, but the UI reads the state from the
         // snapshot: without this it shows "running" for a paused trainer until the next iteration.
-        if (edited_ || state_ != before) publish_session(edited_), edited_ = false;
+        if (edited_ || republish_ || state_ != before) publish_session(edited_), edited_ = false, republish_ = false;
         // A resumed run whose checkpoint is already final (killed while writing its outputs)
         // has nothing to wait for: it goes straight to writing the outputs again.
         if (state_ == TrainerState::kStopping || state_ == TrainerState::kCompleted ||
@@ -182,6 +186,7 @@ class TrainerImpl {
   }
 
   TrainConfig config_;
+  bool republish_ = false;  // a setting changed: publish so the UI shows it
   std::optional<TrainDataset> dataset_;
   std::unique_ptr<TrainingSession> session_;
   std::unique_ptr<RunOutputs> outputs_;

@@ -7,7 +7,7 @@
 # Needs a PRISM3D_GUI=ON build (PRISM3D=path/to/prism3d, default build/app/prism3d), xvfb-run
 # (scene synthesis uses VTK) and ImageMagick's convert. Work files go to $WORK (out/docs_images).
 # The pictures are deterministic up to the live one, which is taken at the first frame whose
-# snapshot is at iteration >= 300 while the trainer keeps running (its loss curve and splats are
+# snapshot is at iteration >= 1500 while the trainer keeps running (its loss curve and splats are
 # those of that moment; the layout and content are the same each time).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -25,7 +25,7 @@ if [ ! -d "$SCENE/images" ]; then
 fi
 
 # 2. The studio during live training (oracle init so training starts from the GT poses/points).
-"$PRISM3D" screenshot "$SCENE" --panel studio --size 1600x1000 --live-train 300 --u 0.5 \
+"$PRISM3D" screenshot "$SCENE" --panel studio --size 1600x1000 --live-train 1500 --u 0.5 \
   --init gt-oracle --iters 3000 --downsample 1 --cap-max 30000 --out "$IMG/studio_live.png"
 
 # 3. A finished run, then its scrubber at u = 0, 0.5, 1 (input, re-blurred, sharp at u, GT, error).

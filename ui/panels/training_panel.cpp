@@ -15,6 +15,31 @@ void remember_item_rect(StudioState& state, const char* name) {
 
 float plot_width(float label_room) { return std::max(40.0f, ImGui::GetContentRegionAvail().x - label_room); }
 
+namespace {
+
+// Closed by default. Each field applies on Enter (the trainer takes it between iterations) and
+// shows the trainer's value otherwise, so what is displayed is what it uses.
+void draw_settings(SceneSource& source, const train::Snapshot& snap) {
+  if (!source.trainable() || !ImGui::CollapsingHeader("Settings")) return;
+  const train::TrainSettings& s = snap.settings;
+  ImGui::Text("%s trajectory, %d knots, %s", s.traj.c_str(), s.control_points, s.densify.c_str());
+  constexpr ImGuiInputTextFlags kEnter = ImGuiInputTextFlags_EnterReturnsTrue;
+  ImGui::SetNextItemWidth(plot_width(110.0f));
+  int iterations = s.iterations;
+  if (ImGui::InputInt("iterations", &iterations, 0, 0, kEnter)) source.set_parameter("iterations", iterations);
+  ImGui::SetNextItemWidth(plot_width(110.0f));
+  int views = s.virtual_views;
+  if (ImGui::InputInt("virtual views", &views, 0, 0, kEnter)) source.set_parameter("virtual_views", views);
+  ImGui::SetNextItemWidth(plot_width(110.0f));
+  double lr = s.pose_lr;
+  if (ImGui::InputDouble("pose lr", &lr, 0, 0, "%.2e", kEnter)) source.set_parameter("pose_lr", lr);
+  ImGui::SetNextItemWidth(plot_width(110.0f));
+  int degree = s.sh_degree;
+  if (ImGui::InputInt("max SH degree", &degree, 0, 0, kEnter)) source.set_parameter("sh_degree", degree);
+}
+
+}  // namespace
+
 void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state) {
   ImGui::Text("state: %s", source.trainable() ? state_name(snap.state) : "static scene (no trainer)");
   if (snap.state == train::TrainerState::kError) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", snap.error_message.c_str());
@@ -45,6 +70,7 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
   if (snap.nan_steps_skipped) ImGui::Text("NaN steps skipped: %d", snap.nan_steps_skipped);
   if (snap.history.empty()) {
     ImGui::TextDisabled("no loss history yet");
+    draw_settings(source, snap);
     return;
   }
   std::vector<float> loss, psnr, count, speed;
@@ -70,6 +96,7 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
   ImGui::PlotLines("Gaussians", count.data(), int(count.size()), 0, label, 0.0f, FLT_MAX, size);
   std::snprintf(label, sizeof label, "%.1f it/s", speed.back());
   ImGui::PlotLines("it/s", speed.data(), int(speed.size()), 0, label, 0.0f, FLT_MAX, size);
+  draw_settings(source, snap);
 }
 
 }  // namespace prism3d::ui

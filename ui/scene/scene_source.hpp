@@ -33,6 +33,8 @@ class SceneSource {
   virtual void stop() {}
   virtual bool can_start() const { return false; }
   virtual bool can_pause() const { return false; }
+  // A training setting (train::Trainer::set_parameter names); ignored by static scenes.
+  virtual void set_parameter(const std::string& name, double value) {}
 
   // Edits: applied by the trainer between iterations, or at once to a static scene's copy.
   virtual void delete_gaussians(std::vector<int> indices) = 0;

@@ -25,6 +25,7 @@ class TrainerSource final : public SceneSource {
   bool can_pause() const override { return trainer_->can_pause(); }
   void delete_gaussians(std::vector<int> indices) override { trainer_->delete_gaussians(std::move(indices)); }
   void undo_delete() override { trainer_->undo_delete(); }
+  void set_parameter(const std::string& name, double value) override { trainer_->set_parameter(name, value); }
   void reset_trajectory(int image_index) override { trainer_->reset_trajectory(image_index); }
 
  private:

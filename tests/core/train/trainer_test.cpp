@@ -81,6 +81,18 @@ TEST(Trainer, PauseAndResumeArePublishedAtOnce) {
   EXPECT_GT(paused->iteration, 0);
   EXPECT_FALSE(t.can_pause());
   EXPECT_TRUE(t.can_start());
+  // A setting changed while paused is published too (the studio's Settings show it).
+  EXPECT_EQ(paused->settings.virtual_views, cfg.virtual_views);
+  t.set_parameter("virtual_views", 5);
+  t.set_parameter("no_such_setting", 1);  // ignored, the trainer goes on
+  std::shared_ptr<const Snapshot> set;
+  for (int i = 0; i < 2000 && !(set && set->settings.virtual_views == 5); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    set = t.snapshot();
+  }
+  ASSERT_EQ(set->settings.virtual_views, 5);
+  EXPECT_EQ(set->state, TrainerState::kPaused);
+  EXPECT_EQ(set->settings.traj, cfg.traj);
   t.resume();
   ASSERT_TRUE(wait_for(t, TrainerState::kRunning, 20000));
   t.stop();
