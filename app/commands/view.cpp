@@ -81,7 +81,8 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
   StateLog log(o.state_log);
   std::printf("studio: %s\n", window.description().c_str());
   std::fflush(stdout);
-  if (o.start && source->can_start()) source->start();
+  // --start: as soon as the trainer is ready (loading the scene may take longer than a frame).
+  bool start_pending = o.start;
   studio.viewport().set_timed(o.frame_stats);
   // A window screenshot must not depend on how fast the frames before it were.
   studio.viewport().set_adaptive(o.screenshot.empty() ? o.viewport_budget_ms : 0.0);
@@ -90,6 +91,7 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
   double scale_lo = 1.0;
   auto last = std::chrono::steady_clock::now();
   for (int f = 0; !window.should_close(); ++f) {
+    if (start_pending && source->can_start()) source->start(), start_pending = false;
     window.begin_frame();
     layer.begin_frame();
     studio.frame();

@@ -129,7 +129,9 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
   if (adaptive_budget_ms_ > 0) {
     // The cost is about proportional to the pixel count (fill-bound), so the scale moves by the
     // square root of the overrun; upward in small steps, so it does not oscillate.
-    const double over = last_render_ms_ / adaptive_budget_ms_;
+    // On a smoothed time: one slow frame (a snapshot upload) should not drop the resolution.
+    smoothed_ms_ = smoothed_ms_ <= 0 ? last_render_ms_ : 0.75 * smoothed_ms_ + 0.25 * last_render_ms_;
+    const double over = smoothed_ms_ / adaptive_budget_ms_;
     if (over > 1.2) scale_ *= std::clamp(std::sqrt(1.0 / over), 0.6, 0.95);
     else if (over < 0.5) scale_ *= 1.08;
     scale_ = std::clamp(scale_, 0.25, 1.0);

@@ -58,7 +58,7 @@ class Viewport {
   bool timed_ = false;
   double last_render_ms_ = 0;
   double adaptive_budget_ms_ = 0;
-  double scale_ = 1.0;
+  double scale_ = 1.0, smoothed_ms_ = 0;
   bool box_active_ = false;  // a Shift-drag box selection is in progress
   Eigen::Vector2f box_from_ = Eigen::Vector2f::Zero();
 };
