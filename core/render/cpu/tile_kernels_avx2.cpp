@@ -80,9 +80,13 @@ struct Avx2 {
 
 #include "core/render/cpu/tile_kernels.inl"
 #include "core/render/cpu/project_kernels.inl"
+#include "core/render/cpu/project_backward_kernels.inl"
 
 }  // namespace
 
+void project_backward_block_avx2(const ProjectBackwardUniform& u, ProjectBackwardLanes& b) {
+  project_backward_block_impl<Avx2>(u, b);
+}
 void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx2>(in, i0, count, out);
 }

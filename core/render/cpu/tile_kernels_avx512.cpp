@@ -82,9 +82,13 @@ struct Avx512 {
 
 #include "core/render/cpu/tile_kernels.inl"
 #include "core/render/cpu/project_kernels.inl"
+#include "core/render/cpu/project_backward_kernels.inl"
 
 }  // namespace
 
+void project_backward_block_avx512(const ProjectBackwardUniform& u, ProjectBackwardLanes& b) {
+  project_backward_block_impl<Avx512>(u, b);
+}
 void project_block_avx512(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx512>(in, i0, count, out);
 }
