@@ -47,7 +47,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
   f.tiles_x = (cam.width + splat::kTile - 1) / splat::kTile;
   f.tiles_y = (cam.height + splat::kTile - 1) / splat::kTile;
   f.splats.resize(n);
-  f.proj.resize(n);
+  f.saved.resize((n + kProjectLanes - 1) / kProjectLanes);
   f.visible.assign(n, 0);
   f.radius.assign(n, 0.f);
   f.depth_key.resize(n);
@@ -83,6 +83,20 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     ProjectLanes pl;
     if (avx512) project_block_avx512(pin, i0, count, pl);
     else project_block_avx2(pin, i0, count, pl);
+    {  // What backward reads (projection_backward's inputs), as whole lane rows.
+      BackwardSaved& sv = f.saved[blk];
+      auto row = [](float* dst, const float* src) { std::memcpy(dst, src, sizeof(float) * kProjectLanes); };
+      row(sv.p[0], pl.px), row(sv.p[1], pl.py), row(sv.p[2], pl.pz);
+      for (int k = 0; k < 9; ++k) row(sv.rot[k], pl.rot[k]);
+      for (int k = 0; k < 3; ++k) row(sv.scale[k], pl.scale[k]), row(sv.conic[k], pl.conic[k]);
+      for (int k = 0; k < 6; ++k) row(sv.cov[k], pl.cov_cam[k]);
+      row(sv.j00, pl.j00), row(sv.j02, pl.j02), row(sv.j11, pl.j11), row(sv.j12, pl.j12);
+      row(sv.tx, pl.tx), row(sv.ty, pl.ty), row(sv.opacity, pl.opacity);
+      for (int l = 0; l < kProjectLanes; ++l) {
+        sv.clamp_x[l] = float((pl.clamp_x >> l) & 1u), sv.clamp_y[l] = float((pl.clamp_y >> l) & 1u);
+        for (int ch = 0; ch < 3; ++ch) sv.positive[ch][l] = pl.color[ch][l] > 0.f ? 1.f : 0.f;
+      }
+    }
     for (uint32_t bits = pl.valid; bits != 0; bits &= bits - 1) {
       const int l = __builtin_ctz(bits);
       const std::size_t i = i0 + std::size_t(l);
@@ -114,23 +128,6 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
       sp.ty1 = std::min(tile_max[1], int(std::floor((s.my + s.ext_y - 0.5f) / 16.f)) + 1);
       if (sp.tx0 >= sp.tx1 || sp.ty0 >= sp.ty1) continue;
       span[i] = sp;
-      // What backward reads (projection_backward), the fields of splat::project.
-      splat::Projection<float>& pr = f.proj[i];
-      pr.visible = true;
-      pr.p = {pl.px[l], pl.py[l], pl.pz[l]};
-      for (int k = 0; k < 9; ++k) pr.rot(k / 3, k % 3) = pl.rot[k][l];
-      pr.scale = {pl.scale[0][l], pl.scale[1][l], pl.scale[2][l]};
-      const float* cc[6] = {pl.cov_cam[0], pl.cov_cam[1], pl.cov_cam[2], pl.cov_cam[3], pl.cov_cam[4], pl.cov_cam[5]};
-      pr.cov_cam << cc[0][l], cc[1][l], cc[2][l], cc[1][l], cc[3][l], cc[4][l], cc[2][l], cc[4][l], cc[5][l];
-      pr.J << pl.j00[l], 0.f, pl.j02[l], 0.f, pl.j11[l], pl.j12[l];
-      pr.clamp_x = (pl.clamp_x >> l) & 1u, pr.clamp_y = (pl.clamp_y >> l) & 1u;
-      pr.tx = pl.tx[l], pr.ty = pl.ty[l];
-      pr.cov2d << pl.cov2d[0][l], pl.cov2d[1][l], pl.cov2d[1][l], pl.cov2d[2][l];
-      pr.mean2d[0] = mx, pr.mean2d[1] = my;
-      pr.conic[0] = s.a, pr.conic[1] = s.b, pr.conic[2] = s.c;
-      pr.opacity = o;
-      pr.radius = r;
-      for (int k = 0; k < 2; ++k) pr.tile_min[k] = tile_min[k], pr.tile_max[k] = tile_max[k];
       s.tau = tau;
       uint32_t key;
       std::memcpy(&key, &s.z, 4);

@@ -17,7 +17,7 @@ struct CpuFrame final : RenderState {
   std::vector<Splat> splats;          // [N], meaningful where binned
   std::vector<uint8_t> visible;       // [N] projected into the image (radius > 0)
   std::vector<float> radius;          // [N]
-  std::vector<splat::Projection<float>> proj;  // [N], meaningful where binned (for backward)
+  std::vector<BackwardSaved> saved;   // [ceil(N / 16)]: projection of Gaussians 16b.., for backward
   std::vector<uint32_t> tile_offsets; // [tiles + 1] into tile_list
   std::vector<uint32_t> tile_list;    // Gaussian ids per tile, front to back
   std::vector<uint32_t> g_offsets;    // [N + 1]: Gaussian i owns rows [g_offsets[i], g_offsets[i+1])

@@ -191,37 +191,50 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
   pu.fx = c.fx, pu.fy = c.fy, pu.sh_degree = opt.sh_degree;
   const int n_rest = 3 * (splat::sh_coeffs(opt.sh_degree) - 1);  // SH rest floats in use
   const bool avx512 = avx512_;
-  constexpr std::size_t kBlock = 1024;
+  constexpr std::size_t kBlock = 1024;  // a multiple of kProjectLanes
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   std::vector<Eigen::Matrix<double, 6, 1>> block_pose(n_blocks,
                                                       Eigen::Matrix<double, 6, 1>::Zero());
-  // Per Gaussian: sum its slots, gather what forward saved into SIMD lanes, and every 16
-  // Gaussians run the lane-parallel projection backward, then scatter its gradients.
+  // Per 16 consecutive Gaussians: sum each one's slots, gather its parameters into SIMD lanes,
+  // run the lane-parallel projection backward on what forward saved, scatter the gradients.
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (std::size_t blk = 0; blk < n_blocks; ++blk) {
     Eigen::Matrix<double, 6, 1> acc = Eigen::Matrix<double, 6, 1>::Zero();
     cpu::ProjectBackwardLanes lanes;
-    std::size_t ids[cpu::kProjectLanes];
-    int nl = 0;
-    auto flush = [&] {
-      // Padding lanes read zeros (the kernel masks them out of the pose sum).
-      for (int l = nl; l < cpu::kProjectLanes; ++l) {
-        for (auto* row : {lanes.mean[0], lanes.mean[1], lanes.mean[2], lanes.quat[0], lanes.quat[1], lanes.quat[2],
-                          lanes.quat[3], lanes.p[0], lanes.p[1], lanes.p[2], lanes.scale[0], lanes.scale[1],
-                          lanes.scale[2], lanes.j00, lanes.j02, lanes.j11, lanes.j12, lanes.clamp_x, lanes.clamp_y,
-                          lanes.tx, lanes.ty, lanes.conic[0], lanes.conic[1], lanes.conic[2], lanes.opacity,
-                          lanes.positive[0], lanes.positive[1], lanes.positive[2]})
-          row[l] = 0.f;
-        for (auto& row : lanes.rot) row[l] = 0.f;
-        for (auto& row : lanes.cov) row[l] = 0.f;
-        for (auto& row : lanes.sg) row[l] = 0.f;
-        for (int k = 0; k < n_rest; ++k) lanes.sh_rest[k][l] = 0.f;
+    const std::size_t end = std::min(n, (blk + 1) * kBlock);
+    for (std::size_t i0 = blk * kBlock; i0 < end; i0 += cpu::kProjectLanes) {
+      uint32_t active = 0;
+      for (int l = 0; l < cpu::kProjectLanes; ++l) {
+        const std::size_t i = i0 + std::size_t(l);
+        lanes.active[l] = 0.f;
+        if (i >= end || !f->visible[i]) continue;
+        if (stats) {
+          stats->visible_count[i] += 1;
+          stats->max_radius[i] = std::max(stats->max_radius[i], f->radius[i]);
+        }
+        const uint32_t j0 = f->g_offsets[i], j1 = f->g_offsets[i + 1];
+        if (j0 == j1) continue;
+        float sg[cpu::kSlotFloats] = {};
+        for (uint32_t j = j0; j < j1; ++j) {
+          const float* sl = slots.data() + std::size_t(j) * cpu::kSlotFloats;
+          for (int k = 0; k < cpu::kSlotFloats; ++k) sg[k] += sl[k];
+        }
+        for (int k = 0; k < cpu::kSlotFloats; ++k) lanes.sg[k][l] = sg[k];
+        for (int k = 0; k < 3; ++k) lanes.mean[k][l] = g.means[3 * i + k];
+        for (int k = 0; k < 4; ++k) lanes.quat[k][l] = g.quats[4 * i + k];
+        const float* fr = &g.sh_rest[std::size_t(kShRestCoeffs) * 3 * i];
+        for (int k = 0; k < n_rest; ++k) lanes.sh_rest[k][l] = fr[k];
+        if (stats) stats->mean2d_grad_norm[i] += std::hypot(sg[0], sg[1]);
+        lanes.active[l] = 1.f;
+        active |= 1u << l;
       }
-      lanes.count = nl;
-      if (avx512) cpu::project_backward_block_avx512(pu, lanes);
-      else cpu::project_backward_block_avx2(pu, lanes);
-      for (int l = 0; l < nl; ++l) {
-        const std::size_t i = ids[l];
+      if (!active) continue;
+      const cpu::BackwardSaved& sv = f->saved[i0 / cpu::kProjectLanes];
+      if (avx512) cpu::project_backward_block_avx512(pu, sv, lanes);
+      else cpu::project_backward_block_avx2(pu, sv, lanes);
+      for (uint32_t bits = active; bits != 0; bits &= bits - 1) {
+        const int l = __builtin_ctz(bits);
+        const std::size_t i = i0 + std::size_t(l);
         for (int k = 0; k < 3; ++k) {
           grads.means[3 * i + k] += lanes.g_mean[k][l];
           grads.log_scales[3 * i + k] += lanes.g_log_scale[k][l];
@@ -233,48 +246,7 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
         for (int k = 0; k < n_rest; ++k) gr[k] += lanes.g_sh_rest[k][l];
       }
       for (int k = 0; k < 6; ++k) acc[k] += lanes.pose[k];
-      nl = 0;
-    };
-    for (std::size_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i) {
-      if (!f->visible[i]) continue;
-      if (stats) {
-        stats->visible_count[i] += 1;
-        stats->max_radius[i] = std::max(stats->max_radius[i], f->radius[i]);
-      }
-      const uint32_t j0 = f->g_offsets[i], j1 = f->g_offsets[i + 1];
-      if (j0 == j1) continue;
-      float sg[cpu::kSlotFloats] = {};
-      for (uint32_t j = j0; j < j1; ++j) {
-        const float* sl = slots.data() + std::size_t(j) * cpu::kSlotFloats;
-        for (int k = 0; k < cpu::kSlotFloats; ++k) sg[k] += sl[k];
-      }
-      const int l = nl;
-      for (int k = 0; k < cpu::kSlotFloats; ++k) lanes.sg[k][l] = sg[k];
-      const splat::Projection<float>& pr = f->proj[i];  // binned: saved by forward
-      for (int k = 0; k < 3; ++k) {
-        lanes.mean[k][l] = g.means[3 * i + k];
-        lanes.p[k][l] = pr.p[k];
-        lanes.scale[k][l] = pr.scale[k];
-        lanes.conic[k][l] = pr.conic[k];
-      }
-      for (int k = 0; k < 4; ++k) lanes.quat[k][l] = g.quats[4 * i + k];
-      for (int k = 0; k < 9; ++k) lanes.rot[k][l] = pr.rot(k / 3, k % 3);
-      lanes.cov[0][l] = pr.cov_cam(0, 0), lanes.cov[1][l] = pr.cov_cam(0, 1), lanes.cov[2][l] = pr.cov_cam(0, 2);
-      lanes.cov[3][l] = pr.cov_cam(1, 1), lanes.cov[4][l] = pr.cov_cam(1, 2), lanes.cov[5][l] = pr.cov_cam(2, 2);
-      lanes.j00[l] = pr.J(0, 0), lanes.j02[l] = pr.J(0, 2), lanes.j11[l] = pr.J(1, 1), lanes.j12[l] = pr.J(1, 2);
-      lanes.clamp_x[l] = pr.clamp_x ? 1.f : 0.f, lanes.clamp_y[l] = pr.clamp_y ? 1.f : 0.f;
-      lanes.tx[l] = pr.tx, lanes.ty[l] = pr.ty;
-      lanes.opacity[l] = pr.opacity;
-      // The clamp mask saved by forward spares recomputing the colour.
-      const int positive = int(f->splats[i].positive);
-      for (int ch = 0; ch < 3; ++ch) lanes.positive[ch][l] = (positive >> ch) & 1 ? 1.f : 0.f;
-      const float* fr = &g.sh_rest[std::size_t(kShRestCoeffs) * 3 * i];
-      for (int k = 0; k < n_rest; ++k) lanes.sh_rest[k][l] = fr[k];
-      if (stats) stats->mean2d_grad_norm[i] += std::hypot(sg[0], sg[1]);
-      ids[nl++] = i;
-      if (nl == cpu::kProjectLanes) flush();
     }
-    if (nl > 0) flush();
     block_pose[blk] = acc;
   }
   for (const auto& p : block_pose) res.d_pose += p;

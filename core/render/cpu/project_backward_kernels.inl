@@ -5,7 +5,8 @@
 // an anonymous namespace; needs tile_job.hpp and sh_constants.hpp.
 
 template <class V>
-void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLanes& b, int lane0) {
+void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved& sv, ProjectBackwardLanes& b,
+                            int lane0) {
   using F = typename V::F;
   using M = typename V::M;
   constexpr int L = V::L;
@@ -26,7 +27,7 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   const F y = V::select(has_dir, V::mul(diry, inv_n), zero);
   const F z = V::select(has_dir, V::mul(dirz, inv_n), one);
   F gcol[3];
-  for (int ch = 0; ch < 3; ++ch) gcol[ch] = V::mul(ld(b.sg[6 + ch]), ld(b.positive[ch]));
+  for (int ch = 0; ch < 3; ++ch) gcol[ch] = V::mul(ld(b.sg[6 + ch]), ld(sv.positive[ch]));
   for (int ch = 0; ch < 3; ++ch) st(b.g_sh0[ch], V::mul(c(splat::kC0), gcol[ch]));
   F gdx = zero, gdy = zero, gdz = zero;
   const int n_coeffs = (u.sh_degree + 1) * (u.sh_degree + 1);
@@ -86,7 +87,7 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   const F gdirz = V::select(has_dir, V::mul(V::fnmadd(gdd, z, gdz), inv_n), zero);
 
   // Conic -> 2-D covariance: G2 = -Q GQ Q with GQ = [[ga, gb/2], [gb/2, gc]].
-  const F qa = ld(b.conic[0]), qb = ld(b.conic[1]), qc = ld(b.conic[2]);
+  const F qa = ld(sv.conic[0]), qb = ld(sv.conic[1]), qc = ld(sv.conic[2]);
   const F sa = ld(b.sg[2]), sb = V::mul(half, ld(b.sg[3])), sc = ld(b.sg[4]);
   const F m00 = V::fmadd(qa, sa, V::mul(qb, sb)), m01 = V::fmadd(qa, sb, V::mul(qb, sc));
   const F m10 = V::fmadd(qb, sa, V::mul(qc, sb)), m11 = V::fmadd(qb, sb, V::mul(qc, sc));
@@ -95,7 +96,7 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   const F g10 = V::sub(zero, V::fmadd(m10, qa, V::mul(m11, qb)));
   const F g11 = V::sub(zero, V::fmadd(m10, qb, V::mul(m11, qc)));
   // -> camera covariance Gc = J^T G2 J (J = [[j00, 0, j02], [0, j11, j12]]) and GJ = 2 G2 J Sc.
-  const F j00 = ld(b.j00), j02 = ld(b.j02), j11 = ld(b.j11), j12 = ld(b.j12);
+  const F j00 = ld(sv.j00), j02 = ld(sv.j02), j11 = ld(sv.j11), j12 = ld(sv.j12);
   F H[2][3];
   H[0][0] = V::mul(g00, j00), H[0][1] = V::mul(g01, j11), H[0][2] = V::fmadd(g00, j02, V::mul(g01, j12));
   H[1][0] = V::mul(g10, j00), H[1][1] = V::mul(g11, j11), H[1][2] = V::fmadd(g10, j02, V::mul(g11, j12));
@@ -106,19 +107,19 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
     Gc[2][k] = V::fmadd(j02, H[0][k], V::mul(j12, H[1][k]));
   }
   F S[3][3];
-  S[0][0] = ld(b.cov[0]), S[0][1] = S[1][0] = ld(b.cov[1]), S[0][2] = S[2][0] = ld(b.cov[2]);
-  S[1][1] = ld(b.cov[3]), S[1][2] = S[2][1] = ld(b.cov[4]), S[2][2] = ld(b.cov[5]);
+  S[0][0] = ld(sv.cov[0]), S[0][1] = S[1][0] = ld(sv.cov[1]), S[0][2] = S[2][0] = ld(sv.cov[2]);
+  S[1][1] = ld(sv.cov[3]), S[1][2] = S[2][1] = ld(sv.cov[4]), S[2][2] = ld(sv.cov[5]);
   auto GJ = [&](int i, int k) {
     return V::mul(two, V::fmadd(H[i][0], S[0][k], V::fmadd(H[i][1], S[1][k], V::mul(H[i][2], S[2][k]))));
   };
   const F GJ00 = GJ(0, 0), GJ02 = GJ(0, 2), GJ11 = GJ(1, 1), GJ12 = GJ(1, 2);
 
   // Camera-space mean (FoV clamp: a clamped coordinate moves tx / ty, not x / y).
-  const F px = ld(b.p[0]), py = ld(b.p[1]), pz = ld(b.p[2]);
+  const F px = ld(sv.p[0]), py = ld(sv.p[1]), pz = ld(sv.p[2]);
   const F sm0 = ld(b.sg[0]), sm1 = ld(b.sg[1]);
   const F iz = V::div(one, pz), iz2 = V::mul(iz, iz), iz3 = V::mul(iz2, iz);
-  const F tx = ld(b.tx), ty = ld(b.ty);
-  const M cx = V::lt(zero, ld(b.clamp_x)), cy = V::lt(zero, ld(b.clamp_y));
+  const F tx = ld(sv.tx), ty = ld(sv.ty);
+  const M cx = V::lt(zero, ld(sv.clamp_x)), cy = V::lt(zero, ld(sv.clamp_y));
   F gpx = V::mul(V::mul(fx, iz), sm0), gpy = V::mul(V::mul(fy, iz), sm1);
   F gpz = V::sub(zero, V::mul(V::fmadd(V::mul(fx, px), sm0, V::mul(V::mul(fy, py), sm1)), iz2));
   const F ex = V::mul(V::mul(fx, iz2), GJ02), ey = V::mul(V::mul(fy, iz2), GJ12);
@@ -147,9 +148,9 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) Gw[r][k] = V::fmadd(R(0, r), T1[0][k], V::fmadd(R(1, r), T1[1][k], V::mul(R(2, r), T1[2][k])));
   F sc3[3], rot[3][3];
-  for (int k = 0; k < 3; ++k) sc3[k] = ld(b.scale[k]);
+  for (int k = 0; k < 3; ++k) sc3[k] = ld(sv.scale[k]);
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) rot[r][k] = ld(b.rot[3 * r + k]);
+    for (int k = 0; k < 3; ++k) rot[r][k] = ld(sv.rot[3 * r + k]);
   F gM[3][3];
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) {
@@ -183,11 +184,11 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   const F qh[4] = {qw, qx, qy, qz};
   const F vdot = V::fmadd(vq[0], qh[0], V::fmadd(vq[1], qh[1], V::fmadd(vq[2], qh[2], V::mul(vq[3], qh[3]))));
   for (int k = 0; k < 4; ++k) st(b.g_quat[k], V::mul(V::fnmadd(vdot, qh[k], vq[k]), iqn));
-  const F op = ld(b.opacity);
+  const F op = ld(sv.opacity);
   st(b.g_opacity, V::mul(V::mul(ld(b.sg[5]), op), V::sub(one, op)));
 
-  // Pose: rho = gp + R gdir; phi = p x gp + vee(B - B^T), B = Gc Sc - Sc Gc. Padding lanes
-  // (zero inputs, so 1/z is infinite there) are masked out of the sum.
+  // Pose: rho = gp + R gdir; phi = p x gp + vee(B - B^T), B = Gc Sc - Sc Gc. Inactive lanes
+  // (garbage inputs) are masked out of the sum.
   auto X = [&](int r, int k) { return V::fmadd(Gc[r][0], S[0][k], V::fmadd(Gc[r][1], S[1][k], V::mul(Gc[r][2], S[2][k]))); };
   auto Y = [&](int r, int k) { return V::fmadd(S[r][0], Gc[0][k], V::fmadd(S[r][1], Gc[1][k], V::mul(S[r][2], Gc[2][k]))); };
   auto Bm = [&](int r, int k) { return V::sub(X(r, k), Y(r, k)); };
@@ -197,12 +198,12 @@ void project_backward_lanes(const ProjectBackwardUniform& u, ProjectBackwardLane
   pose[3] = V::add(V::fnmadd(pz, gpy, V::mul(py, gpz)), V::sub(Bm(2, 1), Bm(1, 2)));
   pose[4] = V::add(V::fnmadd(px, gpz, V::mul(pz, gpx)), V::sub(Bm(0, 2), Bm(2, 0)));
   pose[5] = V::add(V::fnmadd(py, gpx, V::mul(px, gpy)), V::sub(Bm(1, 0), Bm(0, 1)));
-  const M live = V::first_lanes(b.count - lane0);
+  const M live = V::lt(zero, ld(b.active));
   for (int k = 0; k < 6; ++k) b.pose[k] += double(V::reduce(V::select(live, pose[k], zero)));
 }
 
 template <class V>
-void project_backward_block_impl(const ProjectBackwardUniform& u, ProjectBackwardLanes& b) {
+void project_backward_block_impl(const ProjectBackwardUniform& u, const BackwardSaved& sv, ProjectBackwardLanes& b) {
   for (int k = 0; k < 6; ++k) b.pose[k] = 0;
-  for (int lane0 = 0; lane0 < b.count; lane0 += V::L) project_backward_lanes<V>(u, b, lane0);
+  for (int lane0 = 0; lane0 < 16; lane0 += V::L) project_backward_lanes<V>(u, sv, b, lane0);
 }

@@ -86,9 +86,18 @@ struct alignas(64) ProjectLanes {
   uint32_t clamp_x, clamp_y;
 };
 
-// Lane-parallel projection backward (splat::projection_backward for up to 16 Gaussians): the
-// caller gathers what forward saved and the summed screen gradients, the kernel fills the
-// parameter gradients of each lane and the lanes' pose gradient sum.
+// What backward needs of the projection of kProjectLanes consecutive Gaussians (the fields of
+// splat::Projection), stored by build_frame straight from ProjectLanes: backward loads it as
+// vectors instead of gathering structures. Lanes that were not binned hold garbage.
+struct alignas(64) BackwardSaved {
+  float p[3][16], rot[9][16], scale[3][16], cov[6][16];  // cov: xx xy xz yy yz zz
+  float j00[16], j02[16], j11[16], j12[16], clamp_x[16], clamp_y[16], tx[16], ty[16];
+  float conic[3][16], opacity[16], positive[3][16];       // positive: 1 where colour > 0
+};
+
+// Lane-parallel projection backward (splat::projection_backward for 16 consecutive Gaussians):
+// the caller gathers the parameters and the summed screen gradients of the active lanes, the
+// kernel fills the parameter gradients of each lane and the active lanes' pose gradient sum.
 struct ProjectBackwardUniform {
   float R[9];            // world -> camera, row-major
   float center[3];       // camera centre (world)
@@ -99,20 +108,15 @@ struct ProjectBackwardUniform {
 // Every array row is 16 floats (64 bytes), so with the struct aligned each row is too (the
 // kernels use aligned loads).
 struct alignas(64) ProjectBackwardLanes {
-  // In: the Gaussian, what forward saved (splat::Projection), the screen gradient.
+  float active[16];      // 1: a binned Gaussian with screen gradients; 0: ignored
   float mean[3][16], quat[4][16], sh_rest[45][16];
-  float p[3][16], rot[9][16], scale[3][16], cov[6][16];  // cov: xx xy xz yy yz zz
-  float j00[16], j02[16], j11[16], j12[16], clamp_x[16], clamp_y[16], tx[16], ty[16];
-  float conic[3][16], opacity[16], positive[3][16];       // positive: 1 where colour > 0
   float sg[10][16];      // kSlotFloats layout: mean2d xy, conic abc, opacity, colour rgb, depth
-  // Out: dL/d parameters per lane, and the sum over lanes of dL/dpose (rho, phi).
   float g_mean[3][16], g_quat[4][16], g_log_scale[3][16], g_opacity[16], g_sh0[3][16], g_sh_rest[45][16];
   double pose[6];
-  int count;             // lanes in use (<= kProjectLanes); the rest are zero-filled
 };
 
-void project_backward_block_avx2(const ProjectBackwardUniform& u, ProjectBackwardLanes& b);
-void project_backward_block_avx512(const ProjectBackwardUniform& u, ProjectBackwardLanes& b);
+void project_backward_block_avx2(const ProjectBackwardUniform& u, const BackwardSaved& s, ProjectBackwardLanes& b);
+void project_backward_block_avx512(const ProjectBackwardUniform& u, const BackwardSaved& s, ProjectBackwardLanes& b);
 
 // Gaussians i0 .. i0 + count - 1 (count <= kProjectLanes) into lanes 0 .. count - 1.
 void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out);

@@ -84,8 +84,8 @@ struct Avx2 {
 
 }  // namespace
 
-void project_backward_block_avx2(const ProjectBackwardUniform& u, ProjectBackwardLanes& b) {
-  project_backward_block_impl<Avx2>(u, b);
+void project_backward_block_avx2(const ProjectBackwardUniform& u, const BackwardSaved& s, ProjectBackwardLanes& b) {
+  project_backward_block_impl<Avx2>(u, s, b);
 }
 void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx2>(in, i0, count, out);

@@ -86,8 +86,8 @@ struct Avx512 {
 
 }  // namespace
 
-void project_backward_block_avx512(const ProjectBackwardUniform& u, ProjectBackwardLanes& b) {
-  project_backward_block_impl<Avx512>(u, b);
+void project_backward_block_avx512(const ProjectBackwardUniform& u, const BackwardSaved& s, ProjectBackwardLanes& b) {
+  project_backward_block_impl<Avx512>(u, s, b);
 }
 void project_block_avx512(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx512>(in, i0, count, out);
