@@ -1,7 +1,7 @@
 # libFuzzer targets (PRISM3D_FUZZ=ON, clang): one per parser, plus fuzz_seeds, which writes their
 # seed corpora with the project's own writers. scripts/fuzz.sh builds, seeds and runs them.
 set(prism3d_fuzz_targets fuzz_colmap_binary fuzz_colmap_text fuzz_ply fuzz_events_txt fuzz_events_h5
-    fuzz_npy fuzz_json fuzz_checkpoint fuzz_image fuzz_scene)
+    fuzz_npy fuzz_json fuzz_checkpoint fuzz_image fuzz_scene fuzz_tum)
 # The checkpoint and config readers are compiled in directly: linking prism3d_train would build
 # the whole trainer (and SfM) with instrumentation.
 set(prism3d_fuzz_train_srcs ${PROJECT_SOURCE_DIR}/core/train/checkpoint.cpp

@@ -15,6 +15,7 @@
 #include "core/io/llff.hpp"
 #include "core/io/npy.hpp"
 #include "core/io/ply.hpp"
+#include "core/io/tum.hpp"
 #include "core/train/checkpoint.hpp"
 #include "core/train/train_config.hpp"
 #include "tests/fuzz/fuzz_util.hpp"
@@ -148,6 +149,14 @@ int main(int argc, char** argv) {
   for (int n : {1, 20}) {
     io::write_events_h5(tmp / "events.h5", make_events(n, 8, 6));
     put(out / "events_h5" / ("events" + std::to_string(n)), slurp(tmp / "events.h5"));
+  }
+  // TUM: what a run writes (sections, t = k + u).
+  {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.block<3, 3>(0, 0) = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    T.block<3, 1>(0, 3) = Eigen::Vector3d(0.5, -1, 2);
+    put(out / "tum" / "run", "# trajectories\n# 0 a.png\n" + io::tum_line(0, T) + io::tum_line(1, T) +
+                                 "# 1 b.png\n" + io::tum_line(1, T) + io::tum_line(1.5, T));
   }
   // npy: the writer's float64, and LLFF poses_bounds for the scene target.
   io::write_npy(tmp / "a.npy", {2, 3}, {1, 2, 3, 4, 5, 6});
