@@ -12,6 +12,7 @@
 #include "ui/scene/scene_source.hpp"
 #include "ui/studio.hpp"
 #include "ui/studio_export.hpp"
+#include "ui/views/viewport.hpp"
 #include "ui/scene/box_select.hpp"
 #include "ui/scene/exposure_pose.hpp"
 #include "ui/render/projection.hpp"
@@ -118,6 +119,29 @@ TEST_P(StudioTest, LookThroughImageShowsTheScene) {
   auto source = make_static_source(make_scene(300, 7), 3, "seeded", make_trajectories(), train_intrinsics());
   const io::Image img = render_viewport_image(*source, 160, 120, 2, 0.5f);
   expect_matches_golden(img, "look_through_160x120.png");
+}
+
+// A screenshot is the full widget size and the same picture whatever the adaptive resolution.
+TEST_P(StudioTest, ViewportCaptureIsFullSizeUnderAdaptiveResolution) {
+  auto source = make_static_source(make_scene(300, 7), 3, "seeded", make_trajectories(), train_intrinsics());
+  const auto snap = source->snapshot();
+  StudioState state;
+  state.selected_image = 2;
+  state.look_through = true;
+  Viewport full;
+  full.render(*snap, state, 160, 120);
+  const io::Image want = full.read_image();
+  Viewport adaptive;
+  adaptive.set_adaptive(1e-6);  // every frame is over budget: the resolution drops at once
+  for (int k = 0; k < 3; ++k) adaptive.render(*snap, state, 160, 120);
+  ASSERT_LT(adaptive.render_scale(), 1.0);
+  EXPECT_LT(adaptive.width(), 160);
+  const double scale = adaptive.render_scale();
+  const io::Image got = adaptive.capture_full(*snap, state);
+  ASSERT_EQ(got.width, 160);
+  ASSERT_EQ(got.height, 120);
+  EXPECT_EQ(got.data, want.data);
+  EXPECT_EQ(adaptive.render_scale(), scale);  // the adaptive state is kept
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StudioTest, ::testing::Values(app::Backend::kEgl, app::Backend::kOsmesa),

@@ -61,7 +61,7 @@ void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport
   input_path("PNG", state.screenshot_path);
   if (ImGui::Button("Save viewport screenshot")) {
     try {
-      io::write_image(state.screenshot_path, viewport.read_image());
+      io::write_image(state.screenshot_path, viewport.capture_full(snap, state));
       state.status = "wrote " + state.screenshot_path;
     } catch (const std::exception& e) {
       state.status = e.what();

@@ -101,6 +101,7 @@ void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& sta
 
 GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, int width, int height) {
   const bool timed = timed_ || adaptive_budget_ms_ > 0;
+  requested_w_ = width, requested_h_ = height;
   if (adaptive_budget_ms_ <= 0) scale_ = 1.0;
   width = std::max(int(std::lround(width * scale_)), 8);
   height = std::max(int(std::lround(height * scale_)), 8);
@@ -156,6 +157,15 @@ void Viewport::finish_box_select(const train::Snapshot& snap, StudioState& state
   for (auto v : state.selected) count += v;
   state.status = "box: " + std::to_string(count) + " Gaussians selected";
   ++state.edit_serial;
+}
+
+io::Image Viewport::capture_full(const train::Snapshot& snap, const StudioState& state) {
+  const double budget = adaptive_budget_ms_, scale = scale_, smoothed = smoothed_ms_;
+  adaptive_budget_ms_ = 0;  // render() at scale 1
+  render(snap, state, requested_w_, requested_h_);
+  io::Image img = read_image();
+  adaptive_budget_ms_ = budget, scale_ = scale, smoothed_ms_ = smoothed;
+  return img;
 }
 
 io::Image Viewport::read_image() const {

@@ -26,6 +26,8 @@ class Viewport {
   // The ImGui widget: image + mouse navigation. Call inside a window.
   void draw_widget(const train::Snapshot& snap, StudioState& state);
   io::Image read_image() const;
+  // The current view at the full widget size, whatever the adaptive resolution is (screenshots).
+  io::Image capture_full(const train::Snapshot& snap, const StudioState& state);
   // With timing on, render() brackets itself with glFinish and records its wall time (ms): the
   // cost of one viewport frame (upload when changed, sort, splats, overlays) for frame stats.
   void set_timed(bool on) { timed_ = on; }
@@ -59,6 +61,7 @@ class Viewport {
   double last_render_ms_ = 0;
   double adaptive_budget_ms_ = 0;
   double scale_ = 1.0, smoothed_ms_ = 0;
+  int requested_w_ = 8, requested_h_ = 8;  // widget size of the last render() (before scaling)
   bool box_active_ = false;  // a Shift-drag box selection is in progress
   Eigen::Vector2f box_from_ = Eigen::Vector2f::Zero();
 };
