@@ -95,7 +95,10 @@ BundleReport bundle_adjust(SfmState& state, const BundleOptions& options) {
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
-  solver.num_threads = std::max(1, options.threads);
+  // One thread: with two, Ceres sums the cost in a scheduling-dependent order, and on hard (level
+  // 11) scenes the run-to-run difference in accepted steps moved APE between 22 % and 31 %. The
+  // problems here are small (seconds); a reproducible model is worth more than the second core.
+  solver.num_threads = 1;
   solver.function_tolerance = 1e-6;
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

@@ -10,8 +10,7 @@ struct BundleOptions {
   bool refine_focal = true;
   bool refine_distortion = false;  // k1 of SIMPLE_RADIAL
   double huber_px = 1.0;
-  int max_iterations = 50;
-  int threads = 2;
+  int max_iterations = 50;  // (single-threaded: see bundle_adjustment.cpp)
 };
 
 struct BundleReport {

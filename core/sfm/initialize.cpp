@@ -247,7 +247,6 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   iopt.min_tri_angle_deg = options.min_tri_angle_deg;
   iopt.bundle.refine_focal = options.refine_focal;
   iopt.bundle.refine_distortion = options.camera_model == math::CameraModel::kSimpleRadial;
-  iopt.bundle.threads = options.threads;
   iopt.log = [&](const std::string& line) { timer.log(line); };
   const auto tracks0 = state.tracks;  // the passes below change inlier flags
   const double f_start = state.camera.f;

@@ -135,6 +135,25 @@ TEST(BuiltinSfm, MotionBlurredSequenceStillRegisters) {
   EXPECT_LT(ape.relative_rmse, 0.05) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
 }
 
+// Same input, same thread count, same model: bit for bit (two threads for the flow and the
+// matcher; the bundle adjustment is single-threaded because two Ceres threads sum the cost in a
+// scheduling-dependent order).
+TEST(BuiltinSfm, TwoThreadsGiveTheSameModelEveryRun) {
+  const auto& s = blurred();
+  InitOptions o = quiet_options();
+  o.threads = 2;
+  const InitResult a = initialize_builtin(s.images, s.names, o);
+  const InitResult b = initialize_builtin(s.images, s.names, o);
+  ASSERT_EQ(a.model.images.size(), b.model.images.size());
+  ASSERT_EQ(a.model.points.size(), b.model.points.size());
+  for (const auto& [id, img] : a.model.images) {
+    const auto& other = b.model.images.at(id);
+    EXPECT_EQ(img.qvec, other.qvec) << img.name;
+    EXPECT_EQ(img.tvec, other.tvec) << img.name;
+  }
+  EXPECT_EQ(a.stats.focal_px, b.stats.focal_px);
+}
+
 TEST(BuiltinSfm, UnorderedShuffledImagesWithSimpleRadial) {
   const auto& s = sharp();
   std::vector<int> order(kViews);
