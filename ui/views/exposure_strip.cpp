@@ -17,10 +17,6 @@ namespace prism3d::ui {
 namespace fs = std::filesystem;
 namespace {
 
-io::Image render_view(const train::Snapshot& snap, const render::Camera& cam) {
-  return render_sharp_view(*snap.gaussians, snap.sh_degree, cam);
-}
-
 std::optional<io::Image> load_resized(const fs::path& file, int w, int h) {
   if (file.empty() || !fs::exists(file)) return std::nullopt;
   try {
@@ -81,14 +77,14 @@ StripImages compute_strip(const train::Snapshot& snap, int image, float u, const
   ks.fy *= double(h) / k.height;
   ks.cx *= double(w) / k.width;
   ks.cy *= double(h) / k.height;
-  out.sharp = render_view(snap, camera_from_pose(pose_at(tr, u), ks));
+  out.sharp = render_sharp_view(*snap.gaussians, snap.sh_degree, camera_from_pose(pose_at(tr, u), ks));
   if (!tr.virtual_poses.empty()) {
     io::Image mean;
     mean.width = w;
     mean.height = h;
     mean.data.assign(size_t(w) * h * 3, 0.0f);
     for (const auto& p : tr.virtual_poses) {
-      const io::Image r = render_view(snap, camera_from_pose(p, ks));
+      const io::Image r = render_sharp_view(*snap.gaussians, snap.sh_degree, camera_from_pose(p, ks));
       for (size_t i = 0; i < mean.data.size(); ++i) mean.data[i] += r.data[i];
     }
     for (float& v : mean.data) v /= float(tr.virtual_poses.size());

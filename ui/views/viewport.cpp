@@ -129,8 +129,8 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
   }
   if (adaptive_budget_ms_ > 0) {
     // The cost is about proportional to the pixel count (fill-bound), so the scale moves by the
-    // square root of the overrun; upward in small steps, so it does not oscillate.
-    // On a smoothed time: one slow frame (a snapshot upload) should not drop the resolution.
+    // square root of the overrun of a smoothed time (one slow upload frame must not drop it),
+    // and upward in small steps, so it does not oscillate.
     smoothed_ms_ = smoothed_ms_ <= 0 ? last_render_ms_ : 0.75 * smoothed_ms_ + 0.25 * last_render_ms_;
     const double over = smoothed_ms_ / adaptive_budget_ms_;
     if (over > 1.2) scale_ *= std::clamp(std::sqrt(1.0 / over), 0.6, 0.95);

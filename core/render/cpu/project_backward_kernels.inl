@@ -78,8 +78,6 @@ void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved
             V::mul(m6, V::sub(V::mul(three, xx), V::mul(three, yy))), V::mul(m6, V::mul(c(-6), xy)), zero);
     }
   }
-  for (int k = n_coeffs; k < 16; ++k)
-    for (int ch = 0; ch < 3; ++ch) st(b.g_sh_rest[3 * (k - 1) + ch], zero);
   // Only the part of dL/dd orthogonal to d moves the direction: (g - (g.d) d) / |mu - c|.
   const F gdd = V::fmadd(gdx, x, V::fmadd(gdy, y, V::mul(gdz, z)));
   const F gdirx = V::select(has_dir, V::mul(V::fnmadd(gdd, x, gdx), inv_n), zero);

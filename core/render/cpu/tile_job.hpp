@@ -111,6 +111,7 @@ struct alignas(64) ProjectBackwardLanes {
   float active[16];      // 1: a binned Gaussian with screen gradients; 0: ignored
   float mean[3][16], quat[4][16], sh_rest[45][16];
   float sg[10][16];      // kSlotFloats layout: mean2d xy, conic abc, opacity, colour rgb, depth
+  // Out (g_sh_rest: only the rows of the active SH degree are written).
   float g_mean[3][16], g_quat[4][16], g_log_scale[3][16], g_opacity[16], g_sh0[3][16], g_sh_rest[45][16];
   double pose[6];
 };

@@ -18,14 +18,21 @@ using namespace prism3d::train;
 
 namespace {
 
-std::shared_ptr<const Snapshot> wait_for(Trainer& t, TrainerState s, int timeout_ms = 60000) {
+// The newest snapshot once `done` holds for it; the last one seen at the deadline otherwise.
+template <class Pred>
+std::shared_ptr<const Snapshot> wait_until(Trainer& t, Pred done, int timeout_ms = 60000) {
   auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto snap = t.snapshot();
-    if (snap->state == s) return snap;
+  auto snap = t.snapshot();
+  while (!done(*snap) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    snap = t.snapshot();
   }
-  return nullptr;
+  return snap;
+}
+
+std::shared_ptr<const Snapshot> wait_for(Trainer& t, TrainerState s, int timeout_ms = 60000) {
+  auto snap = wait_until(t, [s](const Snapshot& x) { return x.state == s; }, timeout_ms);
+  return snap->state == s ? snap : nullptr;
 }
 
 TEST(Trainer, CommandsDriveTheStateMachine) {
@@ -85,11 +92,7 @@ TEST(Trainer, PauseAndResumeArePublishedAtOnce) {
   EXPECT_EQ(paused->settings.virtual_views, cfg.virtual_views);
   t.set_parameter("virtual_views", 5);
   t.set_parameter("no_such_setting", 1);  // ignored, the trainer goes on
-  std::shared_ptr<const Snapshot> set;
-  for (int i = 0; i < 2000 && !(set && set->settings.virtual_views == 5); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    set = t.snapshot();
-  }
+  const auto set = wait_until(t, [](const Snapshot& x) { return x.settings.virtual_views == 5; }, 10000);
   ASSERT_EQ(set->settings.virtual_views, 5);
   EXPECT_EQ(set->state, TrainerState::kPaused);
   EXPECT_EQ(set->settings.traj, cfg.traj);
@@ -118,12 +121,7 @@ TEST(Trainer, UndoDeletePutsTheDeletedGaussiansBack) {
   // iteration ran in between: the undo is applied first, then one step).
   t.undo_delete();
   t.delete_gaussians({});
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  auto undone = t.snapshot();
-  for (int i = 0; i < 200 && undone->gaussians->size() != n; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    undone = t.snapshot();
-  }
+  const auto undone = wait_until(t, [n](const Snapshot& x) { return x.gaussians->size() == n; }, 2100);
   ASSERT_EQ(undone->gaussians->size(), n);
   EXPECT_EQ(undone->undo_depth, 0);
   EXPECT_EQ(undone->state, TrainerState::kPaused);
