@@ -120,6 +120,8 @@ int bench_init(Args& a) {
   sfm::InitOptions base;
   base.threads = a.get_int("threads", base.threads);
   base.max_side = a.get_int("max-side", base.max_side);
+  base.focal_px = a.get_double("focal", 0);  // a diagnostic: is a failure the focal search's?
+  base.refine_focal = !a.flag("fix-focal");
   const std::string graph = a.get_or("view-graph", "sequential");
   const std::string out_dir = a.get_or("out", "");
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).

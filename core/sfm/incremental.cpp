@@ -350,6 +350,9 @@ int filter_reprojection(SfmState& state, double max_px, double min_angle_deg) {
 
 IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOptions& options) {
   IncrementalReport report;
+  // RANSAC draws from OpenCV's thread-local RNG: seeding it makes a pass depend on its inputs
+  // only, not on what ran before it (focal starts are compared with each other).
+  cv::setRNGSeed(0x5f3d);
   const InitialPair init = choose_initial_pair(state, options);
   if (init.score < 0)
     throw Error("builtin SfM: no image pair with at least " + std::to_string(options.min_init_inliers) +

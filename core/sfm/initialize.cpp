@@ -14,6 +14,7 @@
 #include "core/sfm/colmap_runner.hpp"
 #include "core/sfm/dense_tracks.hpp"
 #include "core/sfm/exif.hpp"
+#include "core/sfm/focal_starts.hpp"
 #include "core/sfm/geometry.hpp"
 #include "core/sfm/import_model.hpp"
 #include "core/sfm/incremental.hpp"
@@ -248,29 +249,18 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   iopt.bundle.refine_focal = options.refine_focal;
   iopt.bundle.refine_distortion = options.camera_model == math::CameraModel::kSimpleRadial;
   iopt.log = [&](const std::string& line) { timer.log(line); };
-  const auto tracks0 = state.tracks;  // the passes below change inlier flags
-  const double f_start = state.camera.f;
-  IncrementalReport rep = reconstruct_incremental(state, iopt);
-  // A focal length that the bundle adjustment moved far from where it started also shaped the
-  // early two-view geometry (measured: room at level 11, 104 px estimated, 160 after the first
-  // pass, true 171, 60 % APE): build the model again from the refined value, keep it unless it
-  // registers fewer images.
-  if (options.focal_px <= 0 && options.refine_focal && std::abs(state.camera.f - f_start) > 0.03 * f_start) {
-    SfmState again;
-    again.camera = state.camera;
-    again.poses.assign(n, SfmPose{});
-    again.tracks = tracks0;
-    timer.log("second pass from the refined focal length " +
-              std::to_string(state.camera.f * 0.5 * (work.sx + work.sy)) + " px (full resolution)");
-    const IncrementalReport rep2 = reconstruct_incremental(again, iopt);
-    // Kept only when it agrees with the focal length it started from (a second pass can also
-    // run away: forward preset at level 11, 212 -> 27000 px).
-    const bool agrees = std::abs(again.camera.f - state.camera.f) < 0.1 * state.camera.f;
-    timer.log(std::string("second pass: ") + std::to_string(rep2.registered) + " images, focal " +
-              std::to_string(again.camera.f * 0.5 * (work.sx + work.sy)) + " px: " +
-              (agrees && rep2.registered >= rep.registered ? "kept" : "dropped"));
-    if (agrees && rep2.registered >= rep.registered) state = std::move(again), rep = rep2;
+  // A given focal length is trusted as it is; an estimated one is only a starting point.
+  FocalStartOptions starts;
+  if (options.focal_px > 0 || !options.refine_focal) {
+    starts.factors = {1.0};
+    starts.retry_refined = false;
   }
+  FocalStartReport passes;
+  state = reconstruct_from_focal_starts(state, iopt, starts, &passes);
+  const IncrementalReport& rep = passes.best;
+  if (passes.passes > 1)
+    timer.log("kept the model started from focal " + std::to_string(passes.start_focal * 0.5 * (work.sx + work.sy)) +
+              " px (full resolution) of " + std::to_string(passes.passes) + " starts");
   timer.stage("reconstruction", std::to_string(rep.registered) + "/" + std::to_string(n) + " images, " +
                                     std::to_string(rep.points) + " points, mean error " +
                                     std::to_string(rep.mean_error_px) + " px (working resolution)");

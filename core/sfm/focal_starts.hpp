@@ -1,0 +1,38 @@
+#pragma once
+// Incremental reconstruction started from several focal lengths, keeping the model that
+// registers the most images and, among those, explains the most observations. Without EXIF the
+// focal length is estimated from two-view geometry, and under heavy blur that estimate can be
+// far off (room at level 11: 104 px estimated, 171 true); a start far below the truth converges
+// to a depth-reversed model (70 % APE) with a reprojection error as low as the right one's but
+// with 40 % fewer consistent observations, so the observation count tells the two apart.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/sfm/incremental.hpp"
+#include "core/sfm/sfm_state.hpp"
+
+namespace prism3d::sfm {
+
+struct FocalStartOptions {
+  std::vector<double> factors{1.0, 1.4, 2.0, 0.7};  // starts: factor x the estimated focal
+  bool retry_refined = true;  // then start from where bundle adjustment took the best model
+  int max_refined_starts = 2;
+  double same_focal = 0.03;   // starts closer than this (relative) count as one
+  // Models whose focal length leaves [min, max] x the longest image side ran away (an almost
+  // affine solution: forward preset at level 11 went 212 -> 27000 px) and are not kept.
+  double min_focal_side = 0.25, max_focal_side = 4.0;
+};
+
+struct FocalStartReport {
+  IncrementalReport best;
+  double start_focal = 0;
+  int passes = 0;
+};
+
+// `base` holds the camera (its focal is the estimate), the image count and the tracks. Throws
+// the first pass's error when no start gives a model.
+SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOptions& options,
+                                       const FocalStartOptions& starts, FocalStartReport* report);
+
+}  // namespace prism3d::sfm
