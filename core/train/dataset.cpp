@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -16,28 +17,63 @@ namespace fs = std::filesystem;
 
 namespace {
 
-render::Camera pinhole_from(const math::CameraIntrinsics& c, const fs::path& where) {
-  render::Camera cam;
+// A COLMAP camera as the pinhole the rasterizer renders with, plus the lens distortion its
+// images have to lose first (COLMAP's mapper estimates SIMPLE_RADIAL by default).
+struct ModelCamera {
+  render::Camera pinhole;
+  std::vector<double> dist;  // OpenCV order k1, k2, p1, p2; empty: no distortion
+};
+
+ModelCamera pinhole_from(const math::CameraIntrinsics& c, const fs::path& where) {
+  ModelCamera out;
+  render::Camera& cam = out.pinhole;
   cam.width = static_cast<int>(c.width);
   cam.height = static_cast<int>(c.height);
+  const auto& p = c.params;
   switch (c.model) {
     case math::CameraModel::kSimplePinhole:
-      cam.fx = cam.fy = c.params[0];
-      cam.cx = c.params[1];
-      cam.cy = c.params[2];
+    case math::CameraModel::kSimpleRadial:
+    case math::CameraModel::kRadial:
+      cam.fx = cam.fy = p[0];
+      cam.cx = p[1];
+      cam.cy = p[2];
+      if (c.model == math::CameraModel::kSimpleRadial) out.dist = {p[3], 0, 0, 0};
+      if (c.model == math::CameraModel::kRadial) out.dist = {p[3], p[4], 0, 0};
       break;
     case math::CameraModel::kPinhole:
-      cam.fx = c.params[0];
-      cam.fy = c.params[1];
-      cam.cx = c.params[2];
-      cam.cy = c.params[3];
+    case math::CameraModel::kOpenCV:
+      cam.fx = p[0];
+      cam.fy = p[1];
+      cam.cx = p[2];
+      cam.cy = p[3];
+      if (c.model == math::CameraModel::kOpenCV) out.dist = {p[4], p[5], p[6], p[7]};
       break;
     default:
       throw Error(where.string() + ": camera " + std::to_string(c.camera_id) + " uses model " +
                   std::string(math::camera_model_info(c.model).name) +
-                  "; training needs PINHOLE or SIMPLE_PINHOLE (undistort the images first)");
+                  "; training supports PINHOLE, SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL and OPENCV "
+                  "(undistort fisheye images first)");
   }
-  return cam;
+  if (std::all_of(out.dist.begin(), out.dist.end(), [](double k) { return k == 0; })) out.dist.clear();
+  return out;
+}
+
+// The image as the pinhole camera of the same focal length and principal point sees it, as
+// COLMAP's image_undistorter makes it (without cropping: edge pixels are repeated where the
+// lens saw nothing, a pixel or two for the distortion SfM estimates). COLMAP's pixel centres are
+// at +0.5, OpenCV's at integers: the principal point moves by half a pixel.
+io::Image undistort_image(const io::Image& image, const render::Camera& cam, const std::vector<double>& dist) {
+  const cv::Matx33d K(cam.fx, 0, cam.cx - 0.5, 0, cam.fy, cam.cy - 0.5, 0, 0, 1);
+  cv::Mat map_x, map_y;
+  cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(image.width, image.height), CV_32FC1, map_x, map_y);
+  cv::Mat src(image.height, image.width, CV_32FC3, const_cast<float*>(image.data.data()));
+  io::Image out;
+  out.width = image.width;
+  out.height = image.height;
+  out.data.resize(image.data.size());
+  cv::Mat dst(out.height, out.width, CV_32FC3, out.data.data());
+  cv::remap(src, dst, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
 }
 
 render::Camera scaled(render::Camera cam, int factor, int width, int height) {
@@ -161,7 +197,8 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
     if (cam_it == model.cameras.end())
       throw Error(model_dir.string() + ": image " + name + " names missing camera " +
                   std::to_string(im.camera_id));
-    render::Camera cam = pinhole_from(cam_it->second, model_dir);
+    const ModelCamera mc = pinhole_from(cam_it->second, model_dir);
+    const render::Camera& cam = mc.pinhole;
     if (full_cam && (full_cam->width != cam.width || std::abs(full_cam->fx - cam.fx) > 1e-6 * cam.fx))
       throw Error(model_dir.string() + ": images use different intrinsics; one shared camera is supported");
     full_cam = cam;
@@ -172,6 +209,7 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
       throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" +
                   std::to_string(img.height) + " but its camera says " + std::to_string(cam.width) +
                   "x" + std::to_string(cam.height));
+    if (!mc.dist.empty()) img = undistort_image(img, cam, mc.dist);
     v.image = downsample_image(img, downsample);
     v.T_wc_init = c2w_from_colmap(im.qvec, im.tvec);
     fs::path sharp = scene / "gt" / "sharp" / name;
@@ -226,7 +264,10 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
     for (const auto* im : ims) {
       fs::path p = scene / "gt" / "test" / "images" / im->name;
       if (!fs::exists(p)) throw Error(test_sparse.string() + ": test image " + im->name + " not found in " + p.parent_path().string());
-      render::Camera tc = pinhole_from(test.cameras.at(im->camera_id), test_sparse);
+      const ModelCamera tm = pinhole_from(test.cameras.at(im->camera_id), test_sparse);
+      if (!tm.dist.empty())
+        throw Error(test_sparse.string() + ": test views need a pinhole camera (they are the sharp ground truth)");
+      const render::Camera& tc = tm.pinhole;
       ds.gt.test_camera = scaled(tc, downsample, tc.width / downsample, tc.height / downsample);
       ds.gt.test_names.push_back(im->name);
       ds.gt.test_images.push_back(p);

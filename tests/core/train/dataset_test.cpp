@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/common/error.hpp"
@@ -115,6 +116,51 @@ TEST(TrainDataset, ErrorsNameTheProblem) {
   EXPECT_THROW(train::load_train_dataset(s.dir, "import", 1), Error);
   EXPECT_THROW(train::load_train_dataset(s.dir / "nope", "import", 1), Error);
   EXPECT_THROW(train::load_train_dataset(s.dir, "magic", 1), Error);
+}
+
+// A SIMPLE_RADIAL model (what COLMAP's mapper estimates) is trained on undistorted images: pixel
+// (x, y) of the loaded image shows what the pinhole camera of the same f, cx, cy sees there.
+TEST(TrainDataset, DistortedCameraImagesAreUndistorted) {
+  TempScene s;
+  const int w = 80, h = 60;
+  const double f = 70, cx = 40, cy = 30, k = 0.25;
+  // The scene as the ideal pinhole sees it, in COLMAP pixel coordinates (centres at +0.5).
+  auto ideal = [](double x, double y, int c) {
+    return 0.5 + 0.4 * std::sin(0.3 * x + 0.7 * c) * std::cos(0.2 * y);
+  };
+  io::Image distorted;
+  distorted.width = w, distorted.height = h;
+  distorted.data.resize(static_cast<size_t>(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // Distorted normalized point -> undistorted one (fixed point of u = m / (1 + k |u|^2)).
+      const double mx = (x + 0.5 - cx) / f, my = (y + 0.5 - cy) / f;
+      double ux = mx, uy = my;
+      for (int it = 0; it < 50; ++it) {
+        const double d = 1 + k * (ux * ux + uy * uy);
+        ux = mx / d, uy = my / d;
+      }
+      for (int c = 0; c < 3; ++c) distorted.pixel(x, y)[c] = float(ideal(f * ux + cx, f * uy + cy, c));
+    }
+  for (const char* n : {"a.png", "b.png"}) io::write_image(s.dir / "images" / n, distorted);
+  io::ColmapModel m = model_for({"a.png", "b.png"}, w, h);
+  m.cameras[1].model = math::CameraModel::kSimpleRadial;
+  m.cameras[1].params = {f, cx, cy, k};
+  io::write_colmap_model_text(m, s.dir / "sparse" / "0");
+  const auto ds = train::load_train_dataset(s.dir, "import", 1);
+  ASSERT_EQ(ds.views.size(), 2u);
+  EXPECT_DOUBLE_EQ(ds.camera.fx, f);
+  EXPECT_DOUBLE_EQ(ds.camera.fy, f);
+  double err_loaded = 0, err_raw = 0;
+  for (int y = 8; y < h - 8; ++y)
+    for (int x = 8; x < w - 8; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double want = ideal(x + 0.5, y + 0.5, c);
+        err_loaded = std::max(err_loaded, std::abs(ds.views[0].image.pixel(x, y)[c] - want));
+        err_raw = std::max(err_raw, std::abs(distorted.pixel(x, y)[c] - want));
+      }
+  EXPECT_LT(err_loaded, 0.02);  // 8-bit PNG and bilinear resampling
+  EXPECT_GT(err_raw, 0.1);      // the distortion is visible where it is not undone
 }
 
 }  // namespace
