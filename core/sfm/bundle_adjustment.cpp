@@ -2,9 +2,11 @@
 #include "core/sfm/bundle_adjustment.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "core/math/so3.hpp"
 
@@ -35,6 +37,11 @@ struct Reprojection {
 }  // namespace
 
 BundleReport bundle_adjust(SfmState& state, const BundleOptions& options) {
+  // Ceres reports each rejected Levenberg-Marquardt step ("Linear solver failure ... not
+  // positive definite") as a glog warning; the solver raises its damping and goes on, so on the
+  // user's terminal these are noise between the progress lines. Errors still print.
+  static std::once_flag quiet_glog;
+  std::call_once(quiet_glog, [] { FLAGS_minloglevel = google::GLOG_ERROR; });
   BundleReport report;
   std::vector<Eigen::Matrix<double, 6, 1>> poses(state.poses.size());
   for (size_t i = 0; i < state.poses.size(); ++i) {
