@@ -26,6 +26,8 @@ train::TrainConfig parse_train_options(Args& a, train::TrainConfig c) {
   c.densify = a.get_or("densify", c.densify);
   require_one_of("densify", c.densify, {"mcmc", "adc"});
   c.cap_max = a.get_int("cap-max", c.cap_max);
+  c.min_init_points = a.get_int("min-init-points", c.min_init_points);
+  if (c.min_init_points < 0) throw UsageError("--min-init-points must be >= 0 (0: use the SfM cloud as it is)");
   c.max_gaussians = a.get_int("max-gaussians", c.max_gaussians);
   if (c.max_gaussians < 0) throw UsageError("--max-gaussians must be >= 0 (0: no ceiling)");
   c.max_image_mb = a.get_int("max-image-mb", c.max_image_mb);
@@ -66,6 +68,7 @@ std::string train_options_help() {
       "  --recentre            pin mid-exposure to the initial pose\n"
       "  --densify KIND        mcmc | adc (mcmc)\n"
       "  --cap-max N           MCMC Gaussian cap (250000)\n"
+      "  --min-init-points N   fill a sparser SfM cloud around its points up to N (4000; 0: off)\n"
       "  --max-gaussians N     memory ceiling for any densifier, ADC included (0: none)\n"
       "  --max-image-mb MB     refuse training images that decode to more than MB (0: none)\n"
       "  --init METHOD         builtin (dense-flow SfM) | colmap (COLMAP 3.8 baseline) | import (SCENE/sparse)\n"

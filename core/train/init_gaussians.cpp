@@ -74,6 +74,22 @@ render::Gaussians gaussians_from_points(std::span<const Eigen::Vector3d> points,
   return g;
 }
 
+void top_up_points(std::vector<Eigen::Vector3d>& points, std::vector<std::array<std::uint8_t, 3>>& rgb,
+                   std::size_t min_count, Rng& rng) {
+  const std::size_t n = points.size();
+  if (n == 0 || n >= min_count) return;
+  const std::vector<float> spacing = knn3_rms_distance(points);
+  points.reserve(min_count);
+  rgb.reserve(min_count);
+  while (points.size() < min_count) {
+    const std::size_t k = rng.next_u64() % n;
+    const double s = spacing[k];
+    const Eigen::Vector3d offset(rng.normal(), rng.normal(), rng.normal());
+    points.push_back(points[k] + s * offset);
+    rgb.push_back(rgb[k]);
+  }
+}
+
 render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent,
                                    Rng& rng, const InitOptions& options) {
   std::vector<Eigen::Vector3d> pts(count);

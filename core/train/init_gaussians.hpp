@@ -34,6 +34,15 @@ render::Gaussians gaussians_from_points(std::span<const Eigen::Vector3d> points,
                                         std::span<const std::array<std::uint8_t, 3>> rgb,
                                         const InitOptions& options = {});
 
+// Adds points until the cloud holds min_count: each new point is a random existing point moved by
+// a normal offset of its own 3-NN spacing, with its colour. MCMC grows the Gaussians by 5 % per
+// refinement only, so a sparse SfM cloud (COLMAP on blurry images: 242 points on the forward
+// scene at level 7) ends a 3k-iteration run with ~700 Gaussians and cannot fit the images;
+// filling around the points keeps their geometry. Nothing happens to an empty cloud or one that
+// is large enough.
+void top_up_points(std::vector<Eigen::Vector3d>& points, std::vector<std::array<std::uint8_t, 3>>& rgb,
+                   std::size_t min_count, Rng& rng);
+
 // gsplat random init: `count` points uniform in centre + [-extent, extent]^3 with uniform random
 // colours, then as gaussians_from_points.
 render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent,

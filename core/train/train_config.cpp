@@ -29,6 +29,7 @@ io::Json config_to_json(const TrainConfig& c) {
   j["recentre"] = c.recentre;
   j["densify"] = c.densify;
   j["cap_max"] = c.cap_max;
+  j["min_init_points"] = c.min_init_points;
   j["max_gaussians"] = c.max_gaussians;
   j["max_image_mb"] = c.max_image_mb;
   j["init"] = c.init;
@@ -63,6 +64,7 @@ TrainConfig config_from_json(const io::Json& j) {
   field(j, "recentre", [&](const io::Json& v) { c.recentre = v.as_bool(); });
   field(j, "densify", [&](const io::Json& v) { c.densify = v.as_string(); });
   field(j, "cap_max", [&](const io::Json& v) { c.cap_max = static_cast<int>(v.as_int()); });
+  field(j, "min_init_points", [&](const io::Json& v) { c.min_init_points = static_cast<int>(v.as_int()); });
   field(j, "max_gaussians", [&](const io::Json& v) { c.max_gaussians = static_cast<int>(v.as_int()); });
   field(j, "max_image_mb", [&](const io::Json& v) { c.max_image_mb = static_cast<int>(v.as_int()); });
   field(j, "init", [&](const io::Json& v) { c.init = v.as_string(); });

@@ -16,6 +16,7 @@ struct TrainConfig {
   bool recentre = false;
   std::string densify = "mcmc";   // mcmc | adc
   int cap_max = 250000;
+  int min_init_points = 4000;     // a sparser SfM cloud is filled around its points (0: off)
   int max_gaussians = 0;          // hard ceiling for any strategy, incl. ADC (0: none)
   int max_image_mb = 0;           // decoded training images above this are an error (0: none)
   std::string init = "builtin";   // builtin | colmap | import | gt-oracle

@@ -100,6 +100,7 @@ void TrainingSession::init_fresh() {
   auto pts = dataset_.points;
   auto rgb = dataset_.colors;
   subsample_points(pts, rgb, growth_ceiling(), rng_);
+  top_up_points(pts, rgb, std::min<std::size_t>(std::size_t(std::max(0, config_.min_init_points)), growth_ceiling()), rng_);
   if (pts.empty()) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (const auto& v : dataset_.views) centre += v.T_wc_init.block<3, 1>(0, 3);

@@ -78,5 +78,45 @@ TEST(InitGaussians, SceneScaleIsRadiusOfCameraCentres) {
   EXPECT_NEAR(scene_scale(views), 2.2, 1e-12);
 }
 
+TEST(InitGaussians, TopUpFillsASparseCloudAroundItsPoints) {
+  // Two clusters 10 apart with spacing ~0.1: new points must stay near their cluster.
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<std::array<std::uint8_t, 3>> rgb;
+  for (int i = 0; i < 20; ++i) {
+    pts.emplace_back(0.1 * (i % 5), 0.1 * (i / 5), 0);
+    rgb.push_back({10, 20, 30});
+    pts.emplace_back(10 + 0.1 * (i % 5), 0.1 * (i / 5), 0);
+    rgb.push_back({200, 100, 50});
+  }
+  const auto original = pts;
+  Rng rng(3);
+  top_up_points(pts, rgb, 500, rng);
+  ASSERT_EQ(pts.size(), 500u);
+  ASSERT_EQ(rgb.size(), 500u);
+  for (std::size_t i = 0; i < original.size(); ++i) EXPECT_EQ(pts[i], original[i]);
+  int near_left = 0;
+  for (std::size_t i = original.size(); i < pts.size(); ++i) {
+    const bool left = pts[i].x() < 5;
+    near_left += left;
+    const Eigen::Vector3d centre = left ? Eigen::Vector3d(0.2, 0.15, 0) : Eigen::Vector3d(10.2, 0.15, 0);
+    EXPECT_LT((pts[i] - centre).norm(), 1.5) << i;  // within a few spacings of its cluster
+    EXPECT_EQ(rgb[i][0], left ? 10 : 200);          // the colour of the point it came from
+  }
+  EXPECT_GT(near_left, 150);  // both clusters are filled
+  EXPECT_LT(near_left, 310);
+  // Deterministic for a seed; a large enough or empty cloud is left alone.
+  std::vector<Eigen::Vector3d> again = original;
+  auto rgb2 = std::vector<std::array<std::uint8_t, 3>>(rgb.begin(), rgb.begin() + 40);
+  Rng rng2(3);
+  top_up_points(again, rgb2, 500, rng2);
+  EXPECT_EQ(again, pts);
+  top_up_points(again, rgb2, 100, rng2);
+  EXPECT_EQ(again.size(), 500u);
+  std::vector<Eigen::Vector3d> none;
+  std::vector<std::array<std::uint8_t, 3>> no_rgb;
+  top_up_points(none, no_rgb, 100, rng2);
+  EXPECT_TRUE(none.empty());
+}
+
 }  // namespace
 }  // namespace prism3d::train

@@ -43,7 +43,9 @@ TEST(TrainingSession, MaxGaussiansIsAHardCeiling) {
       s.run_iteration();
       ASSERT_LE(s.gaussians().size(), n0 / 2) << "iteration " << i;
     }
-    if (std::string(densify) == "mcmc") EXPECT_GE(s.gaussian_ceiling_iteration(), 1);
+    if (std::string(densify) == "mcmc") {
+      EXPECT_GE(s.gaussian_ceiling_iteration(), 1);
+    }
   }
 }
 
