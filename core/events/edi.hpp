@@ -79,6 +79,9 @@ struct EdiImageResult {
   io::Image image;          // same encoding as the input
   double c = 0;             // threshold used (estimated or fixed)
   double energy = 0;        // the §10.3 energy at c (computed also for a fixed c)
+  // The energy the estimate came from: options.energy, or kEventCorrelation when the far-gradient
+  // search ended at the bottom of the range.
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
   std::size_t events = 0;   // events inside the exposure
 };
 // One blurry image (encoded as options.srgb says) with the scene's event stream and its exposure.
@@ -92,6 +95,7 @@ struct EdiImage {
   io::Image image;          // pseudo-sharp, same encoding as images/
   double c = 0;
   double energy = 0;
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
   std::size_t events = 0;
   double exposure_s = 0;
 };

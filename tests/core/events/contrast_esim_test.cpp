@@ -94,5 +94,29 @@ TEST(ContrastSearch, FindsTheEsimThresholdOnSmallScenes) {
   EXPECT_NEAR(estimates[1], c_true, 0.04);  // the scene median, what `--c scene` uses
 }
 
+// A far-gradient minimum at the bottom of the search range is no estimate (strong motion leaves
+// almost no pixel without events near mid-exposure; strong-shake room at level 11: c = 0.10 on 18
+// of 20 images for a true 0.2): the estimate then comes from the event-correlation energy. On
+// this scene the far-gradient minimum is near 0.11: a range starting above it puts the minimum
+// at the bottom.
+TEST(ContrastSearch, FarMinimumAtTheRangeBottomFallsBackToCorrelation) {
+  const EsimScene s = make_esim_scene(0.2, 28, 25, 5);
+  EdiOptions opt;
+  opt.srgb = false;
+  opt.c_min = 0.05;
+  const auto interior = deblur_image(s.blurry, s.events, s.exposure, opt);
+  EXPECT_EQ(interior.energy_kind, ContrastEnergyKind::kFarGradient);
+  EXPECT_GT(interior.c, opt.c_min + 0.02);
+
+  opt.c_min = 0.15;
+  const auto fallback = deblur_image(s.blurry, s.events, s.exposure, opt);
+  EXPECT_EQ(fallback.energy_kind, ContrastEnergyKind::kEventCorrelation);
+  EdiOptions ncc = opt;
+  ncc.energy = ContrastEnergyKind::kEventCorrelation;
+  const auto direct = deblur_image(s.blurry, s.events, s.exposure, ncc);
+  EXPECT_EQ(fallback.c, direct.c);
+  EXPECT_EQ(fallback.image.data, direct.image.data);
+}
+
 }  // namespace
 }  // namespace prism3d::events
