@@ -20,8 +20,6 @@ bool better(const IncrementalReport& a, const IncrementalReport& b) {
 SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOptions& options,
                                        const FocalStartOptions& starts, FocalStartReport* report) {
   const double side = std::max(base.camera.width, base.camera.height);
-  std::vector<double> queue;
-  for (double k : starts.factors) queue.push_back(k * base.camera.f);
   std::vector<double> tried;
   auto seen = [&](double f) {
     return std::any_of(tried.begin(), tried.end(), [&](double t) { return std::abs(f - t) < starts.same_focal * t; });
@@ -61,8 +59,8 @@ SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOp
       have = true;
     }
   };
-  for (double f0 : queue)
-    if (!seen(f0)) run(f0);
+  for (double k : starts.factors)
+    if (!seen(k * base.camera.f)) run(k * base.camera.f);
   // The two-view start shapes the model more than the focal it ends at: start again from where
   // bundle adjustment took the best model, until that focal has been a start.
   for (int k = 0; k < starts.max_refined_starts && starts.retry_refined && have && !seen(best.camera.f); ++k)
