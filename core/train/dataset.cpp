@@ -61,7 +61,10 @@ ModelCamera pinhole_from(const math::CameraIntrinsics& c, const fs::path& where)
 // The image as the pinhole camera of the same focal length and principal point sees it, as
 // COLMAP's image_undistorter makes it (without cropping: edge pixels are repeated where the
 // lens saw nothing, a pixel or two for the distortion SfM estimates). COLMAP's pixel centres are
-// at +0.5, OpenCV's at integers: the principal point moves by half a pixel.
+// at +0.5, OpenCV's at integers: the principal point moves by half a pixel. Not
+// math::make_undistort_maps: that one crops to the valid rectangle and so changes the image size
+// and principal point, while deblur evaluation compares renders pixel for pixel with gt/sharp
+// at the original size; giving it a keep-size option would let the two share one map builder.
 io::Image undistort_image(const io::Image& image, const render::Camera& cam, const std::vector<double>& dist) {
   const cv::Matx33d K(cam.fx, 0, cam.cx - 0.5, 0, cam.fy, cam.cy - 0.5, 0, 0, 1);
   cv::Mat map_x, map_y;
