@@ -203,6 +203,15 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
     cpu::ProjectBackwardLanes lanes;
     const std::size_t end = std::min(n, (blk + 1) * kBlock);
     for (std::size_t i0 = blk * kBlock; i0 < end; i0 += cpu::kProjectLanes) {
+      // The SH rows (read, and their gradients read and written) are the bulk of the memory
+      // traffic here and compete with a dozen other streams: fetch the next group's ahead.
+      if (i0 + 2 * cpu::kProjectLanes <= end) {
+        const std::size_t r0 = std::size_t(kShRestCoeffs) * 3 * (i0 + cpu::kProjectLanes);
+        for (int b = 0; b < kShRestCoeffs * 3 * cpu::kProjectLanes; b += 16) {
+          __builtin_prefetch(&g.sh_rest[r0 + b]);
+          __builtin_prefetch(&grads.sh_rest[r0 + b], 1);
+        }
+      }
       uint32_t active = 0;
       for (int l = 0; l < cpu::kProjectLanes; ++l) {
         const std::size_t i = i0 + std::size_t(l);

@@ -131,15 +131,18 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
         basis[15] = V::mul(V::mul(V::set1(sh_c(splat::kC3[6])), x), V::sub(xx, V::mul(three, yy)));
       }
     }
-    alignas(64) float fr[L];
+    // Transposed whole before the vector loads: a vector load right after the scalar stores
+    // that fill it stalls on store forwarding. Lanes past count repeat the first record.
+    const int n_rest = 3 * (n_coeffs - 1);
+    alignas(64) float shr[45][L];
+    for (int l = 0; l < L; ++l) {
+      const int kk = lane0 + l < count ? lane0 + l : 0;
+      const float* row = in.sh_rest + (i0 + std::size_t(kk)) * 45;
+      for (int k = 0; k < n_rest; ++k) shr[k][l] = row[k];
+    }
     for (int k = 1; k < n_coeffs; ++k)
-      for (int ch = 0; ch < 3; ++ch) {
-        for (int l = 0; l < L; ++l) {
-          const int kk = lane0 + l < count ? lane0 + l : 0;
-          fr[l] = in.sh_rest[(i0 + std::size_t(kk)) * 45 + std::size_t(3 * (k - 1) + ch)];
-        }
-        col[ch] = V::fmadd(V::load(fr), basis[k], col[ch]);
-      }
+      for (int ch = 0; ch < 3; ++ch)
+        col[ch] = V::fmadd(V::load(shr[3 * (k - 1) + ch]), basis[k], col[ch]);
   }
   const F half = V::set1(0.5f);
 
