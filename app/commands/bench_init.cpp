@@ -27,6 +27,7 @@ struct Row {
   int registered = 0, total = 0;
   size_t points = 0;
   double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, seconds = 0, focal = 0;
+  int working_side = 0;  // builtin: longest side of the working images (px)
 };
 
 Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
@@ -94,10 +95,10 @@ void print_json(const Row& r) {
   std::printf(
       "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
-      "\"rot_err_max_deg\":%s,\"focal_px\":%s,\"seconds\":%s%s}\n",
+      "\"rot_err_max_deg\":%s,\"focal_px\":%s,\"working_side_px\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
-      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.focal).c_str(),
+      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.focal).c_str(), r.working_side,
       json_number(r.seconds, "%.2f").c_str(), r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
@@ -157,6 +158,7 @@ int bench_init(Args& a) {
         row.track_length = row.points ? double(obs) / row.points : 0;
         row.reproj_px = r.stats.mean_reprojection_error_px;
         row.focal = r.stats.focal_px;
+        row.working_side = r.stats.working_side_px;
         row.seconds = r.stats.seconds;
         fill_pose_errors(row, r.model, gt, verbose);
         if (!out_dir.empty()) {

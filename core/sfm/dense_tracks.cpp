@@ -81,15 +81,40 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   auto dis = cv::DISOpticalFlow::create(options.dis_preset);
   std::map<std::pair<int, int>, cv::Mat> flows;  // (from, to) -> flow
   std::vector<std::vector<int>> adjacent(n);
+  std::vector<PairFlow> computed;
   for (auto [a, b] : edges) {
-    if (a == b || a < 0 || b < 0 || a >= n || b >= n || flows.count({a, b})) continue;
-    PairFlow pf = compute_pair_flow(*dis, grey[a], grey[b]);
-    result.pairs.push_back({a, b, pf.consistent_fraction});
+    if (a == b || a < 0 || b < 0 || a >= n || b >= n) continue;
+    if (std::any_of(result.pairs.begin(), result.pairs.end(), [&](const PairReport& p) { return p.a == a && p.b == b; }))
+      continue;
+    computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
+    result.pairs.push_back({a, b, computed.back().consistent_fraction});
+  }
+  // A view whose best pair is far less consistent than the typical view's best is unrelated to
+  // the others (noise, another scene): at a low working resolution DIS still finds 20-30 %
+  // chance-consistent pixels there, enough for PnP to "register" it at a neighbour's pose.
+  // Real views under the heaviest blur stay above 0.6 x the median (docs/results.md, issue 6).
+  std::vector<double> best(n, 0.0);
+  for (const auto& p : result.pairs) best[p.a] = std::max(best[p.a], p.consistent_fraction),
+                                     best[p.b] = std::max(best[p.b], p.consistent_fraction);
+  std::vector<double> seen;
+  for (int i = 0; i < n; ++i)
+    if (best[i] > 0) seen.push_back(best[i]);
+  double median_best = 0;
+  if (!seen.empty()) {
+    std::nth_element(seen.begin(), seen.begin() + seen.size() / 2, seen.end());
+    median_best = seen[seen.size() / 2];
+  }
+  const double view_gate = options.min_view_consistency_ratio * median_best;
+  for (int i = 0; i < n; ++i)
+    if (best[i] < view_gate) result.unrelated_views.push_back(i);
+  for (size_t k = 0; k < computed.size(); ++k) {
+    const int a = result.pairs[k].a, b = result.pairs[k].b;
     // A pair whose flow is mostly inconsistent links unrelated views: its few "consistent"
     // pixels are chance agreements that would only seed outlier tracks.
-    if (pf.consistent_fraction < options.min_consistent_fraction) continue;
-    flows[{a, b}] = std::move(pf.forward);
-    flows[{b, a}] = std::move(pf.backward);
+    if (computed[k].consistent_fraction < options.min_consistent_fraction) continue;
+    if (best[a] < view_gate || best[b] < view_gate) continue;
+    flows[{a, b}] = std::move(computed[k].forward);
+    flows[{b, a}] = std::move(computed[k].backward);
   }
   for (const EdgeVerdict& v : verify_by_triangles(flows, edges, options.triangles)) {
     for (auto& p : result.pairs)

@@ -23,6 +23,8 @@ struct TrackingOptions {
                                  // strongly foreshortened surfaces such as floors)
   int min_track_length = 2;
   double min_consistent_fraction = 0.08;  // pairs with fewer FB-consistent pixels are dropped
+  double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median
+                                             // view's best pair is left out (unrelated image)
   TriangleCheckOptions triangles;         // loop verification of the remaining pairs
 };
 
@@ -38,6 +40,7 @@ struct TrackingResult {
   int flows = 0;                 // flow fields kept (two per edge)
   std::vector<PairReport> pairs; // every edge tried, in order
   double mean_fb_error = 0;      // over kept observations
+  std::vector<int> unrelated_views;  // views left out: their best pair is far below the others'
 };
 
 // grey: 8-bit single-channel images of one size (working resolution). edges: undirected image

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -178,17 +179,18 @@ std::vector<fs::path> scene_image_paths(const fs::path& scene) {
   return paths;
 }
 
-InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
-                              const InitOptions& options) {
+namespace {
+
+// One complete builtin reconstruction (tracking, focal starts, bundle adjustment) at the working
+// resolution whose longest side is max_side.
+InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                               const InitOptions& options, int max_side) {
   InitResult result;
   result.stats.method = "builtin";
   result.stats.total_images = static_cast<int>(images.size());
-  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
-  if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
   StageTimer timer(result.stats, options.quiet);
-  cv::setNumThreads(std::max(1, options.threads));
   const int W = images.front().width, H = images.front().height;
-  const WorkingImages work = to_working(images, options.max_side);
+  const WorkingImages work = to_working(images, max_side);
   timer.stage("prepare", std::to_string(images.size()) + " images at " + std::to_string(work.grey[0].cols) + "x" +
                              std::to_string(work.grey[0].rows));
 
@@ -224,6 +226,9 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
       line += buf;
     }
     timer.log(line);
+    for (int v : tracking.unrelated_views)
+      timer.log("view " + names[v] + " left out: its best pair is under " +
+                std::to_string(topt.min_view_consistency_ratio) + " x the consistency of the median view's");
   }
   timer.stage("tracking", std::to_string(edges.size()) + " pairs, " + std::to_string(tracking.flows) + " flows, " +
                               std::to_string(tracking.tracks.size()) + " tracks, mean FB error " +
@@ -267,8 +272,51 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
 
   result.model = to_colmap(state, work, names, W, H, options.camera_model);
   fill_model_stats(result);
+  result.stats.working_side_px = std::max(work.grey[0].cols, work.grey[0].rows);
   result.stats.seconds = timer.total();
   return result;
+}
+
+}  // namespace
+
+InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                              const InitOptions& options) {
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
+  cv::setNumThreads(std::max(1, options.threads));
+  const int n = static_cast<int>(images.size());
+  const int full_side = std::min(options.max_side, std::max(images.front().width, images.front().height));
+  InitResult best;
+  bool have = false;
+  std::exception_ptr first_error;
+  double seconds = 0;
+  auto attempt = [&](int side) {
+    try {
+      InitResult r = reconstruct_builtin(images, names, options, side);
+      seconds += r.stats.seconds;
+      if (!have || r.stats.registered_images > best.stats.registered_images) best = std::move(r), have = true;
+    } catch (const Error& e) {
+      if (!first_error) first_error = std::current_exception();
+      if (!options.quiet) std::fprintf(stderr, "[init] working side %d px: %s\n", side, e.what());
+    }
+  };
+  attempt(full_side);
+  // Under the heaviest blur a view can stay unregistered at full resolution while a smaller
+  // working resolution (the blur shrinks with it) registers it; at light blur the full
+  // resolution is the more accurate (docs/results.md, issue 6), so it is kept whenever it
+  // registers everything, and a smaller one only replaces it by registering more views.
+  int side = full_side;
+  for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
+    side = static_cast<int>(std::lround(side * 0.75));
+    if (side < 64) break;
+    if (!options.quiet)
+      std::fprintf(stderr, "[init] %d/%d views registered: again at working side %d px\n",
+                   have ? best.stats.registered_images : 0, n, side);
+    attempt(side);
+  }
+  if (!have) std::rethrow_exception(first_error);
+  best.stats.seconds = seconds;
+  return best;
 }
 
 InitResult initialize(const fs::path& scene, const InitOptions& options) {

@@ -28,6 +28,7 @@ struct InitOptions {
   double min_similarity = 0.5;        // ... when their thumbnail NCC reaches this
   int unordered_neighbours = 5;                           // most similar images per image
   int max_side = 640;               // working resolution (px, longest side)
+  int fallback_resolutions = 2;     // retries at 3/4 the working side while views stay unregistered
   int query_frames = 0;             // 0: every image seeds tracks where none reach yet
   int grid_spacing = 10;            // px at working resolution
   double fb_threshold_px = 1.0;     // at working resolution
@@ -56,6 +57,7 @@ struct InitStats {
   double focal_px = 0;                    // estimated focal (full resolution)
   int tracks = 0;                         // builtin: dense tracks kept
   double mean_fb_error_px = 0;            // builtin: at working resolution
+  int working_side_px = 0;                // builtin: longest side of the working images kept
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
   double seconds = 0;
 };

@@ -104,6 +104,7 @@ TEST(BuiltinSfm, SharpSequenceRegistersAllWithSmallPoseError) {
   EXPECT_LT(ape.relative_rmse, 0.02) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
   EXPECT_LT(max_relative_rotation_deg(r.model, s.names, s.views), 0.5);
   EXPECT_NEAR(r.stats.focal_px, kFocal, 0.05 * kFocal);
+  EXPECT_EQ(r.stats.working_side_px, kW);  // everything registered: no smaller resolution tried
   // Point colours come from the images: the room is never black.
   int dark = 0;
   for (const auto& [id, p] : r.model.points) dark += p.rgb[0] + p.rgb[1] + p.rgb[2] < 10;
@@ -178,6 +179,25 @@ TEST(BuiltinSfm, UnorderedShuffledImagesWithSimpleRadial) {
   EXPECT_NEAR(r.stats.focal_px, kFocal, 0.10 * kFocal);
   const auto ape = ape_of(r.model, s.names, s.views);
   EXPECT_LT(ape.relative_rmse, 0.03) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
+}
+
+// A view that no resolution can register (noise) makes the SfM try smaller working
+// resolutions; none registers more, so the full-resolution model stays, with its accuracy.
+TEST(BuiltinSfm, AnUnregistrableViewKeepsTheFullResolutionModel) {
+  const auto& s = sharp();
+  std::vector<io::Image> images = s.images;
+  std::vector<std::string> names = s.names;
+  io::Image noise = s.images[0];
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (float& v : noise.data) v = u(rng);
+  images.push_back(noise);
+  names.push_back("noise.png");
+  const InitResult r = initialize_builtin(images, names, quiet_options());
+  EXPECT_EQ(r.stats.registered_images, kViews);
+  EXPECT_EQ(r.stats.working_side_px, kW);
+  for (const auto& [id, img] : r.model.images) EXPECT_NE(img.name, "noise.png");
+  EXPECT_LT(ape_of(r.model, s.names, s.views).relative_rmse, 0.02);
 }
 
 TEST(BuiltinSfm, RejectsTooFewOrUnrelatedImages) {
