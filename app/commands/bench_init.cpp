@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
+#include "core/io/scene.hpp"
 #include "core/math/so3.hpp"
 #include "core/sfm/initialize.hpp"
 
@@ -28,6 +30,9 @@ struct Row {
   size_t points = 0;
   double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, seconds = 0, focal = 0;
   int working_side = 0;  // builtin: longest side of the working images (px)
+  // With gt/subframes.txt: the same APE against each exposure's mean pose, and the APE of those
+  // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
+  double ape_mean_rel = NAN, ape_floor_rel = NAN;
 };
 
 Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
@@ -38,12 +43,48 @@ Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
   return T;
 }
 
+// Each exposure's mean pose (eval::mean_pose of its sub-frames). Empty without sub-frames.
+std::map<std::string, Eigen::Matrix4d> exposure_mean_poses(const fs::path& scene) {
+  std::map<std::string, Eigen::Matrix4d> out;
+  const fs::path file = scene / "gt" / "subframes.txt";
+  if (!fs::exists(file)) return out;
+  for (const auto& [name, subs] : io::read_subframes(file)) {
+    std::vector<Eigen::Matrix4d> poses;
+    for (const auto& sp : subs) poses.push_back(sp.c2w);
+    if (!poses.empty()) out[name] = eval::mean_pose(poses);
+  }
+  return out;
+}
+
+// Sim(3) APE / radius of the named poses against the named reference poses (NaN under 3 pairs).
+double relative_ape(const std::map<std::string, Eigen::Matrix4d>& est, const std::map<std::string, Eigen::Matrix4d>& ref,
+                    double radius) {
+  std::vector<Eigen::Matrix4d> e, r;
+  for (const auto& [name, T] : est) {
+    const auto it = ref.find(name);
+    if (it == ref.end()) continue;
+    e.push_back(T), r.push_back(it->second);
+  }
+  if (e.size() < 3 || !(radius > 0)) return NAN;
+  return eval::compute_ape(e, r, eval::AlignMode::kSim3).translation.rmse / radius;
+}
+
 // Pose errors of `model` against the GT model, matched by image name. The radius is that of all
 // GT training cameras, so a model that drops images is not judged on a smaller scene.
-void fill_pose_errors(Row& row, const io::ColmapModel& model, const io::ColmapModel& gt, bool verbose) {
+void fill_pose_errors(Row& row, const io::ColmapModel& model, const io::ColmapModel& gt,
+                      const std::map<std::string, Eigen::Matrix4d>& exposure_means, bool verbose) {
   std::vector<Eigen::Vector3d> all_centres;
-  for (const auto& [id, img] : gt.images) all_centres.push_back(camera_to_world(img).topRightCorner<3, 1>());
+  std::map<std::string, Eigen::Matrix4d> gt_by_name, est_by_name;
+  for (const auto& [id, img] : gt.images) {
+    all_centres.push_back(camera_to_world(img).topRightCorner<3, 1>());
+    gt_by_name[img.name] = camera_to_world(img);
+  }
   const double radius = eval::scene_radius(all_centres);
+  for (const auto& [id, img] : model.images) est_by_name[img.name] = camera_to_world(img);
+  if (!exposure_means.empty()) {
+    row.ape_mean_rel = relative_ape(est_by_name, exposure_means, radius);
+    row.ape_floor_rel = relative_ape(exposure_means, gt_by_name, radius);
+  }
   std::vector<Eigen::Matrix4d> est, ref;
   std::vector<std::string> names;
   for (const auto& [id, img] : model.images) {
@@ -95,10 +136,12 @@ void print_json(const Row& r) {
   std::printf(
       "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
-      "\"rot_err_max_deg\":%s,\"focal_px\":%s,\"working_side_px\":%d,\"seconds\":%s%s}\n",
+      "\"rot_err_max_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,\"focal_px\":%s,"
+      "\"working_side_px\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
-      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.focal).c_str(), r.working_side,
+      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.ape_mean_rel).c_str(),
+      json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
       json_number(r.seconds, "%.2f").c_str(), r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
@@ -140,6 +183,7 @@ int bench_init(Args& a) {
     const fs::path gt_dir = fs::path(scene) / "gt" / "sparse";
     if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
     const io::ColmapModel gt = io::read_colmap_model(gt_dir);
+    const auto exposure_means = exposure_mean_poses(scene);
     for (const std::string& method : methods) {
       Row row;
       row.scene = fs::path(scene).filename().string();
@@ -160,7 +204,7 @@ int bench_init(Args& a) {
         row.focal = r.stats.focal_px;
         row.working_side = r.stats.working_side_px;
         row.seconds = r.stats.seconds;
-        fill_pose_errors(row, r.model, gt, verbose);
+        fill_pose_errors(row, r.model, gt, exposure_means, verbose);
         if (!out_dir.empty()) {
           const fs::path dir = fs::path(out_dir) / (row.scene + "_" + method);
           io::write_colmap_model_binary(r.model, dir);
@@ -172,13 +216,15 @@ int bench_init(Args& a) {
       rows.push_back(row);
     }
   }
-  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %8s\n", "scene", "method", "reg", "points", "track",
-              "reproj", "APE/rad%", "rot_mean", "rot_max", "seconds");
+  // APE/mean%: against the exposure-mean poses; floor%: those against the mid-exposure GT.
+  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %10s %7s %8s\n", "scene", "method", "reg", "points", "track",
+              "reproj", "APE/rad%", "rot_mean", "rot_max", "APE/mean%", "floor%", "seconds");
   for (const Row& r : rows)
-    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %8.1f%s\n", r.scene.c_str(), r.method.c_str(),
+    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %10s %7s %8.1f%s\n", r.scene.c_str(), r.method.c_str(),
                 r.registered, r.total, r.points, cell(r.track_length, "%.2f").c_str(),
                 cell(r.reproj_px, "%.3f").c_str(), cell(100 * r.ape_rel, "%.3f").c_str(),
-                cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(), r.seconds,
+                cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(),
+                cell(100 * r.ape_mean_rel, "%.3f").c_str(), cell(100 * r.ape_floor_rel, "%.3f").c_str(), r.seconds,
                 r.error.empty() ? "" : "  (failed)");
   return 0;
 }

@@ -1,6 +1,8 @@
 // APE, rotation error and the both-directions sub-frame comparison.
 #include "core/eval/pose_error.hpp"
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -159,6 +161,20 @@ DirectionalApeResult compute_ape_both_directions(const std::vector<std::vector<E
   const auto est = flatten(est_subframes, rev);
   out.ape = ape_with_alignment(est, gt, sim);
   out.reversed = rev;
+  return out;
+}
+
+Eigen::Matrix4d mean_pose(std::span<const Eigen::Matrix4d> T_wc) {
+  if (T_wc.empty()) throw Error("mean_pose: no poses");
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& T : T_wc) sum += T.topLeftCorner<3, 3>(), c += T.topRightCorner<3, 1>();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+  Eigen::Matrix4d out = Eigen::Matrix4d::Identity();
+  out.topLeftCorner<3, 3>() = U * svd.matrixV().transpose();
+  out.topRightCorner<3, 1>() = c / static_cast<double>(T_wc.size());
   return out;
 }
 

@@ -48,4 +48,9 @@ DirectionalApeResult compute_ape_both_directions(const std::vector<std::vector<E
                                                  const std::vector<std::vector<Eigen::Matrix4d>>& gt_subframes,
                                                  AlignMode mode = AlignMode::kSim3, bool per_exposure = true);
 
+// Mean of camera-to-world poses: mean centre and chordal mean rotation (the rotation nearest to
+// the sum of the rotation matrices). For the sub-frames of one exposure this is the pose a blurry
+// image shows, its intensities being the exposure's average. Throws prism3d::Error when empty.
+Eigen::Matrix4d mean_pose(std::span<const Eigen::Matrix4d> T_wc);
+
 }  // namespace prism3d::eval

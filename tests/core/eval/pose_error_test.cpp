@@ -137,5 +137,27 @@ TEST(PoseError, BothDirectionsPicksTheReversedExposures) {
   EXPECT_THROW(compute_ape_both_directions(bad, gt), Error);
 }
 
+// Rotations about one axis by angles a_i: the chordal mean is the rotation by
+// atan2(sum sin a_i, sum cos a_i); the centre is the plain mean.
+TEST(MeanPose, ChordalMeanOfRotationsAboutOneAxis) {
+  const double angles[] = {0.0, 0.1, 0.5};
+  std::vector<Eigen::Matrix4d> poses;
+  double s = 0, c = 0;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(angles[i], Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
+    T.topRightCorner<3, 1>() = Eigen::Vector3d(i, 2.0 * i, -1.0);
+    poses.push_back(T);
+    s += std::sin(angles[i]), c += std::cos(angles[i]);
+  }
+  const Eigen::Matrix4d m = mean_pose(poses);
+  const Eigen::Matrix3d expect = Eigen::AngleAxisd(std::atan2(s, c), Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
+  EXPECT_LT(rotation_error_deg(m.topLeftCorner<3, 3>(), expect), 1e-9);
+  EXPECT_LT((m.topRightCorner<3, 1>() - Eigen::Vector3d(1, 2, -1)).norm(), 1e-12);
+  const double det = m.topLeftCorner<3, 3>().determinant();
+  EXPECT_NEAR(det, 1.0, 1e-12);
+  EXPECT_THROW(mean_pose(std::vector<Eigen::Matrix4d>{}), Error);
+}
+
 }  // namespace
 }  // namespace prism3d::eval
