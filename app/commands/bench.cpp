@@ -130,31 +130,6 @@ double time_ms(F&& fn) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The host's speed drifts by 30 % or more over an hour (shared machine, no steal time shown), so
-// every configuration also times this fixed single-thread workload: compute in L2 plus a stream
-// through 32 MB. Timings taken at different moments compare through the ratio to it. Keep it
-// unchanged, or figures of earlier sessions stop comparing.
-double speed_probe_ms() {
-  static std::vector<float> small(1 << 14), big(std::size_t(8) << 20);
-  for (std::size_t i = 0; i < small.size(); ++i) small[i] = float(i % 97) * 0.01f;
-  for (std::size_t i = 0; i < big.size(); ++i) big[i] = float(i % 31);
-  std::vector<double> t;
-  volatile float sink = 0;
-  for (int r = 0; r < 7; ++r)
-    t.push_back(time_ms([&] {
-      float acc = 0;
-      for (int pass = 0; pass < 48; ++pass)
-        for (float& v : small) {
-          v = std::fma(v, 0.999f, 1e-3f);
-          acc += std::exp(-v);
-        }
-      for (float v : big) acc += v;
-      sink = acc;
-    }));
-  (void)sink;
-  return median(t);
-}
-
 int bench_raster(Args& a) {
   const auto sizes = split_list(a.get_or("sizes", "256x192,512x384,1024x768"));
   const auto counts = split_list(a.get_or("counts", "4k,100k,300k"));
@@ -191,7 +166,6 @@ int bench_raster(Args& a) {
         render::GaussianGrads grads;
         grads.resize(g.size());
         grads.set_zero();
-        const double probe = speed_probe_ms();
         std::vector<double> fwd, fwd_bwd, bwd_only, cpu_fwd_bwd;
         for (int r = 0; r < runs + 2; ++r) {
           render::Render out;
@@ -226,10 +200,10 @@ int bench_raster(Args& a) {
             "\"forward_backward_ms\":%.2f,\"forward_backward_cpu_ms\":%.2f,"
             "\"forward_min_ms\":%.2f,\"forward_backward_min_ms\":%.2f,\"forward_backward_cpu_min_ms\":%.2f,"
             "\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
-            "\"peak_rss_mb\":%.1f,\"speed_probe_ms\":%.2f}\n",
+            "\"peak_rss_mb\":%.1f}\n",
             w, h, n, threads, rast.uses_avx512() ? "avx512" : "avx2", degree, runs, median(fwd),
             median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd),
-            minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0, probe);
+            minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
         std::fflush(stdout);
       }
     }
@@ -264,9 +238,7 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per co
                  "                            [--isa auto|avx2|avx512]\n"
                  "  Renders a fixed seeded room-like scene; prints median forward,\n"
                  "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
-                 "  times, peak RSS and speed_probe_ms (a fixed single-thread workload: timings\n"
-                 "  of different moments compare through their ratio to it). On a shared\n"
-                 "  machine set OMP_WAIT_POLICY=passive.\n"
+                 "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
                  "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
                  "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
                  "  Seconds per training iteration (median, min) at each number of virtual views.\n"
