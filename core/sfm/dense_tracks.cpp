@@ -84,10 +84,13 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   std::vector<PairFlow> computed;
   for (auto [a, b] : edges) {
     if (a == b || a < 0 || b < 0 || a >= n || b >= n) continue;
-    if (std::any_of(result.pairs.begin(), result.pairs.end(), [&](const PairReport& p) { return p.a == a && p.b == b; }))
+    if (std::any_of(result.pairs.begin(), result.pairs.end(),
+                    [&](const PairReport& p) { return (p.a == a && p.b == b) || (p.a == b && p.b == a); }))
       continue;
     computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
     result.pairs.push_back({a, b, computed.back().consistent_fraction});
+    if (computed.back().consistent_fraction < options.min_consistent_fraction)
+      computed.back().forward.release(), computed.back().backward.release();  // not used below
   }
   // A view whose best pair is far less consistent than the typical view's best is unrelated to
   // the others (noise, another scene): at a low working resolution DIS still finds 20-30 %
