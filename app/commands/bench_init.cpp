@@ -164,6 +164,7 @@ int bench_init(Args& a) {
   sfm::InitOptions base;
   base.threads = a.get_int("threads", base.threads);
   base.max_side = a.get_int("max-side", base.max_side);
+  base.fallback_resolutions = a.get_int("resolution-retries", base.fallback_resolutions);
   base.focal_px = a.get_double("focal", 0);  // a diagnostic: is a failure the focal search's?
   base.refine_focal = !a.flag("fix-focal");
   const std::string graph = a.get_or("view-graph", "sequential");

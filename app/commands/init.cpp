@@ -44,6 +44,7 @@ int run_init(app::Args& a) {
     throw app::UsageError("--view-graph: expected sequential or unordered, got '" + graph + "'");
   if (const auto s = a.get("offsets")) o.sequence_offsets = parse_offsets(*s);
   o.max_side = a.get_int("max-side", o.max_side);
+  o.fallback_resolutions = a.get_int("resolution-retries", o.fallback_resolutions);
   o.query_frames = a.get_int("query-frames", o.query_frames);
   o.grid_spacing = a.get_int("grid", o.grid_spacing);
   o.fb_threshold_px = a.get_double("fb-threshold", o.fb_threshold_px);
@@ -70,6 +71,7 @@ int run_init(app::Args& a) {
   a.finish();
   if (!out) throw app::UsageError("--out SPARSE is required");
   if (o.max_side < 32) throw app::UsageError("--max-side must be at least 32");
+  if (o.fallback_resolutions < 0) throw app::UsageError("--resolution-retries must be >= 0");
   if (o.grid_spacing < 2) throw app::UsageError("--grid must be at least 2");
 
   sfm::InitResult r;
@@ -107,6 +109,8 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --view-graph sequential|unordered  name-order sequence (default) or photo set\n"
                  "  --offsets 1,2,3     sequence pairs (k, k+d)\n"
                  "  --max-side 640      working resolution (px)\n"
+                 "  --resolution-retries 2  while views stay unregistered, again at 3/4 the working\n"
+                 "                      side (kept only if it registers more views); 0: never\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"
