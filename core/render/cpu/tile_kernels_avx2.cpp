@@ -49,10 +49,6 @@ struct Avx2 {
   }
   static void reduce8(const F* v, float* out) { reduce8_256(v, out); }
   static F lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
-  // base[45 l] for lane l: one coefficient of 8 consecutive Gaussians' SH rest rows.
-  static F gather45(const float* base) {
-    return _mm256_i32gather_ps(base, _mm256_setr_epi32(0, 45, 90, 135, 180, 225, 270, 315), 4);
-  }
   static M first_lanes(int n) {
     return _mm256_castsi256_ps(
         _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));

@@ -62,12 +62,6 @@ struct Avx512 {
     return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   }
   static M first_lanes(int n) { return n >= 16 ? M(0xffff) : M((1u << n) - 1u); }
-  // base[45 l] for lane l: one coefficient of 16 consecutive Gaussians' SH rest rows.
-  static F gather45(const float* base) {
-    const __m512i idx = _mm512_mullo_epi32(
-        _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), _mm512_set1_epi32(45));
-    return _mm512_i32gather_ps(idx, base, 4);
-  }
   static float reduce(F v) { return _mm512_reduce_add_ps(v); }
   static F exp_neg(F s) {
     const F x = _mm512_max_ps(_mm512_sub_ps(_mm512_setzero_ps(), s), _mm512_set1_ps(-87.f));
