@@ -9,7 +9,6 @@ void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved
                             int lane0) {
   using F = typename V::F;
   using M = typename V::M;
-  constexpr int L = V::L;
   auto ld = [&](const float* row) { return V::load(row + lane0); };
   auto st = [&](float* row, F v) { V::store(row + lane0, v); };
   auto c = [](double x) { return V::set1(float(x)); };

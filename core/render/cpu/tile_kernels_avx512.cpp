@@ -8,6 +8,8 @@
 
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positives in avx512fintrin.h
 #pragma GCC diagnostic ignored "-Wuninitialized"
+// The kernels' local lambdas return vectors; they are inlined and never cross an ABI boundary.
+#pragma GCC diagnostic ignored "-Wpsabi"
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma,avx2")
 
