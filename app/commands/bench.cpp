@@ -247,7 +247,9 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per co
                  "                            [--view-graph sequential|unordered]\n"
                  "                            [--focal F [--fix-focal]] [--out DIR] [--verbose]\n"
                  "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
-                 "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.",
+                 "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"
+                 "  With SCENE/gt/subframes.txt also the APE against each exposure's mean pose and\n"
+                 "  the floor (those mean poses against the mid-exposure GT).",
                  [](Args& a) -> int {
                    const std::string what = a.positional(0, "benchmark name");
                    auto it = benches().find(what);
