@@ -43,72 +43,84 @@ Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
   return T;
 }
 
-// Each exposure's mean pose (eval::mean_pose of its sub-frames). Empty without sub-frames.
-std::map<std::string, Eigen::Matrix4d> exposure_mean_poses(const fs::path& scene) {
-  std::map<std::string, Eigen::Matrix4d> out;
-  const fs::path file = scene / "gt" / "subframes.txt";
-  if (!fs::exists(file)) return out;
-  for (const auto& [name, subs] : io::read_subframes(file)) {
-    std::vector<Eigen::Matrix4d> poses;
-    for (const auto& sp : subs) poses.push_back(sp.c2w);
-    if (!poses.empty()) out[name] = eval::mean_pose(poses);
-  }
-  return out;
-}
+using NamedPoses = std::vector<std::pair<std::string, Eigen::Matrix4d>>;  // camera-to-world
 
-// Sim(3) APE / radius of the named poses against the named reference poses (NaN under 3 pairs).
-double relative_ape(const std::map<std::string, Eigen::Matrix4d>& est, const std::map<std::string, Eigen::Matrix4d>& ref,
-                    double radius) {
-  std::vector<Eigen::Matrix4d> e, r;
+// What every method of a scene is judged against, read once per scene.
+struct GtPoses {
+  std::map<std::string, Eigen::Matrix4d> mid;            // gt/sparse: the mid-exposure poses
+  std::map<std::string, Eigen::Matrix4d> exposure_mean;  // eval::mean_pose of gt/subframes.txt
+  double radius = 0;  // of all GT training cameras, so a model that drops images is not judged
+                      // on a smaller scene
+  double floor_rel = NAN;  // exposure-mean poses against the mid-exposure ones
+};
+
+struct Matched {
+  std::vector<std::string> names;
+  std::vector<Eigen::Matrix4d> est, ref;
+};
+
+Matched match_by_name(const NamedPoses& est, const std::map<std::string, Eigen::Matrix4d>& ref) {
+  Matched m;
   for (const auto& [name, T] : est) {
     const auto it = ref.find(name);
     if (it == ref.end()) continue;
-    e.push_back(T), r.push_back(it->second);
+    m.names.push_back(name), m.est.push_back(T), m.ref.push_back(it->second);
   }
-  if (e.size() < 3 || !(radius > 0)) return NAN;
-  return eval::compute_ape(e, r, eval::AlignMode::kSim3).translation.rmse / radius;
+  return m;
 }
 
-// Pose errors of `model` against the GT model, matched by image name. The radius is that of all
-// GT training cameras, so a model that drops images is not judged on a smaller scene.
-void fill_pose_errors(Row& row, const io::ColmapModel& model, const io::ColmapModel& gt,
-                      const std::map<std::string, Eigen::Matrix4d>& exposure_means, bool verbose) {
-  std::vector<Eigen::Vector3d> all_centres;
-  std::map<std::string, Eigen::Matrix4d> gt_by_name, est_by_name;
+// Sim(3) APE / radius (NaN under 3 pairs).
+double relative_ape(const Matched& m, double radius) {
+  if (m.est.size() < 3 || !(radius > 0)) return NAN;
+  return eval::compute_ape(m.est, m.ref, eval::AlignMode::kSim3).translation.rmse / radius;
+}
+
+GtPoses load_gt_poses(const fs::path& scene, const io::ColmapModel& gt) {
+  GtPoses g;
+  std::vector<Eigen::Vector3d> centres;
   for (const auto& [id, img] : gt.images) {
-    all_centres.push_back(camera_to_world(img).topRightCorner<3, 1>());
-    gt_by_name[img.name] = camera_to_world(img);
+    g.mid[img.name] = camera_to_world(img);
+    centres.push_back(g.mid[img.name].topRightCorner<3, 1>());
   }
-  const double radius = eval::scene_radius(all_centres);
-  for (const auto& [id, img] : model.images) est_by_name[img.name] = camera_to_world(img);
-  if (!exposure_means.empty()) {
-    row.ape_mean_rel = relative_ape(est_by_name, exposure_means, radius);
-    row.ape_floor_rel = relative_ape(exposure_means, gt_by_name, radius);
+  g.radius = eval::scene_radius(centres);
+  const fs::path file = scene / "gt" / "subframes.txt";
+  if (!fs::exists(file)) return g;
+  NamedPoses means;
+  for (const auto& [name, subs] : io::read_subframes(file)) {
+    std::vector<Eigen::Matrix4d> poses;
+    for (const auto& sp : subs) poses.push_back(sp.c2w);
+    if (poses.empty()) continue;
+    g.exposure_mean[name] = eval::mean_pose(poses);
+    means.emplace_back(name, g.exposure_mean[name]);
   }
-  std::vector<Eigen::Matrix4d> est, ref;
-  std::vector<std::string> names;
-  for (const auto& [id, img] : model.images) {
-    const io::ColmapImage* g = io::find_image_by_name(gt, img.name);
-    if (!g) continue;
-    names.push_back(img.name);
-    est.push_back(camera_to_world(img));
-    ref.push_back(camera_to_world(*g));
+  g.floor_rel = relative_ape(match_by_name(means, g.mid), g.radius);
+  return g;
+}
+
+// Pose errors of `model` against the GT poses, matched by image name.
+void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt, bool verbose) {
+  NamedPoses poses;
+  for (const auto& [id, img] : model.images) poses.emplace_back(img.name, camera_to_world(img));
+  if (!gt.exposure_mean.empty()) {
+    row.ape_mean_rel = relative_ape(match_by_name(poses, gt.exposure_mean), gt.radius);
+    row.ape_floor_rel = gt.floor_rel;
   }
-  if (est.size() < 3 || !(radius > 0)) return;
-  const eval::ApeResult ape = eval::compute_ape(est, ref, eval::AlignMode::kSim3);
-  row.ape_rel = ape.translation.rmse / radius;
+  const Matched m = match_by_name(poses, gt.mid);
+  if (m.est.size() < 3 || !(gt.radius > 0)) return;
+  const eval::ApeResult ape = eval::compute_ape(m.est, m.ref, eval::AlignMode::kSim3);
+  row.ape_rel = ape.translation.rmse / gt.radius;
   row.rot_mean = ape.rotation_deg.mean;
   row.rot_max = ape.rotation_deg.max;
-  for (size_t i = 0; verbose && i < est.size(); ++i) {
-    const Eigen::Matrix4d T = ape.alignment.apply_pose(est[i]);
-    const Eigen::Matrix3d rel_est = est[i].topLeftCorner<3, 3>().transpose() * est[0].topLeftCorner<3, 3>();
-    const Eigen::Matrix3d rel_gt = ref[i].topLeftCorner<3, 3>().transpose() * ref[0].topLeftCorner<3, 3>();
-    std::fprintf(stderr, "  relative rotation to %s: est %.2f gt %.2f deg, error %.3f\n", names[0].c_str(),
+  for (size_t i = 0; verbose && i < m.est.size(); ++i) {
+    const Eigen::Matrix4d T = ape.alignment.apply_pose(m.est[i]);
+    const Eigen::Matrix3d rel_est = m.est[i].topLeftCorner<3, 3>().transpose() * m.est[0].topLeftCorner<3, 3>();
+    const Eigen::Matrix3d rel_gt = m.ref[i].topLeftCorner<3, 3>().transpose() * m.ref[0].topLeftCorner<3, 3>();
+    std::fprintf(stderr, "  relative rotation to %s: est %.2f gt %.2f deg, error %.3f\n", m.names[0].c_str(),
                  eval::rotation_error_deg(rel_est, Eigen::Matrix3d::Identity()),
                  eval::rotation_error_deg(rel_gt, Eigen::Matrix3d::Identity()), eval::rotation_error_deg(rel_est, rel_gt));
-    std::fprintf(stderr, "  %s: centre error %.4f (radius %.3f), rotation error %.3f deg\n", names[i].c_str(),
-                 (T.topRightCorner<3, 1>() - ref[i].topRightCorner<3, 1>()).norm(), radius,
-                 eval::rotation_error_deg(T.topLeftCorner<3, 3>(), ref[i].topLeftCorner<3, 3>()));
+    std::fprintf(stderr, "  %s: centre error %.4f (radius %.3f), rotation error %.3f deg\n", m.names[i].c_str(),
+                 (T.topRightCorner<3, 1>() - m.ref[i].topRightCorner<3, 1>()).norm(), gt.radius,
+                 eval::rotation_error_deg(T.topLeftCorner<3, 3>(), m.ref[i].topLeftCorner<3, 3>()));
   }
 }
 
@@ -183,8 +195,7 @@ int bench_init(Args& a) {
   for (const std::string& scene : scenes) {
     const fs::path gt_dir = fs::path(scene) / "gt" / "sparse";
     if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
-    const io::ColmapModel gt = io::read_colmap_model(gt_dir);
-    const auto exposure_means = exposure_mean_poses(scene);
+    const GtPoses gt = load_gt_poses(scene, io::read_colmap_model(gt_dir));
     for (const std::string& method : methods) {
       Row row;
       row.scene = fs::path(scene).filename().string();
@@ -205,7 +216,7 @@ int bench_init(Args& a) {
         row.focal = r.stats.focal_px;
         row.working_side = r.stats.working_side_px;
         row.seconds = r.stats.seconds;
-        fill_pose_errors(row, r.model, gt, exposure_means, verbose);
+        fill_pose_errors(row, r.model, gt, verbose);
         if (!out_dir.empty()) {
           const fs::path dir = fs::path(out_dir) / (row.scene + "_" + method);
           io::write_colmap_model_binary(r.model, dir);

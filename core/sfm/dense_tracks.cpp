@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <queue>
+#include <set>
 
 namespace prism3d::sfm {
 namespace {
@@ -62,6 +63,29 @@ std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions
   return pts;
 }
 
+// A view whose best pair is far less consistent than the typical view's best is unrelated to
+// the others (noise, another scene): at a low working resolution DIS still finds 20-30 %
+// chance-consistent pixels there, enough for PnP to "register" it at a neighbour's pose.
+// Real views under the heaviest blur stay above 0.6 x the median (docs/results.md, issue 6).
+std::vector<bool> unrelated_views(const std::vector<PairReport>& pairs, int n, double ratio) {
+  std::vector<double> best(n, 0.0);
+  for (const auto& p : pairs) {
+    best[p.a] = std::max(best[p.a], p.consistent_fraction);
+    best[p.b] = std::max(best[p.b], p.consistent_fraction);
+  }
+  std::vector<double> seen;
+  for (double b : best)
+    if (b > 0) seen.push_back(b);
+  double median = 0;
+  if (!seen.empty()) {
+    std::nth_element(seen.begin(), seen.begin() + seen.size() / 2, seen.end());
+    median = seen[seen.size() / 2];
+  }
+  std::vector<bool> out(n);
+  for (int i = 0; i < n; ++i) out[i] = best[i] < ratio * median;
+  return out;
+}
+
 }  // namespace
 
 double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, const cv::Point2f& p,
@@ -81,41 +105,25 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   auto dis = cv::DISOpticalFlow::create(options.dis_preset);
   std::map<std::pair<int, int>, cv::Mat> flows;  // (from, to) -> flow
   std::vector<std::vector<int>> adjacent(n);
-  std::vector<PairFlow> computed;
+  std::vector<PairFlow> computed;  // one per result.pairs entry
+  std::set<std::pair<int, int>> done;
   for (auto [a, b] : edges) {
     if (a == b || a < 0 || b < 0 || a >= n || b >= n) continue;
-    if (std::any_of(result.pairs.begin(), result.pairs.end(),
-                    [&](const PairReport& p) { return (p.a == a && p.b == b) || (p.a == b && p.b == a); }))
-      continue;
+    if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
     computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
     result.pairs.push_back({a, b, computed.back().consistent_fraction});
     if (computed.back().consistent_fraction < options.min_consistent_fraction)
       computed.back().forward.release(), computed.back().backward.release();  // not used below
   }
-  // A view whose best pair is far less consistent than the typical view's best is unrelated to
-  // the others (noise, another scene): at a low working resolution DIS still finds 20-30 %
-  // chance-consistent pixels there, enough for PnP to "register" it at a neighbour's pose.
-  // Real views under the heaviest blur stay above 0.6 x the median (docs/results.md, issue 6).
-  std::vector<double> best(n, 0.0);
-  for (const auto& p : result.pairs) best[p.a] = std::max(best[p.a], p.consistent_fraction),
-                                     best[p.b] = std::max(best[p.b], p.consistent_fraction);
-  std::vector<double> seen;
+  const std::vector<bool> unrelated = unrelated_views(result.pairs, n, options.min_view_consistency_ratio);
   for (int i = 0; i < n; ++i)
-    if (best[i] > 0) seen.push_back(best[i]);
-  double median_best = 0;
-  if (!seen.empty()) {
-    std::nth_element(seen.begin(), seen.begin() + seen.size() / 2, seen.end());
-    median_best = seen[seen.size() / 2];
-  }
-  const double view_gate = options.min_view_consistency_ratio * median_best;
-  for (int i = 0; i < n; ++i)
-    if (best[i] < view_gate) result.unrelated_views.push_back(i);
+    if (unrelated[i]) result.unrelated_views.push_back(i);
   for (size_t k = 0; k < computed.size(); ++k) {
     const int a = result.pairs[k].a, b = result.pairs[k].b;
     // A pair whose flow is mostly inconsistent links unrelated views: its few "consistent"
     // pixels are chance agreements that would only seed outlier tracks.
-    if (computed[k].consistent_fraction < options.min_consistent_fraction) continue;
-    if (best[a] < view_gate || best[b] < view_gate) continue;
+    if (result.pairs[k].consistent_fraction < options.min_consistent_fraction) continue;
+    if (unrelated[a] || unrelated[b]) continue;
     flows[{a, b}] = std::move(computed[k].forward);
     flows[{b, a}] = std::move(computed[k].backward);
   }
