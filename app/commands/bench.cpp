@@ -244,7 +244,7 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per co
                  "  Seconds per training iteration (median, min) at each number of virtual views.\n"
                  "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap]\n"
                  "                            [--threads 2] [--max-side 640] [--resolution-retries 2]\n"
-                 "                            [--view-graph sequential|unordered]\n"
+                 "                            [--view-graph sequential|unordered] [--no-fine-refit]\n"
                  "                            [--focal F [--fix-focal]] [--out DIR] [--verbose]\n"
                  "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
                  "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"

@@ -103,6 +103,7 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   const int n = static_cast<int>(grey.size());
   if (n < 2) return result;
   auto dis = cv::DISOpticalFlow::create(options.dis_preset);
+  if (options.dis_finest_scale >= 0) dis->setFinestScale(options.dis_finest_scale);
   std::map<std::pair<int, int>, cv::Mat> flows;  // (from, to) -> flow
   std::vector<std::vector<int>> adjacent(n);
   std::vector<PairFlow> computed;  // one per result.pairs entry

@@ -21,6 +21,7 @@ struct TrackingOptions {
   double relative_cell_gradient = 0.2;  // ... and cells below this fraction of the median cell
   int dis_preset = 2;            // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
                                  // strongly foreshortened surfaces such as floors)
+  int dis_finest_scale = -1;     // finest pyramid level DIS computes (0: full resolution; -1: the preset's)
   int min_track_length = 2;
   double min_consistent_fraction = 0.08;  // pairs with fewer FB-consistent pixels are dropped
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median

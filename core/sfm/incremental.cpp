@@ -348,6 +348,57 @@ int filter_reprojection(SfmState& state, double max_px, double min_angle_deg) {
   return dropped;
 }
 
+namespace {
+
+// Rounds of bundle adjustment and reprojection filtering at each threshold of filter_px until
+// stable, registering views that become registrable, then the report of the final model.
+IncrementalReport refine_until_stable(SfmState& state, const IncrementalOptions& options, int* ba_mark) {
+  IncrementalReport report;
+  for (double px : options.filter_px) {
+    for (int round = 0; round < options.max_refine_rounds; ++round) {
+      const BundleReport r = bundle_adjust(state, options.bundle);
+      int dropped = filter_reprojection(state, px, options.min_tri_angle_deg);
+      // Bundle adjustment can also carry a weakly held camera away: deregister, register again.
+      for (int image : far_cameras(state, options.max_centre_jump)) {
+        state.poses[image].registered = false;  // its observations stay, for the new PnP
+        ++dropped;
+        say(options, "deregistered image " + std::to_string(image) + ": far from every other camera after adjustment");
+      }
+      const int added_points = triangulate_missing(state, check_with(options, px));
+      const int added_images = register_remaining(state, options, ba_mark);
+      std::ostringstream line;
+      line << "refine " << px << " px round " << round + 1 << ": rms " << r.initial_rms_px << " -> "
+           << r.final_rms_px << " px, f " << state.camera.f << ", dropped " << dropped << " obs, +" << added_points
+           << " points, +" << added_images << " images";
+      say(options, line.str());
+      if (added_images == 0 && dropped + added_points <= 0.005 * r.residuals) break;
+    }
+  }
+  bundle_adjust(state, options.bundle);
+  filter_reprojection(state, options.filter_px.back(), options.min_tri_angle_deg);
+
+  double sum = 0, sq = 0;
+  for (const auto& p : state.poses) report.registered += p.registered;
+  for (const auto& track : state.tracks) {
+    if (!track.has_point) continue;
+    ++report.points;
+    for (const auto& o : track.obs) {
+      if (!o.inlier || !state.poses[o.image].registered) continue;
+      const double e = reprojection_error(state, track, o);
+      sum += e;
+      sq += e * e;
+      ++report.observations;
+    }
+  }
+  if (report.observations) {
+    report.mean_error_px = sum / report.observations;
+    report.rms_error_px = std::sqrt(sq / report.observations);
+  }
+  return report;
+}
+
+}  // namespace
+
 IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOptions& options) {
   IncrementalReport report;
   // RANSAC draws from OpenCV's thread-local RNG: seeding it makes a pass depend on its inputs
@@ -385,47 +436,22 @@ IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOpti
   int ba_mark = 2;
   register_remaining(state, options, &ba_mark);
 
-  for (double px : options.filter_px) {
-    for (int round = 0; round < options.max_refine_rounds; ++round) {
-      const BundleReport r = bundle_adjust(state, options.bundle);
-      int dropped = filter_reprojection(state, px, options.min_tri_angle_deg);
-      // Bundle adjustment can also carry a weakly held camera away: deregister, register again.
-      for (int image : far_cameras(state, options.max_centre_jump)) {
-        state.poses[image].registered = false;  // its observations stay, for the new PnP
-        ++dropped;
-        say(options, "deregistered image " + std::to_string(image) + ": far from every other camera after adjustment");
-      }
-      const int added_points = triangulate_missing(state, check_with(options, px));
-      const int added_images = register_remaining(state, options, &ba_mark);
-      std::ostringstream line;
-      line << "refine " << px << " px round " << round + 1 << ": rms " << r.initial_rms_px << " -> "
-           << r.final_rms_px << " px, f " << state.camera.f << ", dropped " << dropped << " obs, +" << added_points
-           << " points, +" << added_images << " images";
-      say(options, line.str());
-      if (added_images == 0 && dropped + added_points <= 0.005 * r.residuals) break;
-    }
-  }
-  bundle_adjust(state, options.bundle);
-  filter_reprojection(state, options.filter_px.back(), options.min_tri_angle_deg);
+  IncrementalReport refined = refine_until_stable(state, options, &ba_mark);
+  refined.init_a = report.init_a;
+  refined.init_b = report.init_b;
+  refined.init_inliers = report.init_inliers;
+  refined.init_median_angle_deg = report.init_median_angle_deg;
+  return refined;
+}
 
-  double sum = 0, sq = 0;
-  for (const auto& p : state.poses) report.registered += p.registered;
-  for (const auto& track : state.tracks) {
-    if (!track.has_point) continue;
-    ++report.points;
-    for (const auto& o : track.obs) {
-      if (!o.inlier || !state.poses[o.image].registered) continue;
-      const double e = reprojection_error(state, track, o);
-      sum += e;
-      sq += e * e;
-      ++report.observations;
-    }
-  }
-  if (report.observations) {
-    report.mean_error_px = sum / report.observations;
-    report.rms_error_px = std::sqrt(sq / report.observations);
-  }
-  return report;
+IncrementalReport refit_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options) {
+  state.tracks = std::move(tracks);
+  for (auto& t : state.tracks) t.has_point = false;
+  triangulate_missing(state, check_with(options, options.filter_px.front()));
+  int registered = 0;
+  for (const auto& p : state.poses) registered += p.registered;
+  int ba_mark = std::max(2, registered);
+  return refine_until_stable(state, options, &ba_mark);
 }
 
 }  // namespace prism3d::sfm

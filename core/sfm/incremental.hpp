@@ -46,6 +46,10 @@ struct IncrementalReport {
 // prism3d::Error when no initial pair can be found.
 IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOptions& options);
 
+// Replaces state's tracks by `tracks` (same images, e.g. from more precise flow), triangulates them
+// at the current poses and refines the model with them as reconstruct_incremental's last stage does.
+IncrementalReport refit_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options);
+
 // Focal length (px, working resolution) that lets the essential matrices of the `pairs` pairs
 // with most common tracks explain the most correspondences within px: without EXIF, a default
 // focal length far from the truth sends the initial two-view geometry into a wrong minimum

@@ -262,13 +262,36 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   }
   FocalStartReport passes;
   state = reconstruct_from_focal_starts(state, iopt, starts, &passes);
-  const IncrementalReport& rep = passes.best;
+  IncrementalReport rep = passes.best;
   if (passes.passes > 1)
     timer.log("kept the model started from focal " + std::to_string(passes.start_focal * 0.5 * (work.sx + work.sy)) +
               " px (full resolution) of " + std::to_string(passes.passes) + " starts");
   timer.stage("reconstruction", std::to_string(rep.registered) + "/" + std::to_string(n) + " images, " +
                                     std::to_string(rep.points) + " points, mean error " +
                                     std::to_string(rep.mean_error_px) + " px (working resolution)");
+  if (options.fine_flow_refit) {
+    // DIS stops at half resolution by default: robust under heavy blur, but at light blur tracks
+    // from full-resolution flow are twice as precise (forward level 1: median error at the GT
+    // poses 0.31 -> 0.18 px), while under heavy blur they are noisier and start the incremental
+    // stage in wrong minima. So they only refit the finished model, and the refit is kept when it
+    // explains its tracks clearly better, which is how the two track sets' noise shows without GT
+    // (levels 1: 0.67-0.69 x the mean error; level 7: 0.997 x, and there the refit was worse).
+    TrackingOptions fine = topt;
+    fine.dis_finest_scale = 0;
+    TrackingResult fine_tracks = track_dense(work.grey, edges, fine);
+    SfmState refit = state;
+    const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
+    const bool better = r.registered >= rep.registered && r.observations > 0 &&
+                        r.mean_error_px < options.fine_refit_max_error_ratio * rep.mean_error_px;
+    timer.stage("fine refit", std::string(better ? "kept" : "not kept") + ": " + std::to_string(r.registered) +
+                                  " images, mean error " + std::to_string(r.mean_error_px) + " px vs " +
+                                  std::to_string(rep.mean_error_px) + " px");
+    if (better) {
+      state = std::move(refit);
+      rep = r;
+      result.stats.fine_refit = true;
+    }
+  }
 
   result.model = to_colmap(state, work, names, W, H, options.camera_model);
   fill_model_stats(result);

@@ -33,6 +33,8 @@ struct InitOptions {
   int grid_spacing = 10;            // px at working resolution
   double fb_threshold_px = 1.0;     // at working resolution
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
+  bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
+  double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
   double focal_px = 0;              // full resolution; 0: EXIF, else 1.2 * max(W, H)
   bool refine_focal = true;
   math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
@@ -58,6 +60,7 @@ struct InitStats {
   int tracks = 0;                         // builtin: dense tracks kept
   double mean_fb_error_px = 0;            // builtin: at working resolution
   int working_side_px = 0;                // builtin: longest side of the working images kept
+  bool fine_refit = false;                // builtin: the model was refit with full-resolution flow tracks
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
   double seconds = 0;
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 
@@ -198,6 +199,27 @@ TEST(BuiltinSfm, AnUnregistrableViewKeepsTheFullResolutionModel) {
   EXPECT_EQ(r.stats.working_side_px, kW);
   for (const auto& [id, img] : r.model.images) EXPECT_NE(img.name, "noise.png");
   EXPECT_LT(ape_of(r.model, s.names, s.views).relative_rmse, 0.02);
+}
+
+// Sharp images: tracks from full-resolution flow explain the model better than the default
+// half-resolution flow's, so the refit is kept, and it must bring the poses closer to the truth.
+TEST(BuiltinSfm, FullResolutionRefitIsKeptOnSharpImagesAndImprovesPoses) {
+  const auto& s = sharp();
+  InitOptions o = quiet_options();
+  o.fine_flow_refit = false;
+  const InitResult coarse = initialize_builtin(s.images, s.names, o);
+  o.fine_flow_refit = true;
+  const InitResult fine = initialize_builtin(s.images, s.names, o);
+  EXPECT_FALSE(coarse.stats.fine_refit);
+  ASSERT_TRUE(fine.stats.fine_refit);
+  EXPECT_EQ(fine.stats.registered_images, kViews);
+  EXPECT_LT(fine.stats.mean_reprojection_error_px, coarse.stats.mean_reprojection_error_px);
+  const double ape_coarse = ape_of(coarse.model, s.names, s.views).relative_rmse;
+  const double ape_fine = ape_of(fine.model, s.names, s.views).relative_rmse;
+  std::printf("relative APE: half-resolution flow %.4f %%, refit %.4f %%\n", 100 * ape_coarse, 100 * ape_fine);
+  EXPECT_LT(ape_fine, 0.8 * ape_coarse);
+  EXPECT_LT(max_relative_rotation_deg(fine.model, s.names, s.views),
+            max_relative_rotation_deg(coarse.model, s.names, s.views));
 }
 
 TEST(BuiltinSfm, RejectsTooFewOrUnrelatedImages) {
