@@ -98,7 +98,7 @@ double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, c
 }
 
 TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
-                           const TrackingOptions& options) {
+                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed) {
   TrackingResult result;
   const int n = static_cast<int>(grey.size());
   if (n < 2) return result;
@@ -128,7 +128,9 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
     flows[{a, b}] = std::move(computed[k].forward);
     flows[{b, a}] = std::move(computed[k].backward);
   }
-  for (const EdgeVerdict& v : verify_by_triangles(flows, edges, options.triangles)) {
+  for (EdgeVerdict v : verify_by_triangles(flows, edges, options.triangles)) {
+    if (v.kept && v.score < options.triangles.min_score && guessed.count({std::min(v.a, v.b), std::max(v.a, v.b)}))
+      v.kept = false;  // an unconfirmed guess
     for (auto& p : result.pairs)
       if (p.a == v.a && p.b == v.b) p.triangle_score = v.score, p.kept = v.kept;
     if (!v.kept) {

@@ -4,6 +4,7 @@
 // frames are carried along the edges of a view graph; forward-backward consistency of every hop
 // is the per-observation confidence (the role of VGGSfM's track variance).
 #include <opencv2/core.hpp>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -45,9 +46,12 @@ struct TrackingResult {
 };
 
 // grey: 8-bit single-channel images of one size (working resolution). edges: undirected image
-// pairs along which flow is computed; tracks can cross several edges.
+// pairs along which flow is computed; tracks can cross several edges. guessed: those of the
+// edges (a < b) that are only guesses (loop closures by image similarity): they are kept only
+// when a triangle of flows confirms them, since a scene seen from opposite sides (an orbit
+// around an object on a checker floor before a brick wall) looks alike and flows consistently.
 TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
-                           const TrackingOptions& options);
+                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed = {});
 
 // Forward-backward error of a flow pair at point p (px, OpenCV pixel-index convention); +inf when
 // p + forward(p) leaves the image.

@@ -8,6 +8,7 @@
 #include <exception>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "core/common/error.hpp"
 #include "core/io/scene.hpp"
@@ -195,13 +196,18 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
                              std::to_string(work.grey[0].rows));
 
   std::vector<std::pair<int, int>> edges;
+  std::set<std::pair<int, int>> guessed;  // loop closures by similarity, to be confirmed
   const int n = static_cast<int>(images.size());
   const cv::Mat similarity = thumbnail_similarity(work.grey);
   if (options.view_graph == ViewGraphMode::kSequential) {
     // Name order, plus the most similar views elsewhere in the sequence (loop closures: a path
     // around a scene comes back to where it started).
     edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
+    std::set<std::pair<int, int>> in_order;
+    for (auto [a, b] : edges) in_order.insert({std::min(a, b), std::max(a, b)});
     const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
+    for (auto [a, b] : extra)
+      if (!in_order.count({std::min(a, b), std::max(a, b)})) guessed.insert({std::min(a, b), std::max(a, b)});
     edges.insert(edges.end(), extra.begin(), extra.end());
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -214,7 +220,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   topt.grid_spacing = options.grid_spacing;
   topt.fb_threshold = options.fb_threshold_px;
   topt.dis_preset = options.dis_preset;
-  TrackingResult tracking = track_dense(work.grey, edges, topt);
+  TrackingResult tracking = track_dense(work.grey, edges, topt, guessed);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
   if (!options.quiet) {
@@ -278,7 +284,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     // (levels 1: 0.67-0.69 x the mean error; level 7: 0.997 x, and there the refit was worse).
     TrackingOptions fine = topt;
     fine.dis_finest_scale = 0;
-    TrackingResult fine_tracks = track_dense(work.grey, edges, fine);
+    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, guessed);
     SfmState refit = state;
     const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
     const bool better = r.registered >= rep.registered && r.observations > 0 &&

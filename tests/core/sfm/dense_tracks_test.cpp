@@ -54,6 +54,34 @@ TEST(DenseTracks, FollowTheTrueProjectionsWithFbConfidence) {
   EXPECT_LT(errors[errors.size() * 9 / 10], 1.0);
 }
 
+// A guessed edge (loop closure by similarity) that no triangle of flows confirms is not used,
+// while the same edge given as a sequence edge is: with offsets {1} plus (0, 3), no third view
+// is linked to both 0 and 3.
+TEST(DenseTracks, AGuessedEdgeNeedsATriangleToBeKept) {
+  constexpr int W = 160, H = 120, n = 5;
+  test::SyntheticRoom room;
+  const auto views = test::sweep_views(n);
+  std::vector<cv::Mat> grey;
+  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, W, H, 170, 2)));
+  auto edges = sequential_pairs(n, {1});
+  edges.emplace_back(0, 3);
+  auto verdict = [](const TrackingResult& r) {
+    for (const auto& p : r.pairs)
+      if (p.a == 0 && p.b == 3) return p;
+    return PairReport{};
+  };
+  TrackingOptions o;
+  o.query_frames = 1;
+  const TrackingResult trusted = track_dense(grey, edges, o);
+  const TrackingResult guessed = track_dense(grey, edges, o, {{0, 3}});
+  ASSERT_EQ(verdict(trusted).a, 0);
+  EXPECT_GT(verdict(trusted).consistent_fraction, o.min_consistent_fraction);
+  EXPECT_EQ(verdict(trusted).triangle_score, -1);
+  EXPECT_TRUE(verdict(trusted).kept);
+  EXPECT_FALSE(verdict(guessed).kept);
+  EXPECT_EQ(guessed.flows, trusted.flows - 2);
+}
+
 TEST(DenseTracks, ForwardBackwardErrorOfConsistentAndInconsistentFlows) {
   cv::Mat fwd(20, 20, CV_16SC2, cv::Scalar(3 * 32, -2 * 32)), bwd(20, 20, CV_16SC2, cv::Scalar(-3 * 32, 2 * 32));
   cv::Point2f moved;
