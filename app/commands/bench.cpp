@@ -217,6 +217,8 @@ int bench_raster(Args& a) {
 int bench_train(Args& a);
 // In bench_init.cpp.
 int bench_init(Args& a);
+// In bench_tracks.cpp.
+int bench_tracks(Args& a);
 
 namespace {
 
@@ -225,13 +227,14 @@ const std::map<std::string, std::function<int(Args&)>>& benches() {
       {"raster", bench_raster},
       {"train", bench_train},
       {"init", bench_init},
+      {"tracks", bench_tracks},
   };
   return kBenches;
 }
 
 }  // namespace
 
-PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per configuration",
+PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON line per configuration",
                  "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
                  "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
                  "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
@@ -249,7 +252,12 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init); one JSON line per co
                  "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
                  "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"
                  "  With SCENE/gt/subframes.txt also the APE against each exposure's mean pose and\n"
-                 "  the floor (those mean poses against the mid-exposure GT).",
+                 "  the floor (those mean poses against the mid-exposure GT).\n"
+                 "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--threads 2] [--max-side 640]\n"
+                 "  The builtin SfM's flow tracks (half- and full-resolution DIS) against the GT poses\n"
+                 "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
+                 "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
+                 "  started at the GT poses (what the tracks alone make of the right answer).",
                  [](Args& a) -> int {
                    const std::string what = a.positional(0, "benchmark name");
                    auto it = benches().find(what);

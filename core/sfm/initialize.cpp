@@ -182,6 +182,42 @@ std::vector<fs::path> scene_image_paths(const fs::path& scene) {
 
 namespace {
 
+struct ViewGraph {
+  std::vector<std::pair<int, int>> edges;
+  std::set<std::pair<int, int>> guessed;  // loop closures by similarity (a < b), to be confirmed
+};
+
+ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions& options) {
+  ViewGraph g;
+  const int n = static_cast<int>(grey.size());
+  const cv::Mat similarity = thumbnail_similarity(grey);
+  if (options.view_graph == ViewGraphMode::kSequential) {
+    // Name order, plus the most similar views elsewhere in the sequence (loop closures: a path
+    // around a scene comes back to where it started).
+    g.edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
+    std::set<std::pair<int, int>> in_order;
+    for (auto [a, b] : g.edges) in_order.insert({std::min(a, b), std::max(a, b)});
+    const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
+    for (auto [a, b] : extra)
+      if (!in_order.count({std::min(a, b), std::max(a, b)})) g.guessed.insert({std::min(a, b), std::max(a, b)});
+    g.edges.insert(g.edges.end(), extra.begin(), extra.end());
+    std::sort(g.edges.begin(), g.edges.end());
+    g.edges.erase(std::unique(g.edges.begin(), g.edges.end()), g.edges.end());
+  } else {
+    g.edges = similarity_pairs(similarity, options.unordered_neighbours);
+  }
+  return g;
+}
+
+TrackingOptions builtin_tracking_options(const InitOptions& options) {
+  TrackingOptions t;
+  t.query_frames = options.query_frames;
+  t.grid_spacing = options.grid_spacing;
+  t.fb_threshold = options.fb_threshold_px;
+  t.dis_preset = options.dis_preset;
+  return t;
+}
+
 // One complete builtin reconstruction (tracking, focal starts, bundle adjustment) at the working
 // resolution whose longest side is max_side.
 InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
@@ -195,32 +231,12 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   timer.stage("prepare", std::to_string(images.size()) + " images at " + std::to_string(work.grey[0].cols) + "x" +
                              std::to_string(work.grey[0].rows));
 
-  std::vector<std::pair<int, int>> edges;
-  std::set<std::pair<int, int>> guessed;  // loop closures by similarity, to be confirmed
   const int n = static_cast<int>(images.size());
-  const cv::Mat similarity = thumbnail_similarity(work.grey);
-  if (options.view_graph == ViewGraphMode::kSequential) {
-    // Name order, plus the most similar views elsewhere in the sequence (loop closures: a path
-    // around a scene comes back to where it started).
-    edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
-    std::set<std::pair<int, int>> in_order;
-    for (auto [a, b] : edges) in_order.insert({std::min(a, b), std::max(a, b)});
-    const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
-    for (auto [a, b] : extra)
-      if (!in_order.count({std::min(a, b), std::max(a, b)})) guessed.insert({std::min(a, b), std::max(a, b)});
-    edges.insert(edges.end(), extra.begin(), extra.end());
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  } else {
-    edges = similarity_pairs(similarity, options.unordered_neighbours);
-  }
+  const ViewGraph graph = builtin_view_graph(work.grey, options);
+  const auto& edges = graph.edges;
   timer.stage("view graph", std::to_string(edges.size()) + " pairs");
-  TrackingOptions topt;
-  topt.query_frames = options.query_frames;
-  topt.grid_spacing = options.grid_spacing;
-  topt.fb_threshold = options.fb_threshold_px;
-  topt.dis_preset = options.dis_preset;
-  TrackingResult tracking = track_dense(work.grey, edges, topt, guessed);
+  const TrackingOptions topt = builtin_tracking_options(options);
+  TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
   if (!options.quiet) {
@@ -284,7 +300,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     // (levels 1: 0.67-0.69 x the mean error; level 7: 0.997 x, and there the refit was worse).
     TrackingOptions fine = topt;
     fine.dis_finest_scale = 0;
-    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, guessed);
+    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed);
     SfmState refit = state;
     const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
     const bool better = r.registered >= rep.registered && r.observations > 0 &&
@@ -307,6 +323,23 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
 }
 
 }  // namespace
+
+BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOptions& options,
+                             bool full_resolution_flow) {
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  cv::setNumThreads(std::max(1, options.threads));
+  const WorkingImages work = to_working(images, std::min(options.max_side, std::max(images[0].width, images[0].height)));
+  const ViewGraph graph = builtin_view_graph(work.grey, options);
+  TrackingOptions t = builtin_tracking_options(options);
+  if (full_resolution_flow) t.dis_finest_scale = 0;
+  BuiltinTracks out;
+  out.tracks = track_dense(work.grey, graph.edges, t, graph.guessed).tracks;
+  out.width = work.grey[0].cols;
+  out.height = work.grey[0].rows;
+  out.sx = work.sx;
+  out.sy = work.sy;
+  return out;
+}
 
 InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
                               const InitOptions& options) {

@@ -12,6 +12,7 @@
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
 #include "core/math/camera_models.hpp"
+#include "core/sfm/sfm_state.hpp"
 
 namespace prism3d::sfm {
 
@@ -79,6 +80,17 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
 
 // The images SCENE/images (or SCENE itself when it holds images directly), name order.
 std::vector<std::filesystem::path> scene_image_paths(const std::filesystem::path& scene);
+
+// The builtin SfM's flow tracks (its view graph and tracking options; with full_resolution_flow
+// DIS runs down to full resolution, as for the fine refit) at the working resolution, for
+// diagnostics: `prism3d bench tracks` holds them against GT poses.
+struct BuiltinTracks {
+  std::vector<SfmTrack> tracks;  // COLMAP pixel convention, working resolution
+  int width = 0, height = 0;     // working resolution
+  double sx = 1, sy = 1;         // full resolution = working * s
+};
+BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOptions& options,
+                             bool full_resolution_flow);
 
 // "builtin" | "colmap" | "import"; throws prism3d::Error otherwise.
 InitMethod parse_init_method(const std::string& name);

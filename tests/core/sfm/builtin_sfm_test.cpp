@@ -14,6 +14,7 @@
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/math/so3.hpp"
+#include "core/sfm/geometry.hpp"
 #include "core/sfm/initialize.hpp"
 #include "synthetic_room.hpp"
 
@@ -220,6 +221,35 @@ TEST(BuiltinSfm, FullResolutionRefitIsKeptOnSharpImagesAndImprovesPoses) {
   EXPECT_LT(ape_fine, 0.8 * ape_coarse);
   EXPECT_LT(max_relative_rotation_deg(fine.model, s.names, s.views),
             max_relative_rotation_deg(coarse.model, s.names, s.views));
+}
+
+// Median reprojection residual (px) of the tracks triangulated at the true poses.
+double residual_at_truth(const BuiltinTracks& bt, const std::vector<test::PinholeView>& views) {
+  SfmState state;
+  state.camera = {kFocal / bt.sx, bt.width / 2.0, bt.height / 2.0, 0, bt.width, bt.height};
+  for (const auto& v : views) state.poses.push_back({math::so3_log<double>(v.R), v.t, true});
+  std::vector<double> r;
+  for (SfmTrack t : bt.tracks)
+    if (t.obs.size() >= 3 && triangulate_track(state, t, {0.0, 1e9}))
+      for (const auto& o : t.obs) r.push_back(reprojection_error(state, t, o));
+  if (r.empty()) return 1e9;
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  return r[r.size() / 2];
+}
+
+// Why the fine refit exists: DIS run to full resolution follows the true projections of sharp
+// images more closely than the default half-resolution flow.
+TEST(BuiltinSfm, FullResolutionFlowTracksAreCloserToTheTruth) {
+  const auto& s = sharp();
+  const BuiltinTracks half = builtin_tracks(s.images, quiet_options(), false);
+  const BuiltinTracks full = builtin_tracks(s.images, quiet_options(), true);
+  ASSERT_GT(half.tracks.size(), 100u);
+  ASSERT_GT(full.tracks.size(), 100u);
+  EXPECT_EQ(full.width, kW);
+  const double rh = residual_at_truth(half, s.views), rf = residual_at_truth(full, s.views);
+  std::printf("median residual at the true poses: half-resolution flow %.3f px, full %.3f px\n", rh, rf);
+  EXPECT_LT(rh, 0.5);
+  EXPECT_LT(rf, 0.85 * rh);
 }
 
 TEST(BuiltinSfm, RejectsTooFewOrUnrelatedImages) {

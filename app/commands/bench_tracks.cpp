@@ -1,0 +1,173 @@
+// `prism3d bench tracks SCENE...`: the builtin SfM's flow tracks held against the GT poses of
+// synth scene folders, to tell track errors from reconstruction errors. Per scene and flow
+// resolution (DIS to half resolution, the default tracking; to full resolution, the fine refit's):
+// the reprojection residuals of every track triangulated at the GT poses, and where the builtin's
+// own refinement stage (bundle adjustment and filtering, as after registration) takes the model
+// when it starts at the GT poses: if that model is far from GT, no better search can help, the
+// tracks themselves point elsewhere.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/args.hpp"
+#include "core/common/error.hpp"
+#include "core/eval/pose_error.hpp"
+#include "core/io/colmap_model.hpp"
+#include "core/io/scene.hpp"
+#include "core/math/so3.hpp"
+#include "core/sfm/geometry.hpp"
+#include "core/sfm/incremental.hpp"
+#include "core/sfm/initialize.hpp"
+
+namespace prism3d::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct GtView {
+  Eigen::Matrix3d R;  // world -> camera
+  Eigen::Vector3d t;
+};
+
+Eigen::Matrix4d camera_to_world(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R.transpose();
+  T.topRightCorner<3, 1>() = -R.transpose() * t;
+  return T;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+struct Row {
+  std::string scene, flow;
+  size_t tracks = 0, observations = 0;
+  double median_px = NAN, p90_px = NAN;  // full-resolution px
+  int refit_registered = 0, refit_observations = 0;
+  double refit_error_px = NAN, refit_ape_rel = NAN, refit_rot_deg = NAN, refit_focal = NAN, gt_focal = NAN;
+};
+
+Row measure(const std::string& scene, bool full_flow, const std::vector<io::Image>& images,
+            const std::vector<GtView>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
+  Row row;
+  row.scene = fs::path(scene).filename().string();
+  row.flow = full_flow ? "full" : "half";
+  sfm::BuiltinTracks bt = sfm::builtin_tracks(images, o, full_flow);
+  const double s = 0.5 * (bt.sx + bt.sy);
+  sfm::SfmState state;
+  state.camera.width = bt.width;
+  state.camera.height = bt.height;
+  state.camera.f = cam.params.at(0) / s;
+  state.camera.cx = bt.width / 2.0;
+  state.camera.cy = bt.height / 2.0;
+  row.gt_focal = cam.params.at(0);
+  state.poses.resize(gt.size());
+  for (size_t i = 0; i < gt.size(); ++i) {
+    state.poses[i].rotation = math::so3_log<double>(gt[i].R);
+    state.poses[i].translation = gt[i].t;
+    state.poses[i].registered = true;
+  }
+  std::vector<double> residuals;
+  const sfm::TriangulationCheck any{0.0, std::numeric_limits<double>::infinity()};
+  for (sfm::SfmTrack track : bt.tracks) {
+    if (track.obs.size() < 3 || !sfm::triangulate_track(state, track, any)) continue;
+    ++row.tracks;
+    for (const auto& ob : track.obs) residuals.push_back(sfm::reprojection_error(state, track, ob) * s);
+  }
+  row.observations = residuals.size();
+  row.median_px = quantile(residuals, 0.5);
+  row.p90_px = quantile(residuals, 0.9);
+
+  const sfm::IncrementalReport r = sfm::refit_with_tracks(state, std::move(bt.tracks), sfm::IncrementalOptions{});
+  row.refit_registered = r.registered;
+  row.refit_observations = r.observations;
+  row.refit_error_px = r.mean_error_px * s;
+  row.refit_focal = state.camera.f * s;
+  std::vector<Eigen::Matrix4d> est, ref;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    if (!state.poses[i].registered) continue;
+    est.push_back(camera_to_world(math::so3_exp<double>(state.poses[i].rotation), state.poses[i].translation));
+    ref.push_back(camera_to_world(gt[i].R, gt[i].t));
+  }
+  if (est.size() >= 3) {
+    const eval::ApeResult ape = eval::compute_ape(est, ref, eval::AlignMode::kSim3);
+    row.refit_ape_rel = ape.relative_rmse;
+    row.refit_rot_deg = ape.rotation_deg.mean;
+  }
+  return row;
+}
+
+}  // namespace
+
+int bench_tracks(Args& a) {
+  std::vector<std::string> scenes(a.positionals().begin() + 1, a.positionals().end());
+  sfm::InitOptions o;
+  o.threads = a.get_int("threads", o.threads);
+  o.max_side = a.get_int("max-side", o.max_side);
+  o.quiet = true;
+  const std::string against = a.get_or("gt", "mid");
+  a.finish();
+  if (scenes.empty()) throw UsageError("bench tracks: give at least one scene folder");
+  if (against != "mid" && against != "mean") throw UsageError("--gt must be mid or mean");
+
+  std::vector<Row> rows;
+  for (const std::string& scene : scenes) {
+    const fs::path gt_dir = fs::path(scene) / "gt" / "sparse";
+    if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
+    const io::ColmapModel model = io::read_colmap_model(gt_dir);
+    if (model.cameras.empty()) throw Error(gt_dir.string() + ": no camera");
+    std::map<std::string, GtView> by_name;
+    for (const auto& [id, img] : model.images)
+      by_name[img.name] = {math::quaternion_to_rotation<double>(img.qvec), img.tvec};
+    if (against == "mean") {
+      const fs::path file = fs::path(scene) / "gt" / "subframes.txt";
+      if (!fs::exists(file)) throw Error(scene + ": --gt mean needs " + file.string());
+      for (const auto& [name, subs] : io::read_subframes(file)) {
+        std::vector<Eigen::Matrix4d> poses;
+        for (const auto& sp : subs) poses.push_back(sp.c2w);
+        if (poses.empty() || !by_name.count(name)) continue;
+        const Eigen::Matrix4d M = eval::mean_pose(poses);
+        const Eigen::Matrix3d R = M.topLeftCorner<3, 3>().transpose();
+        by_name[name] = {R, -R * M.topRightCorner<3, 1>()};
+      }
+    }
+    std::vector<io::Image> images;
+    std::vector<GtView> gt;
+    for (const auto& p : sfm::scene_image_paths(scene)) {
+      const auto it = by_name.find(p.filename().string());
+      if (it == by_name.end()) throw Error(p.string() + ": not in " + gt_dir.string());
+      images.push_back(io::read_image(p));
+      gt.push_back(it->second);
+    }
+    for (bool full : {false, true}) {
+      const Row r = measure(scene, full, images, gt, model.cameras.begin()->second, o);
+      std::printf(
+          "{\"bench\":\"tracks\",\"scene\":\"%s\",\"flow\":\"%s\",\"gt\":\"%s\",\"tracks\":%zu,\"observations\":%zu,"
+          "\"residual_median_px\":%.4f,\"residual_p90_px\":%.4f,\"refit_registered\":%d,\"refit_observations\":%d,"
+          "\"refit_mean_error_px\":%.4f,\"refit_ape_rel\":%.5f,\"refit_rot_mean_deg\":%.4f,\"refit_focal_px\":%.2f,"
+          "\"gt_focal_px\":%.2f}\n",
+          r.scene.c_str(), r.flow.c_str(), against.c_str(), r.tracks, r.observations, r.median_px, r.p90_px,
+          r.refit_registered, r.refit_observations, r.refit_error_px, r.refit_ape_rel, r.refit_rot_deg, r.refit_focal,
+          r.gt_focal);
+      std::fflush(stdout);
+      rows.push_back(r);
+    }
+  }
+  std::printf("\n%-14s %4s %6s %8s %8s | %5s %6s %7s %9s %8s %8s\n", "scene", "flow", "tracks", "med px", "p90 px",
+              "reg", "obs", "err px", "APE/rad%", "rot deg", "focal");
+  for (const auto& r : rows)
+    std::printf("%-14s %4s %6zu %8.3f %8.3f | %5d %6d %7.3f %9.3f %8.3f %8.1f\n", r.scene.c_str(), r.flow.c_str(),
+                r.tracks, r.median_px, r.p90_px, r.refit_registered, r.refit_observations, r.refit_error_px,
+                100 * r.refit_ape_rel, r.refit_rot_deg, r.refit_focal);
+  return 0;
+}
+
+}  // namespace prism3d::app
