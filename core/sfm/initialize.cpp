@@ -284,7 +284,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   }
   FocalStartReport passes;
   state = reconstruct_from_focal_starts(state, iopt, starts, &passes);
-  IncrementalReport rep = passes.best;
+  const IncrementalReport& rep = passes.best;
   if (passes.passes > 1)
     timer.log("kept the model started from focal " + std::to_string(passes.start_focal * 0.5 * (work.sx + work.sy)) +
               " px (full resolution) of " + std::to_string(passes.passes) + " starts");
@@ -310,7 +310,6 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
                                   std::to_string(rep.mean_error_px) + " px");
     if (better) {
       state = std::move(refit);
-      rep = r;
       result.stats.fine_refit = true;
     }
   }
