@@ -60,7 +60,9 @@ TEST(FlowVerification, RemovesTheEdgeThatBreaksItsTriangles) {
   for (const auto& v : verdicts) {
     const bool wrong = v.a == 0 && v.b == 2;
     EXPECT_EQ(v.kept, !wrong) << v.a << "-" << v.b << " score " << v.score;
-    if (!wrong) EXPECT_GT(v.score, 0.9);
+    if (!wrong) {
+      EXPECT_GT(v.score, 0.9);
+    }
   }
 }
 
