@@ -90,10 +90,11 @@ int run_init(app::Args& a) {
     io::write_colmap_model_binary(r.model, *out);
   std::printf(
       "{\"scene\": \"%s\", \"method\": \"%s\", \"registered\": %d, \"images\": %d, \"points\": %zu, "
-      "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"fine_refit\": %s, \"seconds\": %.2f, "
-      "\"out\": \"%s\"}\n",
+      "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"fine_refit\": %s, "
+      "\"seconds\": %.2f, \"out\": \"%s\"}\n",
       scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
-      r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px, r.stats.fine_refit ? "true" : "false", r.stats.seconds, out->c_str());
+      r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px,
+      r.stats.fine_refit ? "true" : "false", r.stats.seconds, out->c_str());
   return r.stats.registered_images >= 2 ? 0 : 1;
 }
 

@@ -327,7 +327,8 @@ BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOpt
                              bool full_resolution_flow) {
   if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
   cv::setNumThreads(std::max(1, options.threads));
-  const WorkingImages work = to_working(images, std::min(options.max_side, std::max(images[0].width, images[0].height)));
+  const int side = std::min(options.max_side, std::max(images[0].width, images[0].height));
+  const WorkingImages work = to_working(images, side);
   const ViewGraph graph = builtin_view_graph(work.grey, options);
   TrackingOptions t = builtin_tracking_options(options);
   if (full_resolution_flow) t.dis_finest_scale = 0;
