@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "app/args.hpp"
+#include "app/commands/gt_poses.hpp"
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
-#include "core/io/scene.hpp"
-#include "core/math/so3.hpp"
 #include "core/sfm/initialize.hpp"
+#include "core/train/dataset.hpp"
 
 namespace prism3d::app {
 namespace {
@@ -35,14 +35,6 @@ struct Row {
   // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
   double ape_mean_rel = NAN, ape_floor_rel = NAN;
 };
-
-Eigen::Matrix4d camera_to_world(const io::ColmapImage& img) {
-  const Eigen::Matrix3d R = math::quaternion_to_rotation<double>(img.qvec);
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  T.topLeftCorner<3, 3>() = R.transpose();
-  T.topRightCorner<3, 1>() = -R.transpose() * img.tvec;
-  return T;
-}
 
 using NamedPoses = std::vector<std::pair<std::string, Eigen::Matrix4d>>;  // camera-to-world
 
@@ -78,22 +70,13 @@ double relative_ape(const Matched& m, double radius) {
 
 GtPoses load_gt_poses(const fs::path& scene, const io::ColmapModel& gt) {
   GtPoses g;
+  g.mid = gt_mid_poses(gt);
   std::vector<Eigen::Vector3d> centres;
-  for (const auto& [id, img] : gt.images) {
-    g.mid[img.name] = camera_to_world(img);
-    centres.push_back(g.mid[img.name].topRightCorner<3, 1>());
-  }
+  for (const auto& [name, T] : g.mid) centres.push_back(T.topRightCorner<3, 1>());
   g.radius = eval::scene_radius(centres);
-  const fs::path file = scene / "gt" / "subframes.txt";
-  if (!fs::exists(file)) return g;
-  NamedPoses means;
-  for (const auto& [name, subs] : io::read_subframes(file)) {
-    std::vector<Eigen::Matrix4d> poses;
-    for (const auto& sp : subs) poses.push_back(sp.c2w);
-    if (poses.empty()) continue;
-    g.exposure_mean[name] = eval::mean_pose(poses);
-    means.emplace_back(name, g.exposure_mean[name]);
-  }
+  g.exposure_mean = gt_exposure_mean_poses(scene);
+  if (g.exposure_mean.empty()) return g;
+  const NamedPoses means(g.exposure_mean.begin(), g.exposure_mean.end());
   g.floor_rel = relative_ape(match_by_name(means, g.mid), g.radius);
   return g;
 }
@@ -101,7 +84,7 @@ GtPoses load_gt_poses(const fs::path& scene, const io::ColmapModel& gt) {
 // Pose errors of `model` against the GT poses, matched by image name.
 void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt, bool verbose) {
   NamedPoses poses;
-  for (const auto& [id, img] : model.images) poses.emplace_back(img.name, camera_to_world(img));
+  for (const auto& [id, img] : model.images) poses.emplace_back(img.name, train::c2w_from_colmap(img.qvec, img.tvec));
   if (!gt.exposure_mean.empty()) {
     row.ape_mean_rel = relative_ape(match_by_name(poses, gt.exposure_mean), gt.radius);
     row.ape_floor_rel = gt.floor_rel;

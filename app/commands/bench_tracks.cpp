@@ -15,30 +15,19 @@
 #include <vector>
 
 #include "app/args.hpp"
+#include "app/commands/gt_poses.hpp"
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
-#include "core/io/scene.hpp"
 #include "core/math/so3.hpp"
 #include "core/sfm/geometry.hpp"
 #include "core/sfm/incremental.hpp"
 #include "core/sfm/initialize.hpp"
+#include "core/train/dataset.hpp"
 
 namespace prism3d::app {
 namespace {
 namespace fs = std::filesystem;
-
-struct GtView {
-  Eigen::Matrix3d R;  // world -> camera
-  Eigen::Vector3d t;
-};
-
-Eigen::Matrix4d camera_to_world(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  T.topLeftCorner<3, 3>() = R.transpose();
-  T.topRightCorner<3, 1>() = -R.transpose() * t;
-  return T;
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -56,7 +45,7 @@ struct Row {
 };
 
 Row measure(const std::string& scene, bool full_flow, const std::vector<io::Image>& images,
-            const std::vector<GtView>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
+            const std::vector<Eigen::Matrix4d>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
   Row row;
   row.scene = fs::path(scene).filename().string();
   row.flow = full_flow ? "full" : "half";
@@ -71,8 +60,9 @@ Row measure(const std::string& scene, bool full_flow, const std::vector<io::Imag
   row.gt_focal = cam.params.at(0);
   state.poses.resize(gt.size());
   for (size_t i = 0; i < gt.size(); ++i) {
-    state.poses[i].rotation = math::so3_log<double>(gt[i].R);
-    state.poses[i].translation = gt[i].t;
+    const Eigen::Matrix3d R = gt[i].topLeftCorner<3, 3>().transpose();  // world -> camera
+    state.poses[i].rotation = math::so3_log<double>(R);
+    state.poses[i].translation = -R * gt[i].topRightCorner<3, 1>();
     state.poses[i].registered = true;
   }
   std::vector<double> residuals;
@@ -94,8 +84,9 @@ Row measure(const std::string& scene, bool full_flow, const std::vector<io::Imag
   std::vector<Eigen::Matrix4d> est, ref;
   for (size_t i = 0; i < gt.size(); ++i) {
     if (!state.poses[i].registered) continue;
-    est.push_back(camera_to_world(math::so3_exp<double>(state.poses[i].rotation), state.poses[i].translation));
-    ref.push_back(camera_to_world(gt[i].R, gt[i].t));
+    const Eigen::Vector4d q = math::rotation_to_quaternion<double>(math::so3_exp<double>(state.poses[i].rotation));
+    est.push_back(train::c2w_from_colmap(q, state.poses[i].translation));
+    ref.push_back(gt[i]);
   }
   if (est.size() >= 3) {
     const eval::ApeResult ape = eval::compute_ape(est, ref, eval::AlignMode::kSim3);
@@ -124,23 +115,15 @@ int bench_tracks(Args& a) {
     if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
     const io::ColmapModel model = io::read_colmap_model(gt_dir);
     if (model.cameras.empty()) throw Error(gt_dir.string() + ": no camera");
-    std::map<std::string, GtView> by_name;
-    for (const auto& [id, img] : model.images)
-      by_name[img.name] = {math::quaternion_to_rotation<double>(img.qvec), img.tvec};
+    std::map<std::string, Eigen::Matrix4d> by_name = gt_mid_poses(model);
     if (against == "mean") {
-      const fs::path file = fs::path(scene) / "gt" / "subframes.txt";
-      if (!fs::exists(file)) throw Error(scene + ": --gt mean needs " + file.string());
-      for (const auto& [name, subs] : io::read_subframes(file)) {
-        std::vector<Eigen::Matrix4d> poses;
-        for (const auto& sp : subs) poses.push_back(sp.c2w);
-        if (poses.empty() || !by_name.count(name)) continue;
-        const Eigen::Matrix4d M = eval::mean_pose(poses);
-        const Eigen::Matrix3d R = M.topLeftCorner<3, 3>().transpose();
-        by_name[name] = {R, -R * M.topRightCorner<3, 1>()};
-      }
+      const auto means = gt_exposure_mean_poses(scene);
+      if (means.empty()) throw Error(scene + ": --gt mean needs gt/subframes.txt");
+      for (const auto& [name, T] : means)
+        if (by_name.count(name)) by_name[name] = T;
     }
     std::vector<io::Image> images;
-    std::vector<GtView> gt;
+    std::vector<Eigen::Matrix4d> gt;
     for (const auto& p : sfm::scene_image_paths(scene)) {
       const auto it = by_name.find(p.filename().string());
       if (it == by_name.end()) throw Error(p.string() + ": not in " + gt_dir.string());
