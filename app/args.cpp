@@ -1,6 +1,7 @@
 #include "app/args.hpp"
 
 #include <charconv>
+#include <sstream>
 
 namespace prism3d::app {
 
@@ -49,6 +50,14 @@ std::optional<std::string> Args::get(const std::string& name) {
   if (it == options_.end()) return std::nullopt;
   if (!it->second) throw UsageError("option --" + name + " needs a value");
   return it->second;
+}
+
+std::vector<std::string> Args::get_list(const std::string& name, const std::string& def) {
+  std::vector<std::string> out;
+  std::stringstream in(get_or(name, def));
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 std::string Args::get_or(const std::string& name, const std::string& def) {

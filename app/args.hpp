@@ -23,6 +23,8 @@ class Args {
   bool flag(const std::string& name);
   std::optional<std::string> get(const std::string& name);
   std::string get_or(const std::string& name, const std::string& def);
+  // A comma-separated list (`--methods builtin,colmap`); empty items are skipped.
+  std::vector<std::string> get_list(const std::string& name, const std::string& def);
   int get_int(const std::string& name, int def);
   double get_double(const std::string& name, double def);
   std::vector<std::string>& positionals() { return positionals_; }

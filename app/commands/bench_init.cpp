@@ -8,7 +8,6 @@
 #include <exception>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +30,7 @@ struct Row {
   double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, seconds = 0, focal = 0;
   int working_side = 0;  // builtin: longest side of the working images (px)
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
+  int feature_tracks = 0;   // builtin: SIFT tracks added
   // With gt/subframes.txt: the same APE against each exposure's mean pose, and the APE of those
   // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
   double ape_mean_rel = NAN, ape_floor_rel = NAN;
@@ -133,12 +133,12 @@ void print_json(const Row& r) {
       "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
       "\"rot_err_max_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,\"focal_px\":%s,"
-      "\"working_side_px\":%d,\"fine_refit\":%s,\"seconds\":%s%s}\n",
+      "\"working_side_px\":%d,\"fine_refit\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
       json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.ape_mean_rel).c_str(),
       json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
-      r.fine_refit ? "true" : "false", json_number(r.seconds, "%.2f").c_str(),
+      r.fine_refit ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
       r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
@@ -154,10 +154,7 @@ std::string cell(double v, const char* fmt) {
 
 int bench_init(Args& a) {
   std::vector<std::string> scenes(a.positionals().begin() + 1, a.positionals().end());
-  std::stringstream ms(a.get_or("methods", "builtin,colmap"));
-  std::vector<std::string> methods;
-  for (std::string m; std::getline(ms, m, ',');)
-    if (!m.empty()) methods.push_back(m);
+  const std::vector<std::string> methods = a.get_list("methods", "builtin,colmap");
   sfm::InitOptions base;
   base.threads = a.get_int("threads", base.threads);
   base.max_side = a.get_int("max-side", base.max_side);
@@ -165,6 +162,8 @@ int bench_init(Args& a) {
   base.focal_px = a.get_double("focal", 0);  // a diagnostic: is a failure the focal search's?
   base.refine_focal = !a.flag("fix-focal");
   base.fine_flow_refit = !a.flag("no-fine-refit");
+  base.feature_tracks = !a.flag("no-features");
+  base.feature_weight = a.get_double("feature-weight", base.feature_weight);
   const std::string graph = a.get_or("view-graph", "sequential");
   const std::string out_dir = a.get_or("out", "");
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
@@ -202,6 +201,7 @@ int bench_init(Args& a) {
         row.focal = r.stats.focal_px;
         row.working_side = r.stats.working_side_px;
         row.fine_refit = r.stats.fine_refit;
+        row.feature_tracks = r.stats.feature_tracks;
         row.seconds = r.stats.seconds;
         fill_pose_errors(row, r.model, gt, verbose);
         if (!out_dir.empty()) {

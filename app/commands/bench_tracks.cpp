@@ -44,12 +44,22 @@ struct Row {
   double refit_error_px = NAN, refit_ape_rel = NAN, refit_rot_deg = NAN, refit_focal = NAN, gt_focal = NAN;
 };
 
-Row measure(const std::string& scene, bool full_flow, const std::vector<io::Image>& images,
+sfm::BuiltinTracks tracks_of(const std::string& source, const std::vector<io::Image>& images,
+                             const sfm::InitOptions& o) {
+  if (source == "half" || source == "full") return sfm::builtin_tracks(images, o, source == "full");
+  if (source == "sift") return sfm::builtin_feature_tracks(images, o);
+  sfm::BuiltinTracks t = sfm::builtin_tracks(images, o, source == "full+sift");
+  sfm::BuiltinTracks f = sfm::builtin_feature_tracks(images, o);
+  t.tracks.insert(t.tracks.end(), f.tracks.begin(), f.tracks.end());
+  return t;
+}
+
+Row measure(const std::string& scene, const std::string& source, const std::vector<io::Image>& images,
             const std::vector<Eigen::Matrix4d>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
   Row row;
   row.scene = fs::path(scene).filename().string();
-  row.flow = full_flow ? "full" : "half";
-  sfm::BuiltinTracks bt = sfm::builtin_tracks(images, o, full_flow);
+  row.flow = source;
+  sfm::BuiltinTracks bt = tracks_of(source, images, o);
   const double s = 0.5 * (bt.sx + bt.sy);
   sfm::SfmState state;
   state.camera.width = bt.width;
@@ -103,11 +113,16 @@ int bench_tracks(Args& a) {
   sfm::InitOptions o;
   o.threads = a.get_int("threads", o.threads);
   o.max_side = a.get_int("max-side", o.max_side);
+  o.feature_weight = a.get_double("feature-weight", o.feature_weight);
   o.quiet = true;
   const std::string against = a.get_or("gt", "mid");
+  const std::vector<std::string> sources = a.get_list("tracks", "half,full");
   a.finish();
   if (scenes.empty()) throw UsageError("bench tracks: give at least one scene folder");
   if (against != "mid" && against != "mean") throw UsageError("--gt must be mid or mean");
+  for (const auto& src : sources)
+    if (src != "half" && src != "full" && src != "sift" && src != "half+sift" && src != "full+sift")
+      throw UsageError("--tracks: expected a list of half, full, sift, half+sift, full+sift; got '" + src + "'");
 
   std::vector<Row> rows;
   for (const std::string& scene : scenes) {
@@ -130,8 +145,8 @@ int bench_tracks(Args& a) {
       images.push_back(io::read_image(p));
       gt.push_back(it->second);
     }
-    for (bool full : {false, true}) {
-      const Row r = measure(scene, full, images, gt, model.cameras.begin()->second, o);
+    for (const std::string& source : sources) {
+      const Row r = measure(scene, source, images, gt, model.cameras.begin()->second, o);
       std::printf(
           "{\"bench\":\"tracks\",\"scene\":\"%s\",\"flow\":\"%s\",\"gt\":\"%s\",\"tracks\":%zu,\"observations\":%zu,"
           "\"residual_median_px\":%.4f,\"residual_p90_px\":%.4f,\"refit_registered\":%d,\"refit_observations\":%d,"
@@ -144,10 +159,10 @@ int bench_tracks(Args& a) {
       rows.push_back(r);
     }
   }
-  std::printf("\n%-14s %4s %6s %8s %8s | %5s %6s %7s %9s %8s %8s\n", "scene", "flow", "tracks", "med px", "p90 px",
+  std::printf("\n%-14s %9s %6s %8s %8s | %5s %6s %7s %9s %8s %8s\n", "scene", "flow", "tracks", "med px", "p90 px",
               "reg", "obs", "err px", "APE/rad%", "rot deg", "focal");
   for (const auto& r : rows)
-    std::printf("%-14s %4s %6zu %8.3f %8.3f | %5d %6d %7.3f %9.3f %8.3f %8.1f\n", r.scene.c_str(), r.flow.c_str(),
+    std::printf("%-14s %9s %6zu %8.3f %8.3f | %5d %6d %7.3f %9.3f %8.3f %8.1f\n", r.scene.c_str(), r.flow.c_str(),
                 r.tracks, r.median_px, r.p90_px, r.refit_registered, r.refit_observations, r.refit_error_px,
                 100 * r.refit_ape_rel, r.refit_rot_deg, r.refit_focal);
   return 0;

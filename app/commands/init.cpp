@@ -59,6 +59,8 @@ int run_init(app::Args& a) {
     throw app::UsageError("--camera: expected pinhole or simple_radial, got '" + cam + "'");
   o.refine_focal = !a.flag("fix-focal");
   o.fine_flow_refit = !a.flag("no-fine-refit");
+  o.feature_tracks = !a.flag("no-features");
+  o.feature_weight = a.get_double("feature-weight", o.feature_weight);
   if (const auto c = a.get("colmap")) o.colmap_binary = *c;
   o.colmap_sequential = a.flag("sequential-matcher");
   o.keep_workspace = a.flag("keep-workspace");
@@ -91,10 +93,10 @@ int run_init(app::Args& a) {
   std::printf(
       "{\"scene\": \"%s\", \"method\": \"%s\", \"registered\": %d, \"images\": %d, \"points\": %zu, "
       "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"fine_refit\": %s, "
-      "\"seconds\": %.2f, \"out\": \"%s\"}\n",
+      "\"feature_tracks\": %d, \"seconds\": %.2f, \"out\": \"%s\"}\n",
       scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
       r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px,
-      r.stats.fine_refit ? "true" : "false", r.stats.seconds, out->c_str());
+      r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds, out->c_str());
   return r.stats.registered_images >= 2 ? 0 : 1;
 }
 
@@ -115,6 +117,9 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "                      side (kept only if it registers more views); 0: never\n"
                  "  --no-fine-refit     keep the model of half-resolution flow (by default it is refit\n"
                  "                      with full-resolution flow tracks, kept when they fit better)\n"
+                 "  --no-features       flow tracks only (by default SIFT tracks, matched on the pairs\n"
+                 "                      the flow trusts, are added)\n"
+                 "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"

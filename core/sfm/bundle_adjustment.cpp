@@ -5,6 +5,7 @@
 #include <glog/logging.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
 
@@ -55,6 +56,13 @@ BundleReport bundle_adjust(SfmState& state, const BundleOptions& options) {
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   auto loss_owner = std::make_unique<ceres::HuberLoss>(options.huber_px);
   ceres::LossFunction* loss = loss_owner.get();
+  std::map<float, std::unique_ptr<ceres::LossFunction>> weighted;  // by observation weight
+  auto loss_for = [&](float w) -> ceres::LossFunction* {
+    if (w == 1.0f) return loss;
+    auto& l = weighted[w];
+    if (!l) l = std::make_unique<ceres::ScaledLoss>(loss, w, ceres::DO_NOT_TAKE_OWNERSHIP);
+    return l.get();
+  };
   ceres::Problem shared(problem_options);
 
   std::vector<bool> used(state.poses.size(), false);
@@ -64,7 +72,7 @@ BundleReport bundle_adjust(SfmState& state, const BundleOptions& options) {
       if (!o.inlier || !state.poses[o.image].registered) continue;
       auto* cost = new ceres::AutoDiffCostFunction<Reprojection, 2, 6, 3, 1, 1>(
           new Reprojection(o.xy, state.camera.cx, state.camera.cy));
-      shared.AddResidualBlock(cost, loss, poses[o.image].data(), track.xyz.data(), &focal, &k1);
+      shared.AddResidualBlock(cost, loss_for(o.weight), poses[o.image].data(), track.xyz.data(), &focal, &k1);
       used[o.image] = true;
       ++report.residuals;
     }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <limits>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
@@ -447,6 +448,17 @@ IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOpti
 IncrementalReport refit_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options) {
   state.tracks = std::move(tracks);
   for (auto& t : state.tracks) t.has_point = false;
+  triangulate_missing(state, check_with(options, options.filter_px.front()));
+  int registered = 0;
+  for (const auto& p : state.poses) registered += p.registered;
+  int ba_mark = std::max(2, registered);
+  return refine_until_stable(state, options, &ba_mark);
+}
+
+IncrementalReport extend_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options) {
+  for (auto& t : tracks) t.has_point = false;
+  state.tracks.insert(state.tracks.end(), std::make_move_iterator(tracks.begin()),
+                      std::make_move_iterator(tracks.end()));
   triangulate_missing(state, check_with(options, options.filter_px.front()));
   int registered = 0;
   for (const auto& p : state.poses) registered += p.registered;

@@ -50,6 +50,12 @@ IncrementalReport reconstruct_incremental(SfmState& state, const IncrementalOpti
 // at the current poses and refines the model with them as reconstruct_incremental's last stage does.
 IncrementalReport refit_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options);
 
+// Adds `tracks` to state's own (which keep their points and inlier flags), triangulates the new
+// ones at the current poses and refines the model as reconstruct_incremental's last stage does.
+// Unlike refit_with_tracks it keeps the points the incremental stage built up view by view:
+// triangulated all at once from the final poses, flow tracks under heavy blur keep a third of them.
+IncrementalReport extend_with_tracks(SfmState& state, std::vector<SfmTrack> tracks, const IncrementalOptions& options);
+
 // Focal length (px, working resolution) that lets the essential matrices of the `pairs` pairs
 // with most common tracks explain the most correspondences within px: without EXIF, a default
 // focal length far from the truth sends the initial two-view geometry into a wrong minimum

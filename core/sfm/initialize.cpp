@@ -16,6 +16,7 @@
 #include "core/sfm/colmap_runner.hpp"
 #include "core/sfm/dense_tracks.hpp"
 #include "core/sfm/exif.hpp"
+#include "core/sfm/feature_tracks.hpp"
 #include "core/sfm/focal_starts.hpp"
 #include "core/sfm/geometry.hpp"
 #include "core/sfm/import_model.hpp"
@@ -209,6 +210,29 @@ ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions
   return g;
 }
 
+// SIFT is matched only on the pairs whose flow was kept (consistent, and a guessed loop closure
+// also confirmed by a triangle): fundamental-matrix RANSAC alone passes matches between
+// look-alike views and repeated texture (an orbit on a checker floor before a brick wall: object
+// level 3 fell from 20/20 views at 1.3 % to 16/20 at 35 % with all name-order pairs matched).
+std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
+  std::set<std::pair<int, int>> pairs;
+  for (const auto& p : tracking.pairs)
+    if (p.kept) pairs.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
+  return {pairs.begin(), pairs.end()};
+}
+
+// Fine-scale feature observations get more weight than flow observations: at the GT poses of
+// the sharp synth scenes their residuals are 2x smaller (variance 4x), and flow errors are pulled
+// one way per image by the blur (docs/results.md, issue 6, session 8). Coarse keypoints, all
+// that heavy blur leaves, already weigh less (FeatureOptions::full_weight_size).
+std::vector<SfmTrack> weighted_feature_tracks(const std::vector<cv::Mat>& grey,
+                                              const std::vector<std::pair<int, int>>& pairs, double weight) {
+  std::vector<SfmTrack> tracks = feature_tracks(grey, pairs).tracks;
+  for (auto& t : tracks)
+    for (auto& o : t.obs) o.weight *= static_cast<float>(weight);
+  return tracks;
+}
+
 TrackingOptions builtin_tracking_options(const InitOptions& options) {
   TrackingOptions t;
   t.query_frames = options.query_frames;
@@ -256,6 +280,15 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
                               std::to_string(tracking.tracks.size()) + " tracks, mean FB error " +
                               std::to_string(tracking.mean_fb_error) + " px");
 
+  std::vector<SfmTrack> features;
+  if (options.feature_tracks) {
+    const auto pairs = feature_pairs(tracking);
+    features = weighted_feature_tracks(work.grey, pairs, options.feature_weight);
+    result.stats.feature_tracks = static_cast<int>(features.size());
+    timer.stage("features", std::to_string(features.size()) + " SIFT tracks from " + std::to_string(pairs.size()) +
+                                " pairs");
+  }
+
   SfmState state;
   state.camera.width = work.grey[0].cols;
   state.camera.height = work.grey[0].rows;
@@ -264,6 +297,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   const double focal_full = options.focal_px > 0 ? options.focal_px : 1.2 * std::max(W, H);
   state.camera.f = focal_full / (0.5 * (work.sx + work.sy));
   state.poses.resize(n);
+  const std::vector<SfmTrack> flow_tracks = features.empty() ? std::vector<SfmTrack>{} : tracking.tracks;
   state.tracks = std::move(tracking.tracks);
 
   if (options.focal_px <= 0) {
@@ -284,13 +318,38 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   }
   FocalStartReport passes;
   state = reconstruct_from_focal_starts(state, iopt, starts, &passes);
-  const IncrementalReport& rep = passes.best;
+  IncrementalReport rep = passes.best;
   if (passes.passes > 1)
     timer.log("kept the model started from focal " + std::to_string(passes.start_focal * 0.5 * (work.sx + work.sy)) +
               " px (full resolution) of " + std::to_string(passes.passes) + " starts");
   timer.stage("reconstruction", std::to_string(rep.registered) + "/" + std::to_string(n) + " images, " +
                                     std::to_string(rep.points) + " points, mean error " +
                                     std::to_string(rep.mean_error_px) + " px (working resolution)");
+  if (!features.empty()) {
+    // The features only refine the model the flow tracks made: in the incremental stage they
+    // changed which pair starts it and which views PnP takes on the object orbit (level 3: 20/20
+    // views at 1.3 % -> 18/20 at 63 %), while from the finished poses the reprojection filter
+    // sheds their few wrong matches. They are added to the model's points; where views are still
+    // unregistered, all flow tracks are also triangulated afresh with them, which can register
+    // those views (object level 7: 17/20 views kept, 20/20 afresh), and the model with more
+    // views is kept.
+    SfmState refit = state;
+    IncrementalReport r = extend_with_tracks(refit, features, iopt);
+    if (r.registered < n) {
+      SfmState afresh = state;
+      std::vector<SfmTrack> tracks = flow_tracks;
+      tracks.insert(tracks.end(), features.begin(), features.end());
+      const IncrementalReport ra = refit_with_tracks(afresh, std::move(tracks), iopt);
+      timer.log("feature refit: " + std::to_string(r.registered) + " views with the model's points, " +
+                std::to_string(ra.registered) + " with all tracks triangulated afresh");
+      if (ra.registered > r.registered) refit = std::move(afresh), r = ra;
+    }
+    const bool kept = r.registered >= rep.registered;  // it never gives up a registered view
+    timer.stage("feature refit", std::string(kept ? "" : "not kept: ") + std::to_string(r.registered) + " images, " +
+                                     std::to_string(r.points) + " points, mean error " +
+                                     std::to_string(r.mean_error_px) + " px");
+    if (kept) state = std::move(refit), rep = r;
+  }
   if (options.fine_flow_refit) {
     // DIS stops at half resolution by default: robust under heavy blur, but at light blur tracks
     // from full-resolution flow are twice as precise (forward level 1: median error at the GT
@@ -301,6 +360,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     TrackingOptions fine = topt;
     fine.dis_finest_scale = 0;
     TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed);
+    fine_tracks.tracks.insert(fine_tracks.tracks.end(), features.begin(), features.end());
     SfmState refit = state;
     const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
     const bool better = r.registered >= rep.registered && r.observations > 0 &&
@@ -334,6 +394,22 @@ BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOpt
   if (full_resolution_flow) t.dis_finest_scale = 0;
   BuiltinTracks out;
   out.tracks = track_dense(work.grey, graph.edges, t, graph.guessed).tracks;
+  out.width = work.grey[0].cols;
+  out.height = work.grey[0].rows;
+  out.sx = work.sx;
+  out.sy = work.sy;
+  return out;
+}
+
+BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const InitOptions& options) {
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  cv::setNumThreads(std::max(1, options.threads));
+  const int side = std::min(options.max_side, std::max(images[0].width, images[0].height));
+  const WorkingImages work = to_working(images, side);
+  const ViewGraph graph = builtin_view_graph(work.grey, options);
+  const TrackingResult flow = track_dense(work.grey, graph.edges, builtin_tracking_options(options), graph.guessed);
+  BuiltinTracks out;
+  out.tracks = weighted_feature_tracks(work.grey, feature_pairs(flow), options.feature_weight);
   out.width = work.grey[0].cols;
   out.height = work.grey[0].rows;
   out.sx = work.sx;

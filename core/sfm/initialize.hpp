@@ -36,6 +36,8 @@ struct InitOptions {
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
   bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
   double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
+  bool feature_tracks = true;       // add SIFT tracks (matched on the flow's trusted pairs) ...
+  double feature_weight = 3.0;      // ... weighted this much above a flow observation
   double focal_px = 0;              // full resolution; 0: EXIF, else 1.2 * max(W, H)
   bool refine_focal = true;
   math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
@@ -59,6 +61,7 @@ struct InitStats {
   double mean_reprojection_error_px = 0;  // full resolution
   double focal_px = 0;                    // estimated focal (full resolution)
   int tracks = 0;                         // builtin: dense tracks kept
+  int feature_tracks = 0;                 // builtin: SIFT tracks added
   double mean_fb_error_px = 0;            // builtin: at working resolution
   int working_side_px = 0;                // builtin: longest side of the working images kept
   bool fine_refit = false;                // builtin: the model was refit with full-resolution flow tracks
@@ -91,6 +94,8 @@ struct BuiltinTracks {
 };
 BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOptions& options,
                              bool full_resolution_flow);
+// The SIFT feature tracks (weighted) the builtin SfM adds to its flow tracks, same working resolution.
+BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const InitOptions& options);
 
 // "builtin" | "colmap" | "import"; throws prism3d::Error otherwise.
 InitMethod parse_init_method(const std::string& name);

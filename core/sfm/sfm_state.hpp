@@ -26,6 +26,7 @@ struct SfmObservation {
   int image = 0;
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
   float fb_error = 0;   // forward-backward error of the flow chain that found it (px)
+  float weight = 1;     // of its residual in bundle adjustment
   bool inlier = true;   // false once rejected by the reprojection filter
 };
 

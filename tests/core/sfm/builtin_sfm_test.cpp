@@ -207,6 +207,7 @@ TEST(BuiltinSfm, AnUnregistrableViewKeepsTheFullResolutionModel) {
 TEST(BuiltinSfm, FullResolutionRefitIsKeptOnSharpImagesAndImprovesPoses) {
   const auto& s = sharp();
   InitOptions o = quiet_options();
+  o.feature_tracks = false;  // the refit's own effect
   o.fine_flow_refit = false;
   const InitResult coarse = initialize_builtin(s.images, s.names, o);
   o.fine_flow_refit = true;
@@ -250,6 +251,36 @@ TEST(BuiltinSfm, FullResolutionFlowTracksAreCloserToTheTruth) {
   std::printf("median residual at the true poses: half-resolution flow %.3f px, full %.3f px\n", rh, rf);
   EXPECT_LT(rh, 0.5);
   EXPECT_LT(rf, 0.85 * rh);
+}
+
+// The SIFT tracks land on the true projections (this room's flow, rendered without blur, is
+// more precise still: 0.02 px), and their errors are independent of the flow's, so the model
+// they refine is closer to the true poses.
+TEST(BuiltinSfm, FeatureTracksAreOnTheTruthAndImprovePoses) {
+  const auto& s = sharp();
+  const BuiltinTracks sift = builtin_feature_tracks(s.images, quiet_options());
+  ASSERT_GT(sift.tracks.size(), 100u);
+  for (const auto& t : sift.tracks)
+    for (const auto& o : t.obs) {
+      ASSERT_GT(o.weight, 0.0f);
+      ASSERT_LE(o.weight, quiet_options().feature_weight);
+    }
+  const double rs = residual_at_truth(sift, s.views);
+  std::printf("median residual of the SIFT tracks at the true poses: %.3f px\n", rs);
+  EXPECT_LT(rs, 0.1);
+
+  InitOptions o = quiet_options();
+  o.feature_tracks = false;
+  const InitResult flow_only = initialize_builtin(s.images, s.names, o);
+  o.feature_tracks = true;
+  const InitResult with_features = initialize_builtin(s.images, s.names, o);
+  EXPECT_EQ(flow_only.stats.feature_tracks, 0);
+  EXPECT_GT(with_features.stats.feature_tracks, 100);
+  ASSERT_EQ(with_features.stats.registered_images, kViews);
+  const double a0 = ape_of(flow_only.model, s.names, s.views).relative_rmse;
+  const double a1 = ape_of(with_features.model, s.names, s.views).relative_rmse;
+  std::printf("relative APE: flow tracks %.4f %%, with SIFT tracks %.4f %%\n", 100 * a0, 100 * a1);
+  EXPECT_LT(a1, 0.85 * a0);
 }
 
 TEST(BuiltinSfm, RejectsTooFewOrUnrelatedImages) {

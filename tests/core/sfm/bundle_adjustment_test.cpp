@@ -91,6 +91,41 @@ TEST(BundleAdjustment, RobustLossAndFilterRemoveGrossOutliers) {
   EXPECT_LT(r.final_rms_px, 0.05);
 }
 
+// Half of camera 2's observations are pulled 0.8 px one way (as blur pulls flow tracks), the
+// other half are exact. With equal weights the adjustment splits the difference; weighting the
+// exact ones 10x must fit them far closer than the pulled ones and turn camera 2 back towards the
+// truth.
+TEST(BundleAdjustment, ObservationWeightsDecideBetweenDisagreeingObservations) {
+  struct Outcome {
+    double exact_px, pulled_px, rotation_error;
+  };
+  auto run = [](float weight) {
+    std::mt19937 rng(11);
+    const SfmState truth = make_truth(rng, 5, 300);
+    SfmState s = truth;
+    for (size_t i = 0; i < s.tracks.size(); ++i)
+      for (auto& o : s.tracks[i].obs)
+        if (o.image == 2) {
+          if (i % 2)
+            o.xy.x() += 0.8;
+          else
+            o.weight = weight;
+        }
+    BundleOptions b;
+    b.refine_focal = false;
+    bundle_adjust(s, b);
+    Outcome out{0, 0, (s.poses[2].rotation - truth.poses[2].rotation).norm()};
+    for (size_t i = 0; i < s.tracks.size(); ++i)
+      for (const auto& o : s.tracks[i].obs)
+        if (o.image == 2) (i % 2 ? out.pulled_px : out.exact_px) += reprojection_error(s, s.tracks[i], o);
+    return out;
+  };
+  const Outcome equal = run(1.0f), weighted = run(10.0f);
+  EXPECT_NEAR(equal.exact_px, equal.pulled_px, 0.05 * equal.pulled_px);
+  EXPECT_LT(weighted.exact_px, 0.2 * weighted.pulled_px);
+  EXPECT_LT(weighted.rotation_error, 0.6 * equal.rotation_error);
+}
+
 TEST(Geometry, DltTriangulationAndDistortionRoundTrip) {
   SfmCamera cam{200, 80, 60, -0.08, 160, 120};
   SfmPose a, b;
