@@ -212,8 +212,8 @@ ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions
 
 // SIFT is matched only on the pairs whose flow was kept (consistent, and a guessed loop closure
 // also confirmed by a triangle): fundamental-matrix RANSAC alone passes matches between
-// look-alike views and repeated texture (an orbit on a checker floor before a brick wall: object
-// level 3 fell from 20/20 views at 1.3 % to 16/20 at 35 % with all name-order pairs matched).
+// look-alike views and repeated texture (an orbit on a checker floor before a brick wall), which
+// the flow's triangle checks catch.
 std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
   std::set<std::pair<int, int>> pairs;
   for (const auto& p : tracking.pairs)
@@ -381,40 +381,41 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   return result;
 }
 
+// What the builtin SfM's first stages see, for the track benchmarks: its working images and view graph.
+struct TrackingInputs {
+  WorkingImages work;
+  ViewGraph graph;
+};
+
+TrackingInputs tracking_inputs(const std::vector<io::Image>& images, const InitOptions& options) {
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  cv::setNumThreads(std::max(1, options.threads));
+  TrackingInputs in;
+  in.work = to_working(images, std::min(options.max_side, std::max(images[0].width, images[0].height)));
+  in.graph = builtin_view_graph(in.work.grey, options);
+  return in;
+}
+
+BuiltinTracks at_working_resolution(std::vector<SfmTrack> tracks, const WorkingImages& work) {
+  return {std::move(tracks), work.grey[0].cols, work.grey[0].rows, work.sx, work.sy};
+}
+
 }  // namespace
 
 BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOptions& options,
                              bool full_resolution_flow) {
-  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
-  cv::setNumThreads(std::max(1, options.threads));
-  const int side = std::min(options.max_side, std::max(images[0].width, images[0].height));
-  const WorkingImages work = to_working(images, side);
-  const ViewGraph graph = builtin_view_graph(work.grey, options);
+  const TrackingInputs in = tracking_inputs(images, options);
   TrackingOptions t = builtin_tracking_options(options);
   if (full_resolution_flow) t.dis_finest_scale = 0;
-  BuiltinTracks out;
-  out.tracks = track_dense(work.grey, graph.edges, t, graph.guessed).tracks;
-  out.width = work.grey[0].cols;
-  out.height = work.grey[0].rows;
-  out.sx = work.sx;
-  out.sy = work.sy;
-  return out;
+  return at_working_resolution(track_dense(in.work.grey, in.graph.edges, t, in.graph.guessed).tracks, in.work);
 }
 
 BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const InitOptions& options) {
-  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
-  cv::setNumThreads(std::max(1, options.threads));
-  const int side = std::min(options.max_side, std::max(images[0].width, images[0].height));
-  const WorkingImages work = to_working(images, side);
-  const ViewGraph graph = builtin_view_graph(work.grey, options);
-  const TrackingResult flow = track_dense(work.grey, graph.edges, builtin_tracking_options(options), graph.guessed);
-  BuiltinTracks out;
-  out.tracks = weighted_feature_tracks(work.grey, feature_pairs(flow), options.feature_weight);
-  out.width = work.grey[0].cols;
-  out.height = work.grey[0].rows;
-  out.sx = work.sx;
-  out.sy = work.sy;
-  return out;
+  const TrackingInputs in = tracking_inputs(images, options);
+  const TrackingResult flow =
+      track_dense(in.work.grey, in.graph.edges, builtin_tracking_options(options), in.graph.guessed);
+  return at_working_resolution(weighted_feature_tracks(in.work.grey, feature_pairs(flow), options.feature_weight),
+                               in.work);
 }
 
 InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
