@@ -1,6 +1,7 @@
-// `prism3d bench tracks SCENE...`: the builtin SfM's flow tracks held against the GT poses of
-// synth scene folders, to tell track errors from reconstruction errors. Per scene and flow
-// resolution (DIS to half resolution, the default tracking; to full resolution, the fine refit's):
+// `prism3d bench tracks SCENE...`: the builtin SfM's tracks held against the GT poses of synth
+// scene folders, to tell track errors from reconstruction errors. Per scene and track source
+// (DIS flow to half resolution, the default tracking; to full resolution, the fine refit's; the
+// SIFT feature tracks, alone or with either flow; the JSON field `flow` names the source):
 // the reprojection residuals of every track triangulated at the GT poses, and where the builtin's
 // own refinement stage (bundle adjustment and filtering, as after registration) takes the model
 // when it starts at the GT poses: if that model is far from GT, no better search can help, the
