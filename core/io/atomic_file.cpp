@@ -34,8 +34,12 @@ fs::path prepare_temp_path(const fs::path& path) {
     fs::create_directories(parent, ec);
     if (ec || !fs::is_directory(parent)) fail(path, "cannot create directory " + parent.string(), ec.value());
   }
-  return parent / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                   std::to_string(g_temp_counter.fetch_add(1)));
+  // Appended piece by piece: GCC 12 at -O2 warns (-Wrestrict, a known false positive) on
+  // "." + std::string&& here.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(g_temp_counter.fetch_add(1));
+  return parent / name;
 }
 
 void fsync_path(const fs::path& p, bool directory) {
