@@ -221,6 +221,15 @@ std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
   return {pairs.begin(), pairs.end()};
 }
 
+// A refit refines a model; one whose focal length moved by more than this factor ran into the
+// degenerate far-away solution (forward level 11: all tracks triangulated afresh with the features
+// took the focal from 220 to 31000 px, the rotations 175 degrees off) and is not kept.
+constexpr double kMaxRefitFocalChange = 1.5;
+bool focal_kept(const SfmState& model, const SfmState& refit) {
+  const double r = refit.camera.f / model.camera.f;
+  return r < kMaxRefitFocalChange && r > 1.0 / kMaxRefitFocalChange;
+}
+
 // Fine-scale feature observations get more weight than flow observations: at the GT poses of
 // the sharp synth scenes their residuals are 2x smaller (variance 4x), and flow errors are pulled
 // one way per image by the blur (docs/results.md, issue 6, session 8). Coarse keypoints, all
@@ -335,14 +344,17 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     // views is kept.
     SfmState refit = state;
     IncrementalReport r = extend_with_tracks(refit, features, iopt);
+    if (!focal_kept(state, refit)) r.registered = -1;
     if (r.registered < n) {
       SfmState afresh = state;
       std::vector<SfmTrack> tracks = flow_tracks;
       tracks.insert(tracks.end(), features.begin(), features.end());
       const IncrementalReport ra = refit_with_tracks(afresh, std::move(tracks), iopt);
+      const bool sane = focal_kept(state, afresh);
       timer.log("feature refit: " + std::to_string(r.registered) + " views with the model's points, " +
-                std::to_string(ra.registered) + " with all tracks triangulated afresh");
-      if (ra.registered > r.registered) refit = std::move(afresh), r = ra;
+                std::to_string(ra.registered) + " with all tracks triangulated afresh" +
+                (sane ? "" : " (focal ran away: not kept)"));
+      if (sane && ra.registered > r.registered) refit = std::move(afresh), r = ra;
     }
     const bool kept = r.registered >= rep.registered;  // it never gives up a registered view
     timer.stage("feature refit", std::string(kept ? "" : "not kept: ") + std::to_string(r.registered) + " images, " +
@@ -363,7 +375,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     fine_tracks.tracks.insert(fine_tracks.tracks.end(), features.begin(), features.end());
     SfmState refit = state;
     const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
-    const bool better = r.registered >= rep.registered && r.observations > 0 &&
+    const bool better = r.registered >= rep.registered && r.observations > 0 && focal_kept(state, refit) &&
                         r.mean_error_px < options.fine_refit_max_error_ratio * rep.mean_error_px;
     timer.stage("fine refit", std::string(better ? "kept" : "not kept") + ": " + std::to_string(r.registered) +
                                   " images, mean error " + std::to_string(r.mean_error_px) + " px vs " +

@@ -185,8 +185,11 @@ TEST(Scene, LlffLayoutIsConvertedToOpenCvAxes) {
   // Inverse direction reproduces the file.
   write_llff_poses(dir / "back", *f.model, f.image_names, f.llff->bounds);
   const NpyArray back = read_npy(dir / "back" / "poses_bounds.npy");
-  for (size_t i = 0; i < d.size(); ++i)
-    if (i % 17 != 4 && i % 17 != 9 && i % 17 != 14) EXPECT_NEAR(back.data[i], d[i], 1e-12) << i;
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (i % 17 != 4 && i % 17 != 9 && i % 17 != 14) {
+      EXPECT_NEAR(back.data[i], d[i], 1e-12) << i;
+    }
+  }
 }
 
 TEST(Scene, LlffErrors) {
