@@ -12,20 +12,13 @@
 namespace prism3d::sfm {
 namespace {
 
-cv::Mat to_grey(const io::Image& img) {
-  cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data())), rgb8, grey;
-  rgb.convertTo(rgb8, CV_8UC3, 255.0);
-  cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
-  return grey;
-}
-
 TEST(DenseTracks, FollowTheTrueProjectionsWithFbConfidence) {
   constexpr int W = 160, H = 120, n = 6;
   constexpr double f = 170;
   test::SyntheticRoom room;
   const auto views = test::sweep_views(n);
   std::vector<cv::Mat> grey;
-  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, W, H, f, 2)));
+  for (const auto& v : views) grey.push_back(test::to_grey(room.render({v}, W, H, f, 2)));
   TrackingOptions o;
   o.query_frames = 2;
   o.grid_spacing = 10;
@@ -62,7 +55,7 @@ TEST(DenseTracks, AGuessedEdgeNeedsATriangleToBeKept) {
   test::SyntheticRoom room;
   const auto views = test::sweep_views(n);
   std::vector<cv::Mat> grey;
-  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, W, H, 170, 2)));
+  for (const auto& v : views) grey.push_back(test::to_grey(room.render({v}, W, H, 170, 2)));
   auto edges = sequential_pairs(n, {1});
   edges.emplace_back(0, 3);
   auto verdict = [](const TrackingResult& r) {
@@ -101,7 +94,7 @@ TEST(ViewGraph, SequentialAndSimilarityPairs) {
   test::SyntheticRoom room;
   const auto views = test::sweep_views(6);
   std::vector<cv::Mat> grey;
-  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, 64, 48, 68, 1)));
+  for (const auto& v : views) grey.push_back(test::to_grey(room.render({v}, 64, 48, 68, 1)));
   const cv::Mat sim = thumbnail_similarity(grey);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(sim.at<double>(i, i), 1.0, 1e-9);
   EXPECT_GT(sim.at<double>(0, 1), sim.at<double>(0, 5));

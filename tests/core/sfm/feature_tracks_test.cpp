@@ -10,20 +10,13 @@
 namespace prism3d::sfm {
 namespace {
 
-cv::Mat to_grey(const io::Image& img) {
-  cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data())), rgb8, grey;
-  rgb.convertTo(rgb8, CV_8UC3, 255.0);
-  cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
-  return grey;
-}
-
 TEST(FeatureTracks, JoinMatchesAcrossViewsAtTheTrueProjections) {
   constexpr int W = 200, H = 150, n = 5;
   constexpr double f = 210;
   test::SyntheticRoom room;
   const auto views = test::sweep_views(n);
   std::vector<cv::Mat> grey;
-  for (const auto& v : views) grey.push_back(to_grey(room.render({v}, W, H, f, 2)));
+  for (const auto& v : views) grey.push_back(test::to_grey(room.render({v}, W, H, f, 2)));
   std::vector<std::pair<int, int>> pairs;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b) pairs.emplace_back(a, b);
@@ -91,7 +84,7 @@ TEST(FeatureTracks, UnrelatedImagesGiveNoTracks) {
   cv::RNG rng(7);
   rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
   cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.2);
-  const std::vector<cv::Mat> grey{to_grey(room.render({views[0]}, W, H, 170, 2)), noise};
+  const std::vector<cv::Mat> grey{test::to_grey(room.render({views[0]}, W, H, 170, 2)), noise};
   const FeatureTrackResult r = feature_tracks(grey, {{0, 1}});
   EXPECT_EQ(r.pairs_verified, 0);
   EXPECT_TRUE(r.tracks.empty());

@@ -11,17 +11,10 @@
 namespace prism3d::sfm {
 namespace {
 
-cv::Mat grey_of(const io::Image& img) {
-  cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data())), rgb8, grey;
-  rgb.convertTo(rgb8, CV_8UC3, 255.0);
-  cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
-  return grey;
-}
-
 TEST(PairFlow, ThumbnailShiftAndFlowAcrossAThirdOfTheImage) {
   test::SyntheticRoom room;
   const auto views = test::sweep_views(2);
-  const cv::Mat big = grey_of(room.render({views[0]}, 240, 120, 170, 1));
+  const cv::Mat big = test::to_grey(room.render({views[0]}, 240, 120, 170, 1));
   // b(x + (50, 8)) = a(x): crops of one image 50 px apart, as distant views of a path.
   const cv::Mat a = big(cv::Rect(10, 10, 160, 100)).clone(), b = big(cv::Rect(60, 18, 160, 100)).clone();
   const ThumbnailShift s = thumbnail_shift(b, a);

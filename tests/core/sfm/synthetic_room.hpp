@@ -9,9 +9,20 @@
 #include <optional>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "core/io/image.hpp"
 
 namespace prism3d::sfm::test {
+
+// 8-bit grey copy of a rendered RGB float image, as the SfM's working images are.
+inline cv::Mat to_grey(const io::Image& img) {
+  cv::Mat rgb(img.height, img.width, CV_32FC3, const_cast<float*>(img.data.data())), rgb8, grey;
+  rgb.convertTo(rgb8, CV_8UC3, 255.0);
+  cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
+  return grey;
+}
 
 struct Plane {
   Eigen::Vector3d point, normal, axis_u, axis_v;
