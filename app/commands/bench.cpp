@@ -257,7 +257,8 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON lin
                  "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--tracks half,full] [--threads 2]\n"
                  "                            [--max-side 640] [--feature-weight 3]\n"
                  "  The builtin SfM's tracks (--tracks, a list of: half, full: DIS flow to half or full\n"
-                 "  resolution; sift; half+sift; full+sift) against the GT poses\n"
+                 "  resolution; sift; half+sift; full+sift; model:DIR, the tracks of a COLMAP model of the\n"
+                 "  same images, e.g. COLMAP's own) against the GT poses\n"
                  "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
                  "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
                  "  started at the GT poses (what the tracks alone make of the right answer).",

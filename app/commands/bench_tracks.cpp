@@ -45,8 +45,44 @@ struct Row {
   double refit_error_px = NAN, refit_ape_rel = NAN, refit_rot_deg = NAN, refit_focal = NAN, gt_focal = NAN;
 };
 
+// The tracks of a COLMAP model (points3D) whose images are named as the scene's, at full resolution:
+// holds another SfM's correspondences against the same refinement.
+sfm::BuiltinTracks model_tracks(const fs::path& dir, const std::vector<std::string>& names,
+                                const std::vector<io::Image>& images) {
+  const io::ColmapModel model = io::read_colmap_model(dir);
+  std::map<std::uint32_t, int> index_of;
+  for (const auto& [id, im] : model.images) {
+    const auto it = std::find(names.begin(), names.end(), im.name);
+    if (it == names.end()) throw Error(dir.string() + ": image '" + im.name + "' is not in the scene");
+    index_of[id] = static_cast<int>(it - names.begin());
+  }
+  sfm::BuiltinTracks t;
+  t.width = images.front().width;
+  t.height = images.front().height;
+  for (const auto& [pid, p] : model.points) {
+    sfm::SfmTrack track;
+    for (const auto& el : p.track) {
+      const io::ColmapImage& im = model.images.at(el.image_id);
+      const math::CameraIntrinsics& cam = model.cameras.at(im.camera_id);
+      sfm::SfmObservation ob;
+      ob.image = index_of.at(el.image_id);
+      // A model made at another resolution: its pixels scale to the images' (COLMAP's corner origin).
+      ob.xy = im.xys.at(el.point2d_idx).cwiseProduct(
+          Eigen::Vector2d(double(t.width) / cam.width, double(t.height) / cam.height));
+      track.obs.push_back(ob);
+    }
+    std::sort(track.obs.begin(), track.obs.end(), [](const auto& a, const auto& b) { return a.image < b.image; });
+    const bool one_per_image = std::adjacent_find(track.obs.begin(), track.obs.end(), [](const auto& a, const auto& b) {
+                                 return a.image == b.image;
+                               }) == track.obs.end();
+    if (one_per_image) t.tracks.push_back(std::move(track));
+  }
+  return t;
+}
+
 sfm::BuiltinTracks tracks_of(const std::string& source, const std::vector<io::Image>& images,
-                             const sfm::InitOptions& o) {
+                             const std::vector<std::string>& names, const sfm::InitOptions& o) {
+  if (source.rfind("model:", 0) == 0) return model_tracks(source.substr(6), names, images);
   if (source == "half" || source == "full") return sfm::builtin_tracks(images, o, source == "full");
   if (source == "sift") return sfm::builtin_feature_tracks(images, o);
   sfm::BuiltinTracks t = sfm::builtin_tracks(images, o, source == "full+sift");
@@ -56,11 +92,12 @@ sfm::BuiltinTracks tracks_of(const std::string& source, const std::vector<io::Im
 }
 
 Row measure(const std::string& scene, const std::string& source, const std::vector<io::Image>& images,
+            const std::vector<std::string>& names,
             const std::vector<Eigen::Matrix4d>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
   Row row;
   row.scene = fs::path(scene).filename().string();
   row.flow = source;
-  sfm::BuiltinTracks bt = tracks_of(source, images, o);
+  sfm::BuiltinTracks bt = tracks_of(source, images, names, o);
   const double s = 0.5 * (bt.sx + bt.sy);
   sfm::SfmState state;
   state.camera.width = bt.width;
@@ -122,8 +159,10 @@ int bench_tracks(Args& a) {
   if (scenes.empty()) throw UsageError("bench tracks: give at least one scene folder");
   if (against != "mid" && against != "mean") throw UsageError("--gt must be mid or mean");
   for (const auto& src : sources)
-    if (src != "half" && src != "full" && src != "sift" && src != "half+sift" && src != "full+sift")
-      throw UsageError("--tracks: expected a list of half, full, sift, half+sift, full+sift; got '" + src + "'");
+    if (src != "half" && src != "full" && src != "sift" && src != "half+sift" && src != "full+sift" &&
+        src.rfind("model:", 0) != 0)
+      throw UsageError("--tracks: expected a list of half, full, sift, half+sift, full+sift, model:DIR; got '" + src +
+                       "'");
 
   std::vector<Row> rows;
   for (const std::string& scene : scenes) {
@@ -139,15 +178,17 @@ int bench_tracks(Args& a) {
         if (by_name.count(name)) by_name[name] = T;
     }
     std::vector<io::Image> images;
+    std::vector<std::string> names;
     std::vector<Eigen::Matrix4d> gt;
     for (const auto& p : sfm::scene_image_paths(scene)) {
       const auto it = by_name.find(p.filename().string());
       if (it == by_name.end()) throw Error(p.string() + ": not in " + gt_dir.string());
       images.push_back(io::read_image(p));
+      names.push_back(p.filename().string());
       gt.push_back(it->second);
     }
     for (const std::string& source : sources) {
-      const Row r = measure(scene, source, images, gt, model.cameras.begin()->second, o);
+      const Row r = measure(scene, source, images, names, gt, model.cameras.begin()->second, o);
       std::printf(
           "{\"bench\":\"tracks\",\"scene\":\"%s\",\"flow\":\"%s\",\"gt\":\"%s\",\"tracks\":%zu,\"observations\":%zu,"
           "\"residual_median_px\":%.4f,\"residual_p90_px\":%.4f,\"refit_registered\":%d,\"refit_observations\":%d,"
