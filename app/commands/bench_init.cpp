@@ -164,6 +164,7 @@ int bench_init(Args& a) {
   base.fine_flow_refit = !a.flag("no-fine-refit");
   base.feature_tracks = !a.flag("no-features");
   base.feature_weight = a.get_double("feature-weight", base.feature_weight);
+  base.presmooth_px = a.get_double("presmooth", base.presmooth_px);
   const std::string graph = a.get_or("view-graph", "sequential");
   const std::string out_dir = a.get_or("out", "");
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).

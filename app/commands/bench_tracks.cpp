@@ -152,6 +152,7 @@ int bench_tracks(Args& a) {
   o.threads = a.get_int("threads", o.threads);
   o.max_side = a.get_int("max-side", o.max_side);
   o.feature_weight = a.get_double("feature-weight", o.feature_weight);
+  o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
   o.quiet = true;
   const std::string against = a.get_or("gt", "mid");
   const std::vector<std::string> sources = a.get_list("tracks", "half,full");

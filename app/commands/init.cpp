@@ -61,6 +61,7 @@ int run_init(app::Args& a) {
   o.fine_flow_refit = !a.flag("no-fine-refit");
   o.feature_tracks = !a.flag("no-features");
   o.feature_weight = a.get_double("feature-weight", o.feature_weight);
+  o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
   if (const auto c = a.get("colmap")) o.colmap_binary = *c;
   o.colmap_sequential = a.flag("sequential-matcher");
   o.keep_workspace = a.flag("keep-workspace");
@@ -120,6 +121,8 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --no-features       flow tracks only (by default SIFT tracks, matched on the pairs\n"
                  "                      the flow trusts, are added)\n"
                  "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
+                 "  --presmooth 1       Gaussian sigma (px at working resolution) of the grey images flow\n"
+                 "                      and SIFT see; 0: none\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"

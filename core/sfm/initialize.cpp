@@ -63,7 +63,9 @@ struct WorkingImages {
   double sx = 1, sy = 1;        // full = working * s
 };
 
-WorkingImages to_working(const std::vector<io::Image>& images, int max_side) {
+// The grey working images every correspondence search (view graph, flow, SIFT) sees, low-passed
+// by a Gaussian of sigma presmooth px after the resize.
+WorkingImages to_working(const std::vector<io::Image>& images, int max_side, double presmooth) {
   WorkingImages w;
   const int W = images.front().width, H = images.front().height;
   const double s = std::max(1.0, static_cast<double>(std::max(W, H)) / std::max(16, max_side));
@@ -82,6 +84,7 @@ WorkingImages to_working(const std::vector<io::Image>& images, int max_side) {
       small = rgb;
     small.convertTo(rgb8, CV_8UC3, 255.0);
     cv::cvtColor(rgb8, grey, cv::COLOR_RGB2GRAY);
+    if (presmooth > 0) cv::GaussianBlur(grey, grey, cv::Size(0, 0), presmooth);
     w.grey.push_back(grey);
     w.colour.push_back(rgb8);
   }
@@ -260,7 +263,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   result.stats.total_images = static_cast<int>(images.size());
   StageTimer timer(result.stats, options.quiet);
   const int W = images.front().width, H = images.front().height;
-  const WorkingImages work = to_working(images, max_side);
+  const WorkingImages work = to_working(images, max_side, options.presmooth_px);
   timer.stage("prepare", std::to_string(images.size()) + " images at " + std::to_string(work.grey[0].cols) + "x" +
                              std::to_string(work.grey[0].rows));
 
@@ -403,7 +406,8 @@ TrackingInputs tracking_inputs(const std::vector<io::Image>& images, const InitO
   if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
   cv::setNumThreads(std::max(1, options.threads));
   TrackingInputs in;
-  in.work = to_working(images, std::min(options.max_side, std::max(images[0].width, images[0].height)));
+  in.work = to_working(images, std::min(options.max_side, std::max(images[0].width, images[0].height)),
+                       options.presmooth_px);
   in.graph = builtin_view_graph(in.work.grey, options);
   return in;
 }

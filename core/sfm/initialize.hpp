@@ -34,6 +34,8 @@ struct InitOptions {
   int grid_spacing = 10;            // px at working resolution
   double fb_threshold_px = 1.0;     // at working resolution
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
+  double presmooth_px = 1.0;        // Gaussian sigma (px at working resolution) on the grey images
+                                    // that flow and SIFT see (docs/results.md, issue 6, session 9)
   bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
   double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
   bool feature_tracks = true;       // add SIFT tracks (matched on the flow's trusted pairs) ...
