@@ -27,7 +27,7 @@ struct Row {
   std::string scene, method, error;
   int registered = 0, total = 0;
   size_t points = 0;
-  double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, seconds = 0, focal = 0;
+  double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, rot_aligned = NAN, seconds = 0, focal = 0;
   int working_side = 0;  // builtin: longest side of the working images (px)
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
   int feature_tracks = 0;   // builtin: SIFT tracks added
@@ -95,6 +95,7 @@ void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt,
   row.ape_rel = ape.translation.rmse / gt.radius;
   row.rot_mean = ape.rotation_deg.mean;
   row.rot_max = ape.rotation_deg.max;
+  row.rot_aligned = ape.rotation_aligned_deg.mean;
   for (size_t i = 0; verbose && i < m.est.size(); ++i) {
     const Eigen::Matrix4d T = ape.alignment.apply_pose(m.est[i]);
     const Eigen::Matrix3d rel_est = m.est[i].topLeftCorner<3, 3>().transpose() * m.est[0].topLeftCorner<3, 3>();
@@ -132,11 +133,12 @@ void print_json(const Row& r) {
   std::printf(
       "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
-      "\"rot_err_max_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,\"focal_px\":%s,"
+      "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,\"focal_px\":%s,"
       "\"working_side_px\":%d,\"fine_refit\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
-      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.ape_mean_rel).c_str(),
+      json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.rot_aligned).c_str(),
+      json_number(r.ape_mean_rel).c_str(),
       json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
       r.fine_refit ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
       r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
@@ -216,14 +218,15 @@ int bench_init(Args& a) {
       rows.push_back(row);
     }
   }
+  // rot_mean / rot_max: after the centres' Sim(3); rot_al: the rotation aligned on its own.
   // APE/mean%: against the exposure-mean poses; floor%: those against the mid-exposure GT.
-  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %10s %7s %8s\n", "scene", "method", "reg", "points", "track",
-              "reproj", "APE/rad%", "rot_mean", "rot_max", "APE/mean%", "floor%", "seconds");
+  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %8s %10s %7s %8s\n", "scene", "method", "reg", "points",
+              "track", "reproj", "APE/rad%", "rot_mean", "rot_max", "rot_al", "APE/mean%", "floor%", "seconds");
   for (const Row& r : rows)
-    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %10s %7s %8.1f%s\n", r.scene.c_str(), r.method.c_str(),
-                r.registered, r.total, r.points, cell(r.track_length, "%.2f").c_str(),
+    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %8s %10s %7s %8.1f%s\n", r.scene.c_str(),
+                r.method.c_str(), r.registered, r.total, r.points, cell(r.track_length, "%.2f").c_str(),
                 cell(r.reproj_px, "%.3f").c_str(), cell(100 * r.ape_rel, "%.3f").c_str(),
-                cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(),
+                cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(), cell(r.rot_aligned, "%.3f").c_str(),
                 cell(100 * r.ape_mean_rel, "%.3f").c_str(), cell(100 * r.ape_floor_rel, "%.3f").c_str(), r.seconds,
                 r.error.empty() ? "" : "  (failed)");
   return 0;

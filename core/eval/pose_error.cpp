@@ -48,6 +48,14 @@ ErrorStats error_stats(std::span<const double> errors) {
 
 namespace {
 
+// The rotation nearest (Frobenius) to a sum of rotation matrices.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& sum) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+  return U * svd.matrixV().transpose();
+}
+
 std::vector<Eigen::Vector3d> centres_of(std::span<const Eigen::Matrix4d> poses) {
   std::vector<Eigen::Vector3d> c;
   c.reserve(poses.size());
@@ -67,6 +75,10 @@ ApeResult ape_with_alignment(std::span<const Eigen::Matrix4d> est, std::span<con
   }
   r.translation = error_stats(te);
   r.rotation_deg = error_stats(re);
+  const Eigen::Matrix3d R_star = align_poses(est, gt).R;
+  for (std::size_t i = 0; i < est.size(); ++i)
+    re[i] = rotation_error_deg(R_star * est[i].topLeftCorner<3, 3>(), gt[i].topLeftCorner<3, 3>());
+  r.rotation_aligned_deg = error_stats(re);
   r.gt_radius = scene_radius(centres_of(gt));
   r.relative_rmse = r.gt_radius > 0 ? r.translation.rmse / r.gt_radius : std::numeric_limits<double>::quiet_NaN();
   return r;
@@ -164,16 +176,39 @@ DirectionalApeResult compute_ape_both_directions(const std::vector<std::vector<E
   return out;
 }
 
+Similarity3 align_poses(std::span<const Eigen::Matrix4d> est, std::span<const Eigen::Matrix4d> gt) {
+  if (est.size() != gt.size() || est.empty())
+    throw Error("align_poses: " + std::to_string(est.size()) + " estimated poses but " + std::to_string(gt.size()) +
+                " ground-truth poses");
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d me = Eigen::Vector3d::Zero(), mg = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    sum += gt[i].topLeftCorner<3, 3>() * est[i].topLeftCorner<3, 3>().transpose();
+    me += est[i].topRightCorner<3, 1>();
+    mg += gt[i].topRightCorner<3, 1>();
+  }
+  me /= static_cast<double>(est.size());
+  mg /= static_cast<double>(est.size());
+  Similarity3 s;
+  s.R = nearest_rotation(sum);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const Eigen::Vector3d e = s.R * (est[i].topRightCorner<3, 1>() - me);
+    num += e.dot(gt[i].topRightCorner<3, 1>() - mg);
+    den += e.squaredNorm();
+  }
+  s.scale = den > 0 && num > 0 ? num / den : 1.0;  // a single pose or coincident centres: no scale
+  s.t = mg - s.scale * s.R * me;
+  return s;
+}
+
 Eigen::Matrix4d mean_pose(std::span<const Eigen::Matrix4d> T_wc) {
   if (T_wc.empty()) throw Error("mean_pose: no poses");
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& T : T_wc) sum += T.topLeftCorner<3, 3>(), c += T.topRightCorner<3, 1>();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d U = svd.matrixU();
-  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
   Eigen::Matrix4d out = Eigen::Matrix4d::Identity();
-  out.topLeftCorner<3, 3>() = U * svd.matrixV().transpose();
+  out.topLeftCorner<3, 3>() = nearest_rotation(sum);
   out.topRightCorner<3, 1>() = c / static_cast<double>(T_wc.size());
   return out;
 }

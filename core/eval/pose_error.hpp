@@ -26,6 +26,10 @@ struct ApeResult {
   std::size_t count = 0;
   ErrorStats translation;   // ‖s R c_est + t − c_gt‖ after alignment
   ErrorStats rotation_deg;  // angle between R_align R_est and R_gt
+  // The same angles with the rotation aligned on its own (R* = chordal mean of R_gt R_estᵀ): the
+  // centres' alignment leaves the roll about a nearly straight path undetermined, and a forward
+  // path then reads as every camera upside down while the relative rotations are right.
+  ErrorStats rotation_aligned_deg;
   Similarity3 alignment;    // est → gt
   double gt_radius = 0;     // scene_radius of the GT centres
   double relative_rmse = 0; // translation.rmse / gt_radius (NaN when the radius is 0)
@@ -34,6 +38,12 @@ struct ApeResult {
 // est and gt are camera-to-world poses, index-matched. Throws prism3d::Error on size mismatch.
 ApeResult compute_ape(std::span<const Eigen::Matrix4d> est_T_wc, std::span<const Eigen::Matrix4d> gt_T_wc,
                       AlignMode mode = AlignMode::kSim3);
+
+// Similarity est → gt from whole poses: the rotation from the orientations (chordal mean of
+// R_gt R_estᵀ), then scale and translation fitting the centres under it. Unlike the centres' Umeyama
+// it is fixed on a straight or short path; for mapping poses (novel views) between the frames.
+// Throws prism3d::Error on size mismatch or no poses.
+Similarity3 align_poses(std::span<const Eigen::Matrix4d> est_T_wc, std::span<const Eigen::Matrix4d> gt_T_wc);
 
 struct DirectionalApeResult {
   ApeResult ape;               // over all sub-frames, with the chosen direction of each exposure

@@ -7,6 +7,7 @@
 #include "core/common/error.hpp"
 #include "core/eval/align.hpp"
 #include "core/eval/image_metrics.hpp"
+#include "core/eval/pose_error.hpp"
 #include "core/math/se3.hpp"
 #include "core/train/adam.hpp"
 
@@ -117,33 +118,18 @@ Metrics evaluate_session(TrainingSession& s, const EvalOptions& o) {
 
   // Poses: Sim(3)-aligned mid-exposure camera centres vs GT (monocular SfM has no scale).
   if (!ds.gt.has_poses || ds.views.size() < 3) return m;
-  std::vector<Eigen::Vector3d> est, gtc;
-  std::vector<Eigen::Matrix3d> est_R, gt_R;
-  for (size_t k = 0; k < ds.views.size(); ++k) {
-    Eigen::Matrix4d T = s.trajectories()[k]->pose(0.5);
-    est.push_back(T.block<3, 1>(0, 3));
-    est_R.push_back(T.block<3, 3>(0, 0));
-    gtc.push_back(ds.gt.T_wc[k].block<3, 1>(0, 3));
-    gt_R.push_back(ds.gt.T_wc[k].block<3, 3>(0, 0));
-  }
-  eval::Similarity3 S = eval::umeyama(est, gtc, /*with_scale=*/true);
-  double se = 0, rot = 0;
-  for (size_t k = 0; k < est.size(); ++k) {
-    se += (S.apply(est[k]) - gtc[k]).squaredNorm();
-    Eigen::Matrix3d dR = (S.R * est_R[k]).transpose() * gt_R[k];
-    rot += std::acos(std::clamp((dR.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
-  }
-  m.ape_rmse = std::sqrt(se / est.size());
-  Eigen::Vector3d mu = Eigen::Vector3d::Zero();
-  for (const auto& c : gtc) mu += c;
-  mu /= static_cast<double>(gtc.size());
-  double radius = 0;
-  for (const auto& c : gtc) radius = std::max(radius, (c - mu).norm());
-  if (radius > 0) m.ape_rmse_rel = *m.ape_rmse / radius;
-  m.rot_err_deg = rot / est.size();
+  std::vector<Eigen::Matrix4d> est;
+  for (size_t k = 0; k < ds.views.size(); ++k) est.push_back(s.trajectories()[k]->pose(0.5));
+  const eval::ApeResult ape = eval::compute_ape(est, ds.gt.T_wc, eval::AlignMode::kSim3);
+  m.ape_rmse = ape.translation.rmse;
+  if (ape.gt_radius > 0) m.ape_rmse_rel = ape.relative_rmse;
+  m.rot_err_deg = ape.rotation_deg.mean;
+  m.rot_err_aligned_deg = ape.rotation_aligned_deg.mean;
 
-  // Novel views: GT test poses mapped into the trained frame by the inverse alignment.
+  // Novel views: GT test poses mapped into the trained frame by the inverse of the whole-pose
+  // alignment: the centres' one leaves the roll about a nearly straight path (forward motion) free.
   if (ds.gt.test_images.empty()) return m;
+  const eval::Similarity3 S = eval::align_poses(est, ds.gt.T_wc);
   std::vector<double> np, nq, rp, rq;
   for (size_t t = 0; t < ds.gt.test_images.size(); ++t) {
     const Eigen::Matrix4d& Tg = ds.gt.test_T_wc[t];

@@ -21,6 +21,7 @@ struct Metrics {
   std::optional<double> deblur_psnr, deblur_ssim, input_psnr, input_ssim;
   std::optional<double> novel_psnr, novel_ssim, novel_psnr_refined, novel_ssim_refined;
   std::optional<double> ape_rmse, ape_rmse_rel, rot_err_deg;
+  std::optional<double> rot_err_aligned_deg;  // rotation aligned on its own (eval::ApeResult)
   int registered = 0;
   int total = 0;
   std::vector<ImageScore> deblur_per_image, novel_per_image;

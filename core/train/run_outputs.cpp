@@ -115,6 +115,7 @@ io::Json metrics_to_json(const Metrics& m, const TrainingSession& s, double rss)
   put(poses, "ape_rmse", m.ape_rmse);
   put(poses, "ape_rmse_rel", m.ape_rmse_rel);
   put(poses, "rot_err_deg", m.rot_err_deg);
+  put(poses, "rot_err_aligned_deg", m.rot_err_aligned_deg);
   j["poses"] = poses;
   io::Json cfg = io::Json::object();
   cfg["traj"] = s.config().traj;

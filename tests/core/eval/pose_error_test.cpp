@@ -47,6 +47,47 @@ TEST(PoseError, RotationErrorDegrees) {
   EXPECT_NEAR(rotation_error_deg(A, C), 180.0, 1e-6);
 }
 
+// Cameras on a straight line: the centres fix no roll about it, so an estimate turned 180° about
+// the line has zero centre error and reads 180° off after the centres' alignment, while its
+// rotations, aligned on their own, are off only by the 2° each one was perturbed by.
+TEST(PoseError, RotationAlignedOnItsOwnIgnoresTheRollAStraightPathLeavesOpen) {
+  std::mt19937 rng(5);
+  const Eigen::Matrix3d flip = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<Eigen::Matrix4d> gt, est;
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Matrix3d R = random_rotation(rng);
+    const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
+    const Eigen::Matrix3d off = Eigen::AngleAxisd(2.0 * M_PI / 180, axis).toRotationMatrix();
+    gt.push_back(pose(R, Eigen::Vector3d(0, 0, 0.3 * i)));
+    est.push_back(pose(flip * R * off, Eigen::Vector3d(0, 0, 0.3 * i)));
+  }
+  const ApeResult a = compute_ape(est, gt, AlignMode::kSim3);
+  EXPECT_LT(a.translation.max, 1e-9);
+  EXPECT_GT(a.rotation_deg.mean, 170.0);
+  EXPECT_NEAR(a.rotation_aligned_deg.mean, 2.0, 0.25);
+  EXPECT_LT(a.rotation_aligned_deg.max, 4.0);
+  // The whole-pose alignment finds the turn, and the scale of centres half as far apart.
+  std::vector<Eigen::Matrix4d> half = est;
+  for (auto& T : half) T.topRightCorner<3, 1>() = 0.5 * T.topRightCorner<3, 1>() + Eigen::Vector3d(1, 2, 3);
+  const Similarity3 p = align_poses(half, gt);
+  EXPECT_LT(rotation_error_deg(p.R, flip.transpose()), 1.0);
+  EXPECT_NEAR(p.scale, 2.0, 1e-3);  // (its rotation carries the perturbations' small mean)
+  EXPECT_LT((p.apply(half[5].topRightCorner<3, 1>()) - gt[5].topRightCorner<3, 1>()).norm(), 0.01);
+  EXPECT_THROW(align_poses(half, std::span<const Eigen::Matrix4d>(gt).first(3)), Error);
+  // Where the centres do fix the rotation, both agree.
+  std::vector<Eigen::Matrix4d> spread_gt, spread_est;
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d c(std::cos(0.5 * i), std::sin(0.5 * i), 0.2 * i);
+    spread_gt.push_back(pose(gt[i].topLeftCorner<3, 3>(), c));
+    spread_est.push_back(pose(est[i].topLeftCorner<3, 3>(), flip * c));  // the whole estimate turned
+  }
+  const ApeResult b = compute_ape(spread_est, spread_gt, AlignMode::kSim3);
+  EXPECT_LT(b.translation.max, 1e-9);
+  EXPECT_NEAR(b.rotation_deg.mean, 2.0, 1e-9);
+  // (aligned on their own, the rotations absorb a little of the random perturbations)
+  EXPECT_NEAR(b.rotation_aligned_deg.mean, 2.0, 0.25);
+}
+
 TEST(PoseError, ApeIsZeroUnderExactSimilarityAndMatchesNoise) {
   std::mt19937 rng(41);
   std::normal_distribution<double> n;
