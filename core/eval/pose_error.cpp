@@ -202,22 +202,6 @@ Similarity3 align_poses(std::span<const Eigen::Matrix4d> est, std::span<const Ei
   return s;
 }
 
-Eigen::Matrix4d transfer_pose(std::span<const Eigen::Matrix4d> est, std::span<const Eigen::Matrix4d> gt,
-                              const Eigen::Matrix4d& pose, double scale) {
-  if (est.size() != gt.size() || est.empty() || !(scale > 0))
-    throw Error("transfer_pose: " + std::to_string(est.size()) + " estimated poses, " + std::to_string(gt.size()) +
-                " ground-truth poses, scale " + std::to_string(scale));
-  const Eigen::Vector3d c = pose.topRightCorner<3, 1>();
-  std::size_t near = 0;
-  for (std::size_t k = 1; k < gt.size(); ++k)
-    if ((gt[k].topRightCorner<3, 1>() - c).norm() < (gt[near].topRightCorner<3, 1>() - c).norm()) near = k;
-  const Eigen::Matrix3d to_est = est[near].topLeftCorner<3, 3>() * gt[near].topLeftCorner<3, 3>().transpose();
-  Eigen::Matrix4d out = Eigen::Matrix4d::Identity();
-  out.topLeftCorner<3, 3>() = to_est * pose.topLeftCorner<3, 3>();
-  out.topRightCorner<3, 1>() = est[near].topRightCorner<3, 1>() + to_est * (c - gt[near].topRightCorner<3, 1>()) / scale;
-  return out;
-}
-
 Eigen::Matrix4d mean_pose(std::span<const Eigen::Matrix4d> T_wc) {
   if (T_wc.empty()) throw Error("mean_pose: no poses");
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();

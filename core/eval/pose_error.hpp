@@ -45,13 +45,6 @@ ApeResult compute_ape(std::span<const Eigen::Matrix4d> est_T_wc, std::span<const
 // Throws prism3d::Error on size mismatch or no poses.
 Similarity3 align_poses(std::span<const Eigen::Matrix4d> est_T_wc, std::span<const Eigen::Matrix4d> gt_T_wc);
 
-// A GT pose carried into the estimate's frame from the training view whose GT centre is nearest,
-// as its pose relative to that view (the offset divided by `scale`, est → gt, e.g. align_poses').
-// A global alignment would put every novel view off by the model's drift (forward L11 from the
-// builtin SfM: 19 % of the radius); this way only the nearby view's error carries over.
-Eigen::Matrix4d transfer_pose(std::span<const Eigen::Matrix4d> est_T_wc, std::span<const Eigen::Matrix4d> gt_T_wc,
-                              const Eigen::Matrix4d& gt_pose, double scale);
-
 struct DirectionalApeResult {
   ApeResult ape;               // over all sub-frames, with the chosen direction of each exposure
   std::vector<bool> reversed;  // per exposure: estimated sub-frames compared in reverse order

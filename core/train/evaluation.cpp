@@ -126,13 +126,16 @@ Metrics evaluate_session(TrainingSession& s, const EvalOptions& o) {
   m.rot_err_deg = ape.rotation_deg.mean;
   m.rot_err_aligned_deg = ape.rotation_aligned_deg.mean;
 
-  // Novel views: GT test poses carried into the trained frame from their nearest training view
-  // (eval::transfer_pose).
+  // Novel views: GT test poses mapped into the trained frame by the inverse of the whole-pose
+  // alignment: the centres' one leaves the roll about a nearly straight path (forward motion) free.
   if (ds.gt.test_images.empty()) return m;
-  const double scale = eval::align_poses(est, ds.gt.T_wc).scale;
+  const eval::Similarity3 S = eval::align_poses(est, ds.gt.T_wc);
   std::vector<double> np, nq, rp, rq;
   for (size_t t = 0; t < ds.gt.test_images.size(); ++t) {
-    const Eigen::Matrix4d T = eval::transfer_pose(est, ds.gt.T_wc, ds.gt.test_T_wc[t], scale);
+    const Eigen::Matrix4d& Tg = ds.gt.test_T_wc[t];
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.block<3, 3>(0, 0) = S.R.transpose() * Tg.block<3, 3>(0, 0);
+    T.block<3, 1>(0, 3) = S.R.transpose() * (Tg.block<3, 1>(0, 3) - S.t) / S.scale;
     const render::Camera& intr = ds.gt.test_camera;
     io::Image gt = load_at(ds.gt.test_images[t], ds.downsample, intr.width, intr.height);
     io::Image img = render_image(s, camera_from_c2w(intr, T));

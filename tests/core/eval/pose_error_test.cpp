@@ -88,28 +88,6 @@ TEST(PoseError, RotationAlignedOnItsOwnIgnoresTheRollAStraightPathLeavesOpen) {
   EXPECT_NEAR(b.rotation_aligned_deg.mean, 2.0, 0.25);
 }
 
-// A novel view is carried over from its nearest training view: exact under an exact similarity,
-// and it follows that view when the rest of the estimate has drifted away.
-TEST(PoseError, TransferPoseFollowsTheNearestTrainingView) {
-  std::mt19937 rng(9);
-  const Similarity3 s = some_similarity(rng);
-  std::vector<Eigen::Matrix4d> gt, est;
-  for (int i = 0; i < 8; ++i) {
-    gt.push_back(pose(random_rotation(rng), Eigen::Vector3d(i, 0.1 * i * i, 0)));
-    est.push_back(unapply(s, gt.back()));
-  }
-  const Eigen::Matrix4d novel = pose(random_rotation(rng), Eigen::Vector3d(5.2, 2.4, 0.3));
-  const Eigen::Matrix4d exact = unapply(s, novel);
-  const Eigen::Matrix4d moved = transfer_pose(est, gt, novel, s.scale);
-  EXPECT_LT((moved - exact).cwiseAbs().maxCoeff(), 1e-9);
-  // Every view but the nearest (5) drifted and turned: the transfer still matches the exact pose.
-  std::vector<Eigen::Matrix4d> drifted = est;
-  for (int i = 0; i < 8; ++i)
-    if (i != 5) drifted[i] = pose(random_rotation(rng), est[i].topRightCorner<3, 1>() + Eigen::Vector3d(3, -2, 1));
-  EXPECT_LT((transfer_pose(drifted, gt, novel, s.scale) - exact).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_THROW(transfer_pose(drifted, gt, novel, 0.0), Error);
-}
-
 TEST(PoseError, ApeIsZeroUnderExactSimilarityAndMatchesNoise) {
   std::mt19937 rng(41);
   std::normal_distribution<double> n;
