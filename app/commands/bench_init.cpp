@@ -27,7 +27,8 @@ struct Row {
   std::string scene, method, error;
   int registered = 0, total = 0;
   size_t points = 0;
-  double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, rot_aligned = NAN, seconds = 0, focal = 0;
+  double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, rot_aligned = NAN;
+  double seconds = 0, focal = 0;
   int working_side = 0;  // builtin: longest side of the working images (px)
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
   int feature_tracks = 0;   // builtin: SIFT tracks added
@@ -133,7 +134,8 @@ void print_json(const Row& r) {
   std::printf(
       "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
-      "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,\"focal_px\":%s,"
+      "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,"
+      "\"focal_px\":%s,"
       "\"working_side_px\":%d,\"fine_refit\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),

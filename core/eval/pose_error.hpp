@@ -27,8 +27,8 @@ struct ApeResult {
   ErrorStats translation;   // ‖s R c_est + t − c_gt‖ after alignment
   ErrorStats rotation_deg;  // angle between R_align R_est and R_gt
   // The same angles with the rotation aligned on its own (R* = chordal mean of R_gt R_estᵀ): the
-  // centres' alignment leaves the roll about a nearly straight path undetermined, and a forward
-  // path then reads as every camera upside down while the relative rotations are right.
+  // centres fix the rotation poorly on a nearly straight path, and wrong centres turn every camera
+  // with them (forward L11: 179° after the centres' alignment, 2.2° on its own).
   ErrorStats rotation_aligned_deg;
   Similarity3 alignment;    // est → gt
   double gt_radius = 0;     // scene_radius of the GT centres
