@@ -22,6 +22,10 @@ struct FocalStartOptions {
   // Models whose focal length leaves [min, max] x the longest image side ran away (an almost
   // affine solution: forward preset at level 11 went 212 -> 27000 px) and are not kept.
   double min_focal_side = 0.25, max_focal_side = 4.0;
+  // So did models whose focal moved more than this factor from their start: the starts are 1.4x
+  // apart, so a right model is reached from a start near it (forward L11 went 360 -> 921 px, GT
+  // 208, with every camera step reversed, and explained the most observations).
+  double max_focal_change = 2.0;
 };
 
 struct FocalStartReport {
