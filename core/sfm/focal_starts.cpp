@@ -45,7 +45,7 @@ SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOp
     ++out.passes;
     const double f1 = state.camera.f;
     const bool sane = f1 >= starts.min_focal_side * side && f1 <= starts.max_focal_side * side &&
-                      f1 <= starts.max_focal_change * f0 && f1 * starts.max_focal_change >= f0;
+                      focal_within(f0, f1, starts.max_focal_change);
     const bool kept = sane && (!have || better(rep, out.best));
     if (options.log) {
       std::ostringstream line;

@@ -28,6 +28,10 @@ struct FocalStartOptions {
   double max_focal_change = 2.0;
 };
 
+// Whether a focal length `to` stays within `factor` x (either way) of `from`: the run-away test of
+// a focal start and of a refit of a finished model.
+inline bool focal_within(double from, double to, double factor) { return to < factor * from && to * factor > from; }
+
 struct FocalStartReport {
   IncrementalReport best;
   double start_focal = 0;

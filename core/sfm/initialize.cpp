@@ -229,8 +229,7 @@ std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
 // took the focal from 220 to 31000 px, the rotations 175 degrees off) and is not kept.
 constexpr double kMaxRefitFocalChange = 1.5;
 bool focal_kept(const SfmState& model, const SfmState& refit) {
-  const double r = refit.camera.f / model.camera.f;
-  return r < kMaxRefitFocalChange && r > 1.0 / kMaxRefitFocalChange;
+  return focal_within(model.camera.f, refit.camera.f, kMaxRefitFocalChange);
 }
 
 // Fine-scale feature observations get more weight than flow observations: at the GT poses of
