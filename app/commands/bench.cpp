@@ -249,6 +249,7 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON lin
                  "                            [--threads 2] [--max-side 640] [--resolution-retries 2]\n"
                  "                            [--view-graph sequential|unordered] [--no-fine-refit]\n"
                  "                            [--no-features] [--feature-weight 3] [--presmooth 1]\n"
+                 "                            [--heavy-presmooth 3] [--heavy-blur-error 0.5]\n"
                  "                            [--focal F [--fix-focal]] [--out DIR] [--verbose]\n"
                  "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
                  "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"

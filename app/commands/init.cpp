@@ -62,6 +62,8 @@ int run_init(app::Args& a) {
   o.feature_tracks = !a.flag("no-features");
   o.feature_weight = a.get_double("feature-weight", o.feature_weight);
   o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
+  o.heavy_presmooth_px = a.get_double("heavy-presmooth", o.heavy_presmooth_px);
+  o.heavy_blur_error_px = a.get_double("heavy-blur-error", o.heavy_blur_error_px);
   if (const auto c = a.get("colmap")) o.colmap_binary = *c;
   o.colmap_sequential = a.flag("sequential-matcher");
   o.keep_workspace = a.flag("keep-workspace");
@@ -93,11 +95,11 @@ int run_init(app::Args& a) {
     io::write_colmap_model_binary(r.model, *out);
   std::printf(
       "{\"scene\": \"%s\", \"method\": \"%s\", \"registered\": %d, \"images\": %d, \"points\": %zu, "
-      "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"fine_refit\": %s, "
-      "\"feature_tracks\": %d, \"seconds\": %.2f, \"out\": \"%s\"}\n",
+      "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"presmooth_px\": %.2f, "
+      "\"fine_refit\": %s, \"feature_tracks\": %d, \"seconds\": %.2f, \"out\": \"%s\"}\n",
       scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
       r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px,
-      r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds, out->c_str());
+      r.stats.presmooth_px, r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds, out->c_str());
   return r.stats.registered_images >= 2 ? 0 : 1;
 }
 
@@ -123,6 +125,9 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
                  "  --presmooth 1       Gaussian sigma (px at working resolution) of the grey images flow\n"
                  "                      and SIFT see; 0: none\n"
+                 "  --heavy-presmooth 3 when the first model's mean reprojection error (working px)\n"
+                 "  --heavy-blur-error 0.5  exceeds this (heavy blur), again with this sigma, kept if it\n"
+                 "                      registers as many views; 0: never\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"

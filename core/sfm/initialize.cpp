@@ -256,15 +256,16 @@ TrackingOptions builtin_tracking_options(const InitOptions& options) {
 // One complete builtin reconstruction (tracking, focal starts, bundle adjustment) at the working
 // resolution whose longest side is max_side.
 InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
-                               const InitOptions& options, int max_side) {
+                               const InitOptions& options, int max_side, double presmooth) {
   InitResult result;
   result.stats.method = "builtin";
   result.stats.total_images = static_cast<int>(images.size());
   StageTimer timer(result.stats, options.quiet);
   const int W = images.front().width, H = images.front().height;
-  const WorkingImages work = to_working(images, max_side, options.presmooth_px);
+  const WorkingImages work = to_working(images, max_side, presmooth);
   timer.stage("prepare", std::to_string(images.size()) + " images at " + std::to_string(work.grey[0].cols) + "x" +
-                             std::to_string(work.grey[0].rows));
+                             std::to_string(work.grey[0].rows) + ", low-passed by sigma " + std::to_string(presmooth) +
+                             " px");
 
   const int n = static_cast<int>(images.size());
   const ViewGraph graph = builtin_view_graph(work.grey, options);
@@ -444,17 +445,21 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   bool have = false;
   std::exception_ptr first_error;
   double seconds = 0;
-  auto attempt = [&](int side) {
+  double presmooth = options.presmooth_px;
+  // A later attempt replaces the best so far when it registers more views, or as many when
+  // `on_tie` (the heavy-blur pass below, which is the more accurate there).
+  auto attempt = [&](int side, double sigma, bool on_tie) {
     try {
-      InitResult r = reconstruct_builtin(images, names, options, side);
+      InitResult r = reconstruct_builtin(images, names, options, side, sigma);
       seconds += r.stats.seconds;
-      if (!have || r.stats.registered_images > best.stats.registered_images) best = std::move(r), have = true;
+      const int reg = r.stats.registered_images, best_reg = have ? best.stats.registered_images : -1;
+      if (reg > best_reg || (on_tie && reg == best_reg)) best = std::move(r), have = true, presmooth = sigma;
     } catch (const Error& e) {
       if (!first_error) first_error = std::current_exception();
       if (!options.quiet) std::fprintf(stderr, "[init] working side %d px: %s\n", side, e.what());
     }
   };
-  attempt(full_side);
+  attempt(full_side, presmooth, false);
   // Under the heaviest blur a view can stay unregistered at full resolution while a smaller
   // working resolution (the blur shrinks with it) registers it; at light blur the full
   // resolution is the more accurate (docs/results.md, issue 6), so it is kept whenever it
@@ -466,10 +471,28 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
     if (!options.quiet)
       std::fprintf(stderr, "[init] %d/%d views registered: again at working side %d px\n",
                    have ? best.stats.registered_images : 0, n, side);
-    attempt(side);
+    attempt(side, presmooth, false);
+  }
+  // Under heavy blur the flow between two differently blurred images locks onto details of each
+  // blur kernel, and a stronger low-pass leaves mostly each kernel's centroid, i.e. the
+  // exposure's mean pose: from level 7 on it halves the forward scenes' error, while at light
+  // blur it only throws detail away (docs/results.md, issue 6, session 10). The mean
+  // reprojection error of the model found so far tells the two apart without GT; the pass runs at
+  // that model's working resolution.
+  if (have && options.heavy_presmooth_px > presmooth) {
+    const double working_error = best.stats.mean_reprojection_error_px * best.stats.working_side_px /
+                                 std::max(images.front().width, images.front().height);
+    if (working_error > options.heavy_blur_error_px) {
+      if (!options.quiet)
+        std::fprintf(stderr, "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, again "
+                     "with the images low-passed by sigma %.2f px\n", working_error, options.heavy_blur_error_px,
+                     options.heavy_presmooth_px);
+      attempt(best.stats.working_side_px, options.heavy_presmooth_px, true);
+    }
   }
   if (!have) std::rethrow_exception(first_error);
   best.stats.seconds = seconds;
+  best.stats.presmooth_px = presmooth;
   return best;
 }
 

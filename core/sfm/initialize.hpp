@@ -36,6 +36,8 @@ struct InitOptions {
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
   double presmooth_px = 1.0;        // Gaussian sigma (px at working resolution) on the grey images
                                     // that flow and SIFT see (docs/results.md, issue 6, session 9)
+  double heavy_presmooth_px = 3.0;  // again with this sigma when the first model's mean
+  double heavy_blur_error_px = 0.5; // reprojection error (working px) shows heavy blur; 0 sigma: never
   bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
   double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
   bool feature_tracks = true;       // add SIFT tracks (matched on the flow's trusted pairs) ...
@@ -66,6 +68,7 @@ struct InitStats {
   int feature_tracks = 0;                 // builtin: SIFT tracks added
   double mean_fb_error_px = 0;            // builtin: at working resolution
   int working_side_px = 0;                // builtin: longest side of the working images kept
+  double presmooth_px = 0;                // builtin: low-pass sigma of the model kept (working px)
   bool fine_refit = false;                // builtin: the model was refit with full-resolution flow tracks
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
   double seconds = 0;

@@ -107,6 +107,7 @@ TEST(BuiltinSfm, SharpSequenceRegistersAllWithSmallPoseError) {
   EXPECT_LT(max_relative_rotation_deg(r.model, s.names, s.views), 0.5);
   EXPECT_NEAR(r.stats.focal_px, kFocal, 0.05 * kFocal);
   EXPECT_EQ(r.stats.working_side_px, kW);  // everything registered: no smaller resolution tried
+  EXPECT_EQ(r.stats.presmooth_px, 1.0);    // sharp: no heavy-blur pass
   // Point colours come from the images: the room is never black.
   int dark = 0;
   for (const auto& [id, p] : r.model.points) dark += p.rgb[0] + p.rgb[1] + p.rgb[2] < 10;
@@ -136,6 +137,33 @@ TEST(BuiltinSfm, MotionBlurredSequenceStillRegisters) {
   EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
   const auto ape = ape_of(r.model, s.names, s.views);
   EXPECT_LT(ape.relative_rmse, 0.05) << "rmse " << ape.translation.rmse << " radius " << ape.gt_radius;
+}
+
+// Under a heavy shake that turns from view to view the first model explains its tracks only to
+// ~0.75 px, which marks heavy blur: the whole reconstruction is redone on images low-passed by
+// sigma 3 and kept, as it registers every view. (Whether that pass is the more accurate is the
+// benchmark's question, docs/results.md, issue 6, session 10: on this small room it is within
+// noise of the first.)
+TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithAStrongerLowPass) {
+  test::SyntheticRoom room;
+  const auto views = test::sweep_views(kViews);
+  std::vector<io::Image> images;
+  std::vector<std::string> names;
+  for (int k = 0; k < kViews; ++k) {
+    images.push_back(room.render(test::shaken_exposure(views[k], k, 0.3, 9), kW, kH, kFocal, 2));
+    names.push_back("img_" + std::to_string(k) + ".png");
+  }
+  InitOptions o = quiet_options();
+  o.heavy_presmooth_px = 0;  // off: the first model as it is
+  const InitResult first = initialize_builtin(images, names, o);
+  ASSERT_EQ(first.stats.registered_images, kViews);
+  EXPECT_EQ(first.stats.presmooth_px, 1.0);
+  EXPECT_GT(first.stats.mean_reprojection_error_px, o.heavy_blur_error_px);
+  const InitResult r = initialize_builtin(images, names, quiet_options());
+  EXPECT_EQ(r.stats.registered_images, kViews);
+  EXPECT_EQ(r.stats.presmooth_px, 3.0);
+  EXPECT_GT(r.stats.seconds, first.stats.seconds);  // both passes are counted
+  EXPECT_LT(ape_of(r.model, names, views).relative_rmse, 0.25);
 }
 
 // Same input, same thread count, same model: bit for bit (two threads for the flow and the

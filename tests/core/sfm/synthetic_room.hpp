@@ -172,4 +172,22 @@ inline std::vector<PinholeView> blurred_exposure(const PinholeView& mid, double 
   return out;
 }
 
+// Sub-frame poses of a hand-shaken exposure around view k: a curved path whose direction turns
+// from view to view, so that no two images share a blur kernel (as in `prism3d synth`).
+inline std::vector<PinholeView> shaken_exposure(const PinholeView& mid, int k, double amplitude, int sub) {
+  std::vector<PinholeView> out;
+  const Eigen::Vector3d C = mid.centre();
+  const Eigen::Vector3d right = mid.R.row(0).transpose(), up = mid.R.row(1).transpose();
+  const Eigen::Vector3d forward = mid.R.row(2).transpose();
+  const double turn = 1.17 * k;
+  const Eigen::Vector3d d1 = std::cos(turn) * right + std::sin(turn) * up;
+  const Eigen::Vector3d d2 = -std::sin(turn) * right + std::cos(turn) * up;
+  for (int s = 0; s < sub; ++s) {
+    const double u = sub > 1 ? double(s) / (sub - 1) - 0.5 : 0.0;
+    const Eigen::Vector3d offset = amplitude * (u * d1 + 1.2 * (u * u - 1.0 / 12) * d2);
+    out.push_back(look_at(C + 0.2 * offset, C + 5.0 * forward + 1.5 * offset));
+  }
+  return out;
+}
+
 }  // namespace prism3d::sfm::test
