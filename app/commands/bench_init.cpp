@@ -142,7 +142,8 @@ void print_json(const Row& r) {
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
       json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.rot_aligned).c_str(),
       json_number(r.ape_mean_rel).c_str(),
-      json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side, json_number(r.presmooth).c_str(),
+      json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
+      json_number(r.presmooth).c_str(),
       r.fine_refit ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
       r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);

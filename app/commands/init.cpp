@@ -99,7 +99,8 @@ int run_init(app::Args& a) {
       "\"fine_refit\": %s, \"feature_tracks\": %d, \"seconds\": %.2f, \"out\": \"%s\"}\n",
       scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
       r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px,
-      r.stats.presmooth_px, r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds, out->c_str());
+      r.stats.presmooth_px, r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds,
+      out->c_str());
   return r.stats.registered_images >= 2 ? 0 : 1;
 }
 
