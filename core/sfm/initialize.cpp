@@ -475,7 +475,7 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   }
   // Under heavy blur the flow between two differently blurred images locks onto details of each
   // blur kernel, and a stronger low-pass leaves mostly each kernel's centroid, i.e. the
-  // exposure's mean pose: from level 7 on it halves the forward scenes' error, while at light
+  // exposure's mean pose: at levels 7-11 it cuts the forward scenes' error by a third, while at light
   // blur it only throws detail away (docs/results.md, issue 6, session 10). The mean
   // reprojection error of the model found so far tells the two apart without GT; the pass runs at
   // that model's working resolution.
