@@ -70,7 +70,8 @@ SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOp
     if (first_error) std::rethrow_exception(first_error);
     throw Error("builtin SfM: every focal length start ran away (focal outside " +
                 std::to_string(starts.min_focal_side) + "-" + std::to_string(starts.max_focal_side) +
-                " x the image side)");
+                " x the image side, or moved more than " + std::to_string(starts.max_focal_change) +
+                " x from its start)");
   }
   if (report) *report = out;
   return best;

@@ -84,5 +84,36 @@ TEST(FocalStarts, AGivenFocalIsOnePass) {
   EXPECT_NEAR(s.camera.f, 300, 6);
 }
 
+// Bundle adjustment may take a start to the right focal only from nearby: a pass whose focal
+// moves more than max_focal_change x from its start counts as run away, even when it ends right
+// (a far move is how forward level 11 reached a model with every camera step reversed).
+TEST(FocalStarts, APassWhoseFocalMovesTooFarFromItsStartRanAway) {
+  const double truth_f = 300;
+  SfmState base = make_tracks(truth_f, 10, 600, 3);
+  base.camera.f = 2.3 * truth_f;  // an estimate far too high
+  IncrementalOptions options;
+  FocalStartOptions far;
+  far.factors = {1.0};
+  far.retry_refined = false;
+  far.max_focal_change = 100;  // the rule off: the pass ends near the truth, 2.3x from its start
+  FocalStartReport report;
+  const SfmState free = reconstruct_from_focal_starts(base, options, far, &report);
+  ASSERT_EQ(report.best.registered, 10);
+  EXPECT_NEAR(free.camera.f, truth_f, 0.03 * truth_f);
+
+  far.max_focal_change = 2.0;  // the default: the same pass ran away, and no other start is left
+  try {
+    reconstruct_from_focal_starts(base, options, far, &report);
+    ADD_FAILURE() << "a pass that moved its focal 2.3x was kept";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("moved more than"), std::string::npos) << e.what();
+  }
+
+  far.factors = {1.0, 0.45};  // a start near the truth is kept instead
+  const SfmState near = reconstruct_from_focal_starts(base, options, far, &report);
+  EXPECT_NEAR(report.start_focal, 0.45 * base.camera.f, 1e-9);
+  EXPECT_NEAR(near.camera.f, truth_f, 0.03 * truth_f);
+}
+
 }  // namespace
 }  // namespace prism3d::sfm
