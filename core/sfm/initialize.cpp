@@ -479,15 +479,35 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   // blur it only throws detail away (docs/results.md, issue 6, session 10). The mean
   // reprojection error of the model found so far tells the two apart without GT; the pass runs at
   // that model's working resolution.
-  if (have && options.heavy_presmooth_px > presmooth) {
-    const double working_error = best.stats.mean_reprojection_error_px * best.stats.working_side_px /
-                                 std::max(images.front().width, images.front().height);
-    if (working_error > options.heavy_blur_error_px) {
-      if (!options.quiet)
-        std::fprintf(stderr, "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, again "
-                     "with the images low-passed by sigma %.2f px\n", working_error, options.heavy_blur_error_px,
-                     options.heavy_presmooth_px);
-      attempt(best.stats.working_side_px, options.heavy_presmooth_px, true);
+  // Where no model registered every view, the pass also runs, but there it must register more
+  // views to be kept; where none registered at all it goes through the resolution retries too (a
+  // forward scene at level 11, 400 px: no pair at sigma 1 on any side, 19/20 views at sigma 3, 225 px).
+  if (options.heavy_presmooth_px > presmooth) {
+    const double working_error = have ? best.stats.mean_reprojection_error_px * best.stats.working_side_px /
+                                            std::max(images.front().width, images.front().height)
+                                      : 0.0;
+    const bool heavy = have && working_error > options.heavy_blur_error_px;
+    const bool missing = !have || best.stats.registered_images < n;
+    if (heavy || missing) {
+      if (!options.quiet) {
+        if (heavy)
+          std::fprintf(stderr, "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, ",
+                       working_error, options.heavy_blur_error_px);
+        else
+          std::fprintf(stderr, "[init] %d/%d views registered: ", have ? best.stats.registered_images : 0, n);
+        std::fprintf(stderr, "again with the images low-passed by sigma %.2f px\n", options.heavy_presmooth_px);
+      }
+      if (have) {
+        attempt(best.stats.working_side_px, options.heavy_presmooth_px, heavy);
+      } else {  // nothing to lose: the resolution retries again, at the heavy sigma
+        int s = full_side;
+        attempt(s, options.heavy_presmooth_px, false);
+        for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
+          s = static_cast<int>(std::lround(s * 0.75));
+          if (s < 64) break;
+          attempt(s, options.heavy_presmooth_px, false);
+        }
+      }
     }
   }
   if (!have) std::rethrow_exception(first_error);

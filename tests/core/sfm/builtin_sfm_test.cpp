@@ -226,6 +226,8 @@ TEST(BuiltinSfm, AnUnregistrableViewKeepsTheFullResolutionModel) {
   const InitResult r = initialize_builtin(images, names, quiet_options());
   EXPECT_EQ(r.stats.registered_images, kViews);
   EXPECT_EQ(r.stats.working_side_px, kW);
+  // The sigma-3 pass ran too (a view is missing) but registered no more views: not kept.
+  EXPECT_EQ(r.stats.presmooth_px, 1.0);
   for (const auto& [id, img] : r.model.images) EXPECT_NE(img.name, "noise.png");
   EXPECT_LT(ape_of(r.model, s.names, s.views).relative_rmse, 0.02);
 }
