@@ -459,20 +459,23 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
       if (!options.quiet) std::fprintf(stderr, "[init] working side %d px: %s\n", side, e.what());
     }
   };
-  attempt(full_side, presmooth, false);
   // Under the heaviest blur a view can stay unregistered at full resolution while a smaller
   // working resolution (the blur shrinks with it) registers it; at light blur the full
   // resolution is the more accurate (docs/results.md, issue 6), so it is kept whenever it
   // registers everything, and a smaller one only replaces it by registering more views.
-  int side = full_side;
-  for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
-    side = static_cast<int>(std::lround(side * 0.75));
-    if (side < 64) break;
-    if (!options.quiet)
-      std::fprintf(stderr, "[init] %d/%d views registered: again at working side %d px\n",
-                   have ? best.stats.registered_images : 0, n, side);
-    attempt(side, presmooth, false);
-  }
+  auto with_retries = [&](double sigma) {
+    int side = full_side;
+    attempt(side, sigma, false);
+    for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
+      side = static_cast<int>(std::lround(side * 0.75));
+      if (side < 64) break;
+      if (!options.quiet)
+        std::fprintf(stderr, "[init] %d/%d views registered: again at working side %d px\n",
+                     have ? best.stats.registered_images : 0, n, side);
+      attempt(side, sigma, false);
+    }
+  };
+  with_retries(presmooth);
   // Under heavy blur the flow between two differently blurred images locks onto details of each
   // blur kernel, and a stronger low-pass leaves mostly each kernel's centroid, i.e. the
   // exposure's mean pose: at levels 7-11 it cuts the forward scenes' error by a third, while at light
@@ -497,17 +500,10 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
           std::fprintf(stderr, "[init] %d/%d views registered: ", have ? best.stats.registered_images : 0, n);
         std::fprintf(stderr, "again with the images low-passed by sigma %.2f px\n", options.heavy_presmooth_px);
       }
-      if (have) {
+      if (have)
         attempt(best.stats.working_side_px, options.heavy_presmooth_px, heavy);
-      } else {  // nothing to lose: the resolution retries again, at the heavy sigma
-        int s = full_side;
-        attempt(s, options.heavy_presmooth_px, false);
-        for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
-          s = static_cast<int>(std::lround(s * 0.75));
-          if (s < 64) break;
-          attempt(s, options.heavy_presmooth_px, false);
-        }
-      }
+      else  // nothing to lose: the resolution retries again, at the heavy sigma
+        with_retries(options.heavy_presmooth_px);
     }
   }
   if (!have) std::rethrow_exception(first_error);
