@@ -352,9 +352,8 @@ int filter_reprojection(SfmState& state, double max_px, double min_angle_deg) {
 namespace {
 
 // Rounds of bundle adjustment and reprojection filtering at each threshold of filter_px until
-// stable, registering views that become registrable, then the report of the final model.
-IncrementalReport refine_until_stable(SfmState& state, const IncrementalOptions& options, int* ba_mark) {
-  IncrementalReport report;
+// stable, registering views that become registrable.
+void refine_rounds(SfmState& state, const IncrementalOptions& options, int* ba_mark) {
   for (double px : options.filter_px) {
     for (int round = 0; round < options.max_refine_rounds; ++round) {
       const BundleReport r = bundle_adjust(state, options.bundle);
@@ -375,6 +374,24 @@ IncrementalReport refine_until_stable(SfmState& state, const IncrementalOptions&
       if (added_images == 0 && dropped + added_points <= 0.005 * r.residuals) break;
     }
   }
+}
+
+// refine_rounds, then views still out get the last-resort ratio, then the report of the final model.
+IncrementalReport refine_until_stable(SfmState& state, const IncrementalOptions& options, int* ba_mark) {
+  refine_rounds(state, options, ba_mark);
+  const bool views_out =
+      std::any_of(state.poses.begin(), state.poses.end(), [](const SfmPose& p) { return !p.registered; });
+  if (views_out && options.last_resort_pnp_inlier_ratio > 0 &&
+      options.last_resort_pnp_inlier_ratio < options.min_pnp_inlier_ratio) {
+    IncrementalOptions relaxed = options;
+    relaxed.min_pnp_inlier_ratio = options.last_resort_pnp_inlier_ratio;
+    const int added = register_remaining(state, relaxed, ba_mark);
+    if (added > 0) {
+      say(options, "last resort: +" + std::to_string(added) + " images with PnP inliers under half their matches");
+      refine_rounds(state, relaxed, ba_mark);
+    }
+  }
+  IncrementalReport report;
   bundle_adjust(state, options.bundle);
   filter_reprojection(state, options.filter_px.back(), options.min_tri_angle_deg);
 

@@ -20,6 +20,11 @@ struct IncrementalOptions {
   double pnp_px = 4.0;
   int min_pnp_inliers = 15;
   double min_pnp_inlier_ratio = 0.5;  // of the image's 2D-3D matches: fewer means wrong tracks
+  // Views still out once a model is stable get this lower ratio, then the model is refined again
+  // (0: none). On the object orbit's periodic floor right poses can agree with only 45 % of
+  // their matches, but wrong ones get in at such a ratio too: the builtin SfM takes it only for
+  // its last refit, from the poses of a finished model.
+  double last_resort_pnp_inlier_ratio = 0;
   int min_init_inliers = 30;
   std::vector<double> filter_px{4.0, 2.0};
   int max_refine_rounds = 4;

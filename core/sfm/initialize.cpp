@@ -228,6 +228,12 @@ std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
 // degenerate far-away solution (forward level 11: all tracks triangulated afresh with the features
 // took the focal from 220 to 31000 px, the rotations 175 degrees off) and is not kept.
 constexpr double kMaxRefitFocalChange = 1.5;
+
+// Views the fine refit still cannot register under the majority rule get a PnP that agrees with
+// 40 % of their matches: object level 1 left views 8 and 9 out at 45 % (99 of 214) with the right
+// poses. Taken in every stage this let wrong poses into models that registered every view (object
+// level 3 0.24 -> 3.2 %, level 7 2.0 -> 11 %); from a finished model's poses their points are right.
+constexpr double kLastRefitPnpInlierRatio = 0.4;
 bool focal_kept(const SfmState& model, const SfmState& refit) {
   return focal_within(model.camera.f, refit.camera.f, kMaxRefitFocalChange);
 }
@@ -377,7 +383,9 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed);
     fine_tracks.tracks.insert(fine_tracks.tracks.end(), features.begin(), features.end());
     SfmState refit = state;
-    const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), iopt);
+    IncrementalOptions last = iopt;
+    last.last_resort_pnp_inlier_ratio = kLastRefitPnpInlierRatio;
+    const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), last);
     const bool better = r.registered >= rep.registered && r.observations > 0 && focal_kept(state, refit) &&
                         r.mean_error_px < options.fine_refit_max_error_ratio * rep.mean_error_px;
     timer.stage("fine refit", std::string(better ? "kept" : "not kept") + ": " + std::to_string(r.registered) +

@@ -1,47 +1,15 @@
 // Focal-length starts of the incremental SfM on synthetic tracks with a known camera.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "core/common/error.hpp"
-#include "core/math/so3.hpp"
 #include "core/sfm/focal_starts.hpp"
-#include "core/sfm/geometry.hpp"
+#include "synthetic_tracks.hpp"
 
 namespace prism3d::sfm {
 namespace {
 
-// A sideways camera path in front of a deep point cloud, tracks with 0.3 px noise.
 SfmState make_tracks(double focal, int cameras, int points, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1, 1);
-  std::normal_distribution<double> noise(0, 0.3);
-  SfmState truth;
-  truth.camera = SfmCamera{focal, 160, 120, 0, 320, 240};
-  for (int c = 0; c < cameras; ++c) {
-    SfmPose p;
-    p.rotation = Eigen::Vector3d(0.02 * U(rng), 0.25 * (c - cameras / 2.0) / cameras, 0.02 * U(rng));
-    const Eigen::Vector3d centre(1.2 * (c - cameras / 2.0) / cameras, 0.05 * U(rng), 0.05 * U(rng));
-    p.translation = -math::so3_exp<double>(p.rotation) * centre;
-    truth.poses.push_back(p);
-  }
-  SfmState s;
-  s.camera = truth.camera;
-  s.poses.assign(cameras, SfmPose{});
-  for (int i = 0; i < points; ++i) {
-    const Eigen::Vector3d X(3 * U(rng), 2 * U(rng), 6 + 2 * U(rng));
-    SfmTrack t;
-    for (int c = 0; c < cameras; ++c) {
-      const auto px = project(truth.camera, truth.poses[c], X);
-      if (!px || px->x() < 0 || px->y() < 0 || px->x() > 320 || px->y() > 240) continue;
-      SfmObservation o;
-      o.image = c;
-      o.xy = *px + Eigen::Vector2d(noise(rng), noise(rng));
-      t.obs.push_back(o);
-    }
-    if (t.obs.size() >= 2) s.tracks.push_back(t);
-  }
-  return s;
+  return test::synthetic_tracks(focal, cameras, points, seed).state;
 }
 
 TEST(FocalStarts, KeepsTheModelThatExplainsTheMostObservations) {
