@@ -230,9 +230,10 @@ std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
 constexpr double kMaxRefitFocalChange = 1.5;
 
 // Views the fine refit still cannot register under the majority rule get a PnP that agrees with
-// 40 % of their matches: object level 1 left views 8 and 9 out at 45 % (99 of 214) with the right
-// poses. Taken in every stage this let wrong poses into models that registered every view (object
-// level 3 0.24 -> 3.2 %, level 7 2.0 -> 11 %); from a finished model's poses their points are right.
+// 40 % of their matches: object level 1 left views 8 and 9 out at 45 % (99 of 214), and at 40 %
+// they join with the right poses (20/20 views, 0.57 %). Taken in every stage the lower ratio let
+// wrong poses into models that registered every view (object level 3 0.24 -> 3.2 %, level 7
+// 2.0 -> 11 %); in the last refit the other views are already placed by a finished model.
 constexpr double kLastRefitPnpInlierRatio = 0.4;
 bool focal_kept(const SfmState& model, const SfmState& refit) {
   return focal_within(model.camera.f, refit.camera.f, kMaxRefitFocalChange);
