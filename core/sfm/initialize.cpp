@@ -379,6 +379,8 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     // stage in wrong minima. So they only refit the finished model, and the refit is kept when it
     // explains its tracks clearly better, which is how the two track sets' noise shows without GT
     // (levels 1: 0.67-0.69 x the mean error; level 7: 0.997 x, and there the refit was worse).
+    // A refit that registers more views is kept as in the other stages: its error counts views
+    // the model lacks (object level 9: 18 views at 0.53 px were refused for 5 at 0.41 px).
     TrackingOptions fine = topt;
     fine.dis_finest_scale = 0;
     TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed);
@@ -387,8 +389,10 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     IncrementalOptions last = iopt;
     last.last_resort_pnp_inlier_ratio = kLastRefitPnpInlierRatio;
     const IncrementalReport r = refit_with_tracks(refit, std::move(fine_tracks.tracks), last);
-    const bool better = r.registered >= rep.registered && r.observations > 0 && focal_kept(state, refit) &&
-                        r.mean_error_px < options.fine_refit_max_error_ratio * rep.mean_error_px;
+    const bool sane = r.observations > 0 && focal_kept(state, refit);
+    const bool better = sane && (r.registered > rep.registered ||
+                                 (r.registered == rep.registered &&
+                                  r.mean_error_px < options.fine_refit_max_error_ratio * rep.mean_error_px));
     timer.stage("fine refit", std::string(better ? "kept" : "not kept") + ": " + std::to_string(r.registered) +
                                   " images, mean error " + std::to_string(r.mean_error_px) + " px vs " +
                                   std::to_string(rep.mean_error_px) + " px");
