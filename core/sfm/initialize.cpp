@@ -228,6 +228,9 @@ std::vector<std::pair<int, int>> feature_pairs(const TrackingResult& tracking) {
 // degenerate far-away solution (forward level 11: all tracks triangulated afresh with the features
 // took the focal from 220 to 31000 px, the rotations 175 degrees off) and is not kept.
 constexpr double kMaxRefitFocalChange = 1.5;
+bool focal_kept(const SfmState& model, const SfmState& refit) {
+  return focal_within(model.camera.f, refit.camera.f, kMaxRefitFocalChange);
+}
 
 // Views the fine refit still cannot register under the majority rule get a PnP that agrees with
 // 40 % of their matches: object level 1 left views 8 and 9 out at 45 % (99 of 214), and at 40 %
@@ -235,9 +238,6 @@ constexpr double kMaxRefitFocalChange = 1.5;
 // wrong poses into models that registered every view (object level 3 0.24 -> 3.2 %, level 7
 // 2.0 -> 11 %); in the last refit the other views are already placed by a finished model.
 constexpr double kLastRefitPnpInlierRatio = 0.4;
-bool focal_kept(const SfmState& model, const SfmState& refit) {
-  return focal_within(model.camera.f, refit.camera.f, kMaxRefitFocalChange);
-}
 
 // Fine-scale feature observations get more weight than flow observations: at the GT poses of
 // the sharp synth scenes their residuals are 2x smaller (variance 4x), and flow errors are pulled
