@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/eval/pose_error.hpp"
 #include "core/math/so3.hpp"
 #include "core/sfm/incremental.hpp"
 #include "synthetic_tracks.hpp"
@@ -29,8 +30,7 @@ double relative_rotation_error_deg(const SfmState& est, const SfmState& gt, int 
                              math::so3_exp<double>(est.poses[a].rotation).transpose();
   const Eigen::Matrix3d Rg = math::so3_exp<double>(gt.poses[b].rotation) *
                              math::so3_exp<double>(gt.poses[a].rotation).transpose();
-  const double c = std::clamp(((Re * Rg.transpose()).trace() - 1) / 2, -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
+  return eval::rotation_error_deg(Re, Rg);
 }
 
 // Views 8 and 9 of the object orbit at level 1 had 45 % of their fine-refit matches on the
