@@ -178,6 +178,8 @@ int bench_init(Args& a) {
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
   const std::string import_rel = a.get_or("model", "");
   const bool verbose = a.flag("verbose");
+  // A diagnostic: what blur-equalised flow gives with the true blur (core/sfm/cross_blur.hpp).
+  const bool gt_paths = a.flag("gt-blur-paths");
   a.finish();
   if (scenes.empty()) throw UsageError("bench init: give at least one scene folder");
   if (graph == "unordered") base.view_graph = sfm::ViewGraphMode::kUnordered;
@@ -189,7 +191,14 @@ int bench_init(Args& a) {
   for (const std::string& scene : scenes) {
     const fs::path gt_dir = fs::path(scene) / "gt" / "sparse";
     if (!io::is_colmap_model_dir(gt_dir)) throw Error(scene + ": no ground-truth model in " + gt_dir.string());
-    const GtPoses gt = load_gt_poses(scene, io::read_colmap_model(gt_dir));
+    const io::ColmapModel gt_model = io::read_colmap_model(gt_dir);
+    const GtPoses gt = load_gt_poses(scene, gt_model);
+    std::vector<sfm::BlurPath> blur_paths;
+    if (gt_paths) {
+      std::vector<std::string> names;
+      for (const auto& p : sfm::scene_image_paths(scene)) names.push_back(p.filename().string());
+      blur_paths = gt_blur_paths(scene, gt_model, names);
+    }
     for (const std::string& method : methods) {
       Row row;
       row.scene = fs::path(scene).filename().string();
@@ -199,6 +208,7 @@ int bench_init(Args& a) {
       sfm::InitOptions o = base;
       o.method = sfm::parse_init_method(method);
       if (!import_rel.empty()) o.import_model = fs::path(scene) / import_rel;
+      if (o.method == sfm::InitMethod::kBuiltin) o.blur_paths = blur_paths;
       try {
         const sfm::InitResult r = sfm::initialize(scene, o);
         row.registered = static_cast<int>(r.model.images.size());

@@ -111,7 +111,11 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   for (auto [a, b] : edges) {
     if (a == b || a < 0 || b < 0 || a >= n || b >= n) continue;
     if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
-    computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
+    if (options.blur_paths.size() == grey.size())
+      computed.push_back(compute_pair_flow(*dis, blur_along(grey[a], options.blur_paths[b]),
+                                           blur_along(grey[b], options.blur_paths[a])));
+    else
+      computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
     result.pairs.push_back({a, b, computed.back().consistent_fraction});
     if (computed.back().consistent_fraction < options.min_consistent_fraction)
       computed.back().forward.release(), computed.back().backward.release();  // not used below

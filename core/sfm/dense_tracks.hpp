@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/sfm/cross_blur.hpp"
 #include "core/sfm/flow_verification.hpp"
 #include "core/sfm/sfm_state.hpp"
 
@@ -28,6 +29,9 @@ struct TrackingOptions {
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median
                                              // view's best pair is left out (unrelated image)
   TriangleCheckOptions triangles;         // loop verification of the remaining pairs
+  // One per image (px at working resolution), or empty: each pair's flow is computed between
+  // the two images each blurred along the other's path (core/sfm/cross_blur.hpp).
+  std::vector<BlurPath> blur_paths;
 };
 
 struct PairReport {

@@ -251,8 +251,18 @@ std::vector<SfmTrack> weighted_feature_tracks(const std::vector<cv::Mat>& grey,
   return tracks;
 }
 
-TrackingOptions builtin_tracking_options(const InitOptions& options) {
+TrackingOptions builtin_tracking_options(const InitOptions& options, const WorkingImages& work) {
   TrackingOptions t;
+  if (!options.blur_paths.empty()) {
+    if (options.blur_paths.size() != work.grey.size())
+      throw Error("builtin SfM: " + std::to_string(options.blur_paths.size()) + " blur paths for " +
+                  std::to_string(work.grey.size()) + " images");
+    const float s = static_cast<float>(2.0 / (work.sx + work.sy));
+    for (BlurPath p : options.blur_paths) {
+      for (auto& d : p) d *= s;
+      t.blur_paths.push_back(centred(std::move(p)));
+    }
+  }
   t.query_frames = options.query_frames;
   t.grid_spacing = options.grid_spacing;
   t.fb_threshold = options.fb_threshold_px;
@@ -278,7 +288,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   const ViewGraph graph = builtin_view_graph(work.grey, options);
   const auto& edges = graph.edges;
   timer.stage("view graph", std::to_string(edges.size()) + " pairs");
-  const TrackingOptions topt = builtin_tracking_options(options);
+  const TrackingOptions topt = builtin_tracking_options(options, work);
   TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
@@ -434,7 +444,7 @@ BuiltinTracks at_working_resolution(std::vector<SfmTrack> tracks, const WorkingI
 BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOptions& options,
                              bool full_resolution_flow) {
   const TrackingInputs in = tracking_inputs(images, options);
-  TrackingOptions t = builtin_tracking_options(options);
+  TrackingOptions t = builtin_tracking_options(options, in.work);
   if (full_resolution_flow) t.dis_finest_scale = 0;
   return at_working_resolution(track_dense(in.work.grey, in.graph.edges, t, in.graph.guessed).tracks, in.work);
 }
@@ -442,7 +452,7 @@ BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOpt
 BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const InitOptions& options) {
   const TrackingInputs in = tracking_inputs(images, options);
   const TrackingResult flow =
-      track_dense(in.work.grey, in.graph.edges, builtin_tracking_options(options), in.graph.guessed);
+      track_dense(in.work.grey, in.graph.edges, builtin_tracking_options(options, in.work), in.graph.guessed);
   return at_working_resolution(weighted_feature_tracks(in.work.grey, feature_pairs(flow), options.feature_weight),
                                in.work);
 }

@@ -12,6 +12,7 @@
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
 #include "core/math/camera_models.hpp"
+#include "core/sfm/cross_blur.hpp"
 #include "core/sfm/sfm_state.hpp"
 
 namespace prism3d::sfm {
@@ -46,6 +47,9 @@ struct InitOptions {
   bool refine_focal = true;
   math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
   double min_tri_angle_deg = 1.5;
+  // Each image's blur path (full-resolution px, name order), or empty: flow then runs between
+  // blur-equalised pairs (core/sfm/cross_blur.hpp). `bench init --gt-blur-paths` fills it from GT.
+  std::vector<BlurPath> blur_paths;
   // colmap
   std::filesystem::path colmap_binary = "/usr/bin/colmap";
   bool colmap_sequential = false;   // sequential_matcher instead of exhaustive_matcher
