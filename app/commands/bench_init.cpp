@@ -16,6 +16,7 @@
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
+#include "core/sfm/blur_paths_file.hpp"
 #include "core/sfm/initialize.hpp"
 #include "core/train/dataset.hpp"
 
@@ -180,6 +181,8 @@ int bench_init(Args& a) {
   const bool verbose = a.flag("verbose");
   // A diagnostic: what blur-equalised flow gives with the true blur (core/sfm/cross_blur.hpp).
   const bool gt_paths = a.flag("gt-blur-paths");
+  // ... or with paths from a file SCENE/REL (an estimator's; core/sfm/blur_paths_file.hpp).
+  const std::string paths_rel = a.get_or("blur-paths", "");
   a.finish();
   if (scenes.empty()) throw UsageError("bench init: give at least one scene folder");
   if (graph == "unordered") base.view_graph = sfm::ViewGraphMode::kUnordered;
@@ -194,10 +197,11 @@ int bench_init(Args& a) {
     const io::ColmapModel gt_model = io::read_colmap_model(gt_dir);
     const GtPoses gt = load_gt_poses(scene, gt_model);
     std::vector<sfm::BlurPath> blur_paths;
-    if (gt_paths) {
+    if (gt_paths || !paths_rel.empty()) {
       std::vector<std::string> names;
       for (const auto& p : sfm::scene_image_paths(scene)) names.push_back(p.filename().string());
-      blur_paths = gt_blur_paths(scene, gt_model, names);
+      blur_paths = gt_paths ? gt_blur_paths(scene, gt_model, names)
+                            : sfm::read_blur_paths(fs::path(scene) / paths_rel, names);
     }
     for (const std::string& method : methods) {
       Row row;
