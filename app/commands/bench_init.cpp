@@ -183,6 +183,7 @@ int bench_init(Args& a) {
   const bool gt_paths = a.flag("gt-blur-paths");
   // ... or with paths from a file SCENE/REL (an estimator's; core/sfm/blur_paths_file.hpp).
   const std::string paths_rel = a.get_or("blur-paths", "");
+  base.estimate_blur_paths = a.flag("estimate-blur-paths");
   a.finish();
   if (scenes.empty()) throw UsageError("bench init: give at least one scene folder");
   if (graph == "unordered") base.view_graph = sfm::ViewGraphMode::kUnordered;

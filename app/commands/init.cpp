@@ -64,6 +64,7 @@ int run_init(app::Args& a) {
   o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
   o.heavy_presmooth_px = a.get_double("heavy-presmooth", o.heavy_presmooth_px);
   o.heavy_blur_error_px = a.get_double("heavy-blur-error", o.heavy_blur_error_px);
+  o.estimate_blur_paths = a.flag("estimate-blur-paths");
   if (const auto c = a.get("colmap")) o.colmap_binary = *c;
   o.colmap_sequential = a.flag("sequential-matcher");
   o.keep_workspace = a.flag("keep-workspace");
@@ -129,6 +130,9 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --heavy-presmooth 3 when the first model's mean reprojection error (working px)\n"
                  "  --heavy-blur-error 0.5  exceeds this (heavy blur), again with this sigma, kept if it\n"
                  "                      registers as many views; 0: never\n"
+                 "  --estimate-blur-paths  estimate each view's blur path first and compute the flow\n"
+                 "                      between pairs blurred along each other's path (heavy blur;\n"
+                 "                      best with --heavy-presmooth 0; docs/results.md)\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"

@@ -13,6 +13,7 @@
 #include "core/common/error.hpp"
 #include "core/io/scene.hpp"
 #include "core/math/so3.hpp"
+#include "core/sfm/blur_path_estimation.hpp"
 #include "core/sfm/colmap_runner.hpp"
 #include "core/sfm/dense_tracks.hpp"
 #include "core/sfm/exif.hpp"
@@ -288,7 +289,13 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   const ViewGraph graph = builtin_view_graph(work.grey, options);
   const auto& edges = graph.edges;
   timer.stage("view graph", std::to_string(edges.size()) + " pairs");
-  const TrackingOptions topt = builtin_tracking_options(options, work);
+  TrackingOptions topt = builtin_tracking_options(options, work);
+  if (options.estimate_blur_paths && topt.blur_paths.empty()) {
+    const BlurPathEstimate e = estimate_blur_paths(work.grey, edges);
+    topt.blur_paths = e.paths;
+    timer.stage("blur paths", "estimated for " + std::to_string(n) + " views, cost " + std::to_string(e.cost_start) +
+                                  " -> " + std::to_string(e.cost_end));
+  }
   TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;

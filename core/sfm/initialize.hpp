@@ -50,6 +50,9 @@ struct InitOptions {
   // Each image's blur path (full-resolution px, name order), or empty: flow then runs between
   // blur-equalised pairs (core/sfm/cross_blur.hpp). `bench init --gt-blur-paths` fills it from GT.
   std::vector<BlurPath> blur_paths;
+  // Or estimate them from the blurry images first (core/sfm/blur_path_estimation.hpp): better on
+  // the forward benchmark from level 7, not on the room one (docs/results.md, issue 6, session 12).
+  bool estimate_blur_paths = false;
   // colmap
   std::filesystem::path colmap_binary = "/usr/bin/colmap";
   bool colmap_sequential = false;   // sequential_matcher instead of exhaustive_matcher
