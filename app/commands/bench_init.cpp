@@ -33,6 +33,7 @@ struct Row {
   int working_side = 0;  // builtin: longest side of the working images (px)
   double presmooth = 0;  // builtin: low-pass sigma of the model kept (working px)
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
+  bool blur_paths = false;  // builtin: blur-equalised flow
   int feature_tracks = 0;   // builtin: SIFT tracks added
   // With gt/subframes.txt: the same APE against each exposure's mean pose, and the APE of those
   // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
@@ -138,14 +139,14 @@ void print_json(const Row& r) {
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
       "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,"
       "\"focal_px\":%s,"
-      "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
+      "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"blur_paths\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
       json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.rot_aligned).c_str(),
       json_number(r.ape_mean_rel).c_str(),
       json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
       json_number(r.presmooth).c_str(),
-      r.fine_refit ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
+      r.fine_refit ? "true" : "false", r.blur_paths ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
       r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
@@ -174,6 +175,7 @@ int bench_init(Args& a) {
   base.presmooth_px = a.get_double("presmooth", base.presmooth_px);
   base.heavy_presmooth_px = a.get_double("heavy-presmooth", base.heavy_presmooth_px);
   base.heavy_blur_error_px = a.get_double("heavy-blur-error", base.heavy_blur_error_px);
+  base.heavy_pass = sfm::parse_heavy_pass(a.get_or("heavy-pass", "paths"));
   const std::string graph = a.get_or("view-graph", "sequential");
   const std::string out_dir = a.get_or("out", "");
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
@@ -226,6 +228,7 @@ int bench_init(Args& a) {
         row.working_side = r.stats.working_side_px;
         row.presmooth = r.stats.presmooth_px;
         row.fine_refit = r.stats.fine_refit;
+        row.blur_paths = r.stats.blur_paths;
         row.feature_tracks = r.stats.feature_tracks;
         row.seconds = r.stats.seconds;
         fill_pose_errors(row, r.model, gt, verbose);

@@ -64,6 +64,7 @@ int run_init(app::Args& a) {
   o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
   o.heavy_presmooth_px = a.get_double("heavy-presmooth", o.heavy_presmooth_px);
   o.heavy_blur_error_px = a.get_double("heavy-blur-error", o.heavy_blur_error_px);
+  o.heavy_pass = sfm::parse_heavy_pass(a.get_or("heavy-pass", "paths"));
   o.estimate_blur_paths = a.flag("estimate-blur-paths");
   if (const auto c = a.get("colmap")) o.colmap_binary = *c;
   o.colmap_sequential = a.flag("sequential-matcher");
@@ -127,12 +128,14 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
                  "  --presmooth 1       Gaussian sigma (px at working resolution) of the grey images flow\n"
                  "                      and SIFT see; 0: none\n"
-                 "  --heavy-presmooth 3 when the first model's mean reprojection error (working px)\n"
-                 "  --heavy-blur-error 0.5  exceeds this (heavy blur), again with this sigma, kept if it\n"
-                 "                      registers as many views; 0: never\n"
-                 "  --estimate-blur-paths  estimate each view's blur path first and compute the flow\n"
-                 "                      between pairs blurred along each other's path (heavy blur;\n"
-                 "                      best with --heavy-presmooth 0; docs/results.md)\n"
+                 "  --heavy-blur-error 0.5  when the first model's mean reprojection error (working px)\n"
+                 "                      exceeds this (heavy blur), the reconstruction runs again, kept\n"
+                 "                      if it registers as many views: with --heavy-pass paths\n"
+                 "                      (default) on flow between pairs blurred along each other's\n"
+                 "                      estimated blur path; with --heavy-pass presmooth on images\n"
+                 "                      low-passed by --heavy-presmooth 3 (0: no heavy pass at all)\n"
+                 "  --estimate-blur-paths  blur-equalised flow from the first pass on (by default only\n"
+                 "                      the heavy pass uses it; worse at light blur, docs/results.md)\n"
                  "  --grid 10           query grid spacing (px at working resolution)\n"
                  "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
                  "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"

@@ -171,6 +171,12 @@ void fill_model_stats(InitResult& r) {
 
 }  // namespace
 
+HeavyPass parse_heavy_pass(const std::string& name) {
+  if (name == "paths") return HeavyPass::kBlurPaths;
+  if (name == "presmooth") return HeavyPass::kPresmooth;
+  throw Error("--heavy-pass: expected paths or presmooth, got '" + name + "'");
+}
+
 InitMethod parse_init_method(const std::string& name) {
   if (name == "builtin") return InitMethod::kBuiltin;
   if (name == "colmap") return InitMethod::kColmap;
@@ -296,6 +302,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     timer.stage("blur paths", "estimated for " + std::to_string(n) + " views, cost " + std::to_string(e.cost_start) +
                                   " -> " + std::to_string(e.cost_end));
   }
+  result.stats.blur_paths = !topt.blur_paths.empty();
   TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
@@ -478,9 +485,9 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   double presmooth = options.presmooth_px;
   // A later attempt replaces the best so far when it registers more views, or as many when
   // `on_tie` (the heavy-blur pass below, which is the more accurate there).
-  auto attempt = [&](int side, double sigma, bool on_tie) {
+  auto attempt = [&](int side, double sigma, bool on_tie, const InitOptions& o) {
     try {
-      InitResult r = reconstruct_builtin(images, names, options, side, sigma);
+      InitResult r = reconstruct_builtin(images, names, o, side, sigma);
       seconds += r.stats.seconds;
       const int reg = r.stats.registered_images, best_reg = have ? best.stats.registered_images : -1;
       if (reg > best_reg || (on_tie && reg == best_reg)) best = std::move(r), have = true, presmooth = sigma;
@@ -495,14 +502,14 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   // registers everything, and a smaller one only replaces it by registering more views.
   auto with_retries = [&](double sigma) {
     int side = full_side;
-    attempt(side, sigma, false);
+    attempt(side, sigma, false, options);
     for (int k = 0; k < options.fallback_resolutions && (!have || best.stats.registered_images < n); ++k) {
       side = static_cast<int>(std::lround(side * 0.75));
       if (side < 64) break;
       if (!options.quiet)
         std::fprintf(stderr, "[init] %d/%d views registered: again at working side %d px\n",
                      have ? best.stats.registered_images : 0, n, side);
-      attempt(side, sigma, false);
+      attempt(side, sigma, false, options);
     }
   };
   with_retries(presmooth);
@@ -522,18 +529,30 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
     const bool heavy = have && working_error > options.heavy_blur_error_px;
     const bool missing = !have || best.stats.registered_images < n;
     if (heavy || missing) {
+      // Blur paths, where they apply, do the heavy sigma's job better: on the forward benchmark
+      // from level 5 and on 9 of the 11 heavy scenes of two seeds (docs/results.md, issue 6,
+      // session 12). They need a model of every view to be worth it, like the sigma's on_tie.
+      const bool paths = heavy && !missing && options.heavy_pass == HeavyPass::kBlurPaths;
       if (!options.quiet) {
         if (heavy)
           std::fprintf(stderr, "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, ",
                        working_error, options.heavy_blur_error_px);
         else
           std::fprintf(stderr, "[init] %d/%d views registered: ", have ? best.stats.registered_images : 0, n);
-        std::fprintf(stderr, "again with the images low-passed by sigma %.2f px\n", options.heavy_presmooth_px);
+        if (paths)
+          std::fprintf(stderr, "again with estimated blur paths and blur-equalised flow\n");
+        else
+          std::fprintf(stderr, "again with the images low-passed by sigma %.2f px\n", options.heavy_presmooth_px);
       }
-      if (have)
-        attempt(best.stats.working_side_px, options.heavy_presmooth_px, heavy);
-      else  // nothing to lose: the resolution retries again, at the heavy sigma
+      if (paths) {
+        InitOptions po = options;
+        po.estimate_blur_paths = true;
+        attempt(best.stats.working_side_px, presmooth, true, po);
+      } else if (have) {
+        attempt(best.stats.working_side_px, options.heavy_presmooth_px, heavy, options);
+      } else {  // nothing to lose: the resolution retries again, at the heavy sigma
         with_retries(options.heavy_presmooth_px);
+      }
     }
   }
   if (!have) std::rethrow_exception(first_error);

@@ -18,6 +18,8 @@
 namespace prism3d::sfm {
 
 enum class InitMethod { kBuiltin, kColmap, kImport };
+// What the builtin SfM redoes under heavy blur (see InitOptions::heavy_blur_error_px).
+enum class HeavyPass { kBlurPaths, kPresmooth };
 enum class ViewGraphMode { kSequential, kUnordered };
 
 struct InitOptions {
@@ -39,6 +41,10 @@ struct InitOptions {
                                     // that flow and SIFT see (docs/results.md, issue 6, session 9)
   double heavy_presmooth_px = 3.0;  // again with this sigma when the first model's mean
   double heavy_blur_error_px = 0.5; // reprojection error (working px) shows heavy blur; 0 sigma: never
+  // ... and what that pass is: estimated blur paths and blur-equalised flow at the first sigma
+  // (kBlurPaths), or the heavy sigma (kPresmooth). Either is kept if it registers as many views.
+  // Where views stay unregistered the heavy sigma runs in any case (it registers more).
+  HeavyPass heavy_pass = HeavyPass::kBlurPaths;
   bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
   double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
   bool feature_tracks = true;       // add SIFT tracks (matched on the flow's trusted pairs) ...
@@ -50,8 +56,9 @@ struct InitOptions {
   // Each image's blur path (full-resolution px, name order), or empty: flow then runs between
   // blur-equalised pairs (core/sfm/cross_blur.hpp). `bench init --gt-blur-paths` fills it from GT.
   std::vector<BlurPath> blur_paths;
-  // Or estimate them from the blurry images first (core/sfm/blur_path_estimation.hpp): better on
-  // the forward benchmark from level 7, not on the room one (docs/results.md, issue 6, session 12).
+  // Or estimate them from the blurry images from the first pass on (core/sfm/blur_path_estimation.hpp).
+  // By default only the heavy pass does: at light blur it costs accuracy (docs/results.md, issue 6,
+  // session 12).
   bool estimate_blur_paths = false;
   // colmap
   std::filesystem::path colmap_binary = "/usr/bin/colmap";
@@ -77,6 +84,7 @@ struct InitStats {
   int working_side_px = 0;                // builtin: longest side of the working images kept
   double presmooth_px = 0;                // builtin: low-pass sigma of the model kept (working px)
   bool fine_refit = false;                // builtin: the model was refit with full-resolution flow tracks
+  bool blur_paths = false;                // builtin: its flow ran between blur-equalised pairs
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
   double seconds = 0;
 };
@@ -111,5 +119,7 @@ BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const
 
 // "builtin" | "colmap" | "import"; throws prism3d::Error otherwise.
 InitMethod parse_init_method(const std::string& name);
+// "paths" or "presmooth"; throws prism3d::Error otherwise.
+HeavyPass parse_heavy_pass(const std::string& name);
 
 }  // namespace prism3d::sfm

@@ -140,11 +140,12 @@ TEST(BuiltinSfm, MotionBlurredSequenceStillRegisters) {
 }
 
 // Under a heavy shake that turns from view to view the first model explains its tracks only to
-// ~0.75 px, which marks heavy blur: the whole reconstruction is redone on images low-passed by
-// sigma 3 and kept, as it registers every view. (Whether that pass is the more accurate is the
-// benchmark's question, docs/results.md, issue 6, session 10: on this small room it is within
-// noise of the first.)
-TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithAStrongerLowPass) {
+// ~0.75 px, which marks heavy blur: the whole reconstruction is redone, by default on flow between
+// pairs blurred along each other's estimated blur paths, or on images low-passed by sigma 3, and
+// kept, as it registers every view. (Whether the pass is the more accurate is the benchmark's
+// question, docs/results.md, issue 6, sessions 10 and 12: on this small room it is within noise of
+// the first.)
+TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithBlurPathsOrAStrongerLowPass) {
   test::SyntheticRoom room;
   const auto views = test::sweep_views(kViews);
   std::vector<io::Image> images;
@@ -159,11 +160,20 @@ TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithAStrongerLowPass) {
   ASSERT_EQ(first.stats.registered_images, kViews);
   EXPECT_EQ(first.stats.presmooth_px, 1.0);
   EXPECT_GT(first.stats.mean_reprojection_error_px, o.heavy_blur_error_px);
+  EXPECT_FALSE(first.stats.blur_paths);
   const InitResult r = initialize_builtin(images, names, quiet_options());
   EXPECT_EQ(r.stats.registered_images, kViews);
-  EXPECT_EQ(r.stats.presmooth_px, 3.0);
+  EXPECT_EQ(r.stats.presmooth_px, 1.0);
+  EXPECT_TRUE(r.stats.blur_paths);
   EXPECT_GT(r.stats.seconds, first.stats.seconds);  // both passes are counted
   EXPECT_LT(ape_of(r.model, names, views).relative_rmse, 0.25);
+  InitOptions sigma = quiet_options();
+  sigma.heavy_pass = HeavyPass::kPresmooth;
+  const InitResult s3 = initialize_builtin(images, names, sigma);
+  EXPECT_EQ(s3.stats.registered_images, kViews);
+  EXPECT_EQ(s3.stats.presmooth_px, 3.0);
+  EXPECT_FALSE(s3.stats.blur_paths);
+  EXPECT_LT(ape_of(s3.model, names, views).relative_rmse, 0.25);
 }
 
 // Same input, same thread count, same model: bit for bit (two threads for the flow and the
