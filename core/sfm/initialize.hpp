@@ -39,11 +39,11 @@ struct InitOptions {
   int dis_preset = 2;               // 0 ultrafast, 1 fast, 2 medium
   double presmooth_px = 1.0;        // Gaussian sigma (px at working resolution) on the grey images
                                     // that flow and SIFT see (docs/results.md, issue 6, session 9)
-  double heavy_presmooth_px = 3.0;  // again with this sigma when the first model's mean
-  double heavy_blur_error_px = 0.5; // reprojection error (working px) shows heavy blur; 0 sigma: never
-  // ... and what that pass is: estimated blur paths and blur-equalised flow at the first sigma
-  // (kBlurPaths), or the heavy sigma (kPresmooth). Either is kept if it registers as many views.
-  // Where views stay unregistered the heavy sigma runs in any case (it registers more).
+  double heavy_presmooth_px = 3.0;  // a heavy pass runs when the first model's mean reprojection
+  double heavy_blur_error_px = 0.5; // error (working px) exceeds this; heavy_presmooth_px 0: never.
+  // That pass is estimated blur paths and blur-equalised flow at the first sigma (kBlurPaths), or
+  // the images low-passed by heavy_presmooth_px (kPresmooth); either is kept if it registers as
+  // many views. Where views stay unregistered the low-pass runs in any case (it registers more).
   HeavyPass heavy_pass = HeavyPass::kBlurPaths;
   bool fine_flow_refit = true;      // refit the model with full-resolution flow tracks ...
   double fine_refit_max_error_ratio = 0.9;  // ... kept below this x the mean reprojection error
