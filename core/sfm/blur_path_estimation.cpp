@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "core/sfm/pair_flow.hpp"
+
 namespace prism3d::sfm {
 namespace {
 
@@ -28,14 +30,6 @@ BlurPath path_of(const Params& p, int samples) {
                       static_cast<float>(b[0] * p[1] + b[1] * p[3] + b[2] * p[5]));
   }
   return centred(std::move(path));
-}
-
-inline float sample_channel(const cv::Mat& m, float x, float y, int c) {
-  const int x0 = std::min(int(x), m.cols - 2), y0 = std::min(int(y), m.rows - 2);
-  const float ax = x - x0, ay = y - y0;
-  const auto* r0 = m.ptr<cv::Vec2f>(y0);
-  const auto* r1 = m.ptr<cv::Vec2f>(y0 + 1);
-  return (1 - ay) * ((1 - ax) * r0[x0][c] + ax * r0[x0 + 1][c]) + ay * ((1 - ax) * r1[x0][c] + ax * r1[x0 + 1][c]);
 }
 
 // One image of a pair with its gradients, interleaved (value, d/dx, d/dy) so that one bilinear
@@ -103,18 +97,12 @@ std::vector<AlignedPair> align(const std::vector<cv::Mat>& img, const std::vecto
     cv::Mat f, g;
     dis.calc(A, B, f);
     dis.calc(B, A, g);
-    cv::Mat consistent(H, W, CV_8U), map(H, W, CV_32FC2);
+    cv::Mat consistent = forward_backward_errors(f, g) < o.fb_threshold_px;  // CV_8U, 255 where kept
+    cv::Mat map(H, W, CV_32FC2);
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {
         const cv::Vec2f v = f.at<cv::Vec2f>(y, x);
-        const float qx = x + v[0], qy = y + v[1];
-        map.at<cv::Vec2f>(y, x) = cv::Vec2f(qx, qy);
-        bool ok = qx >= 0 && qy >= 0 && qx <= W - 1 && qy <= H - 1;
-        if (ok) {
-          const float bx = sample_channel(g, qx, qy, 0), by = sample_channel(g, qx, qy, 1);
-          ok = std::hypot(v[0] + bx, v[1] + by) < o.fb_threshold_px;
-        }
-        consistent.at<std::uint8_t>(y, x) = ok ? 255 : 0;
+        map.at<cv::Vec2f>(y, x) = cv::Vec2f(x + v[0], y + v[1]);
       }
     if (o.erode_px > 1) cv::erode(consistent, consistent, cv::Mat::ones(o.erode_px, o.erode_px, CV_8U));
     AlignedPair p;

@@ -528,7 +528,9 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
                                       : 0.0;
     const bool heavy = have && working_error > options.heavy_blur_error_px;
     const bool missing = !have || best.stats.registered_images < n;
-    if (heavy || missing) {
+    // A first pass already on estimated paths (--estimate-blur-paths) is what the path pass would redo.
+    const bool repeat = heavy && !missing && options.heavy_pass == HeavyPass::kBlurPaths && options.estimate_blur_paths;
+    if ((heavy || missing) && !repeat) {
       // Blur paths, where they apply, do the heavy sigma's job better: on the forward benchmark
       // from level 5 and on 9 of the 11 heavy scenes of two seeds (docs/results.md, issue 6,
       // session 12). They need a model of every view to be worth it, like the sigma's on_tie.

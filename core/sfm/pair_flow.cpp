@@ -88,25 +88,6 @@ cv::Vec2f bilinear(const cv::Mat& flow, float x, float y) {
   return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
 }
 
-// Per pixel of `fwd`'s source: forward-backward error (inf when the flow leaves the image).
-cv::Mat fb_errors(const cv::Mat& fwd, const cv::Mat& bwd) {
-  cv::Mat err(fwd.size(), CV_32F);
-  for (int y = 0; y < fwd.rows; ++y) {
-    const auto* f = fwd.ptr<cv::Vec2f>(y);
-    float* e = err.ptr<float>(y);
-    for (int x = 0; x < fwd.cols; ++x) {
-      const float qx = x + f[x][0], qy = y + f[x][1];
-      if (qx < 0 || qy < 0 || qx > bwd.cols - 1 || qy > bwd.rows - 1) {
-        e[x] = std::numeric_limits<float>::infinity();
-        continue;
-      }
-      const cv::Vec2f g = bilinear(bwd, qx, qy);
-      e[x] = std::hypot(f[x][0] + g[0], f[x][1] + g[1]);
-    }
-  }
-  return err;
-}
-
 // Keeps, per pixel, the candidate flow with the smallest FB error.
 void merge_into(cv::Mat& best, cv::Mat& best_err, const cv::Mat& flow, const cv::Mat& err) {
   if (best.empty()) {
@@ -193,6 +174,24 @@ void epipolar_filter(cv::Mat& fwd, const cv::Mat& err, cv::Mat& bwd) {
 
 }  // namespace
 
+cv::Mat forward_backward_errors(const cv::Mat& fwd, const cv::Mat& bwd) {
+  cv::Mat err(fwd.size(), CV_32F);
+  for (int y = 0; y < fwd.rows; ++y) {
+    const auto* f = fwd.ptr<cv::Vec2f>(y);
+    float* e = err.ptr<float>(y);
+    for (int x = 0; x < fwd.cols; ++x) {
+      const float qx = x + f[x][0], qy = y + f[x][1];
+      if (qx < 0 || qy < 0 || qx > bwd.cols - 1 || qy > bwd.rows - 1) {
+        e[x] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      const cv::Vec2f g = bilinear(bwd, qx, qy);
+      e[x] = std::hypot(f[x][0] + g[0], f[x][1] + g[1]);
+    }
+  }
+  return err;
+}
+
 ThumbnailShift thumbnail_shift(const cv::Mat& a, const cv::Mat& b, double min_overlap) {
   ThumbnailShift best;
   constexpr int kCoarse = 48, kFine = 96;
@@ -233,8 +232,8 @@ PairFlow compute_pair_flow(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::
   auto add = [&](const cv::Matx33d& H) {
     const cv::Mat f = flow_with(dis, a, b, H);
     const cv::Mat g = flow_with(dis, b, a, H.inv());
-    merge_into(fwd, fwd_err, f, fb_errors(f, g));
-    merge_into(bwd, bwd_err, g, fb_errors(g, f));
+    merge_into(fwd, fwd_err, f, forward_backward_errors(f, g));
+    merge_into(bwd, bwd_err, g, forward_backward_errors(g, f));
     ++out.hypotheses;
   };
   add(cv::Matx33d::eye());
@@ -243,9 +242,9 @@ PairFlow compute_pair_flow(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::
   cv::Matx33d H;
   if (fit_homography(fwd, fwd_err, &H)) add(H);
   // The merged fields must be FB-checked against each other, not per hypothesis.
-  fwd_err = fb_errors(fwd, bwd);
+  fwd_err = forward_backward_errors(fwd, bwd);
   epipolar_filter(fwd, fwd_err, bwd);
-  fwd_err = fb_errors(fwd, bwd);
+  fwd_err = forward_backward_errors(fwd, bwd);
   out.consistent_fraction = cv::countNonZero(fwd_err <= 1.0f) / static_cast<double>(fwd_err.total());
   for (cv::Mat* m : {&fwd, &bwd}) {
     cv::Mat packed;

@@ -29,6 +29,10 @@ struct PairFlow {
 
 constexpr float kFlowScale = 32.0f;  // 16-bit fixed point keeps long sequences in memory
 
+// Per pixel of fwd's source (CV_32FC2 flows): the forward-backward error, inf where the flow
+// leaves the image.
+cv::Mat forward_backward_errors(const cv::Mat& fwd, const cv::Mat& bwd);
+
 // a, b: CV_8U working-resolution images of one size.
 PairFlow compute_pair_flow(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::Mat& b);
 

@@ -8,20 +8,11 @@
 #include <vector>
 
 #include "core/sfm/blur_path_estimation.hpp"
+#include "blur_paths.hpp"
 #include "synthetic_room.hpp"
 
 namespace prism3d::sfm {
 namespace {
-
-BlurPath curved(double length, double angle_deg, double bend) {
-  BlurPath p;
-  const double a = angle_deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
-  for (int j = 0; j < 11; ++j) {
-    const double u = j / 10.0 - 0.5, along = length * u, across = bend * (u * u - 1.0 / 12);
-    p.emplace_back(static_cast<float>(c * along - s * across), static_cast<float>(s * along + c * across));
-  }
-  return centred(p);
-}
 
 // RMS distance between two paths of one length, either way round in time (the same kernel).
 double path_error(const BlurPath& a, const BlurPath& b) {
@@ -36,7 +27,7 @@ double path_error(const BlurPath& a, const BlurPath& b) {
 TEST(BlurPathEstimation, RecoversTheCurvedPathsOfFourViews) {
   test::SyntheticRoom room;
   cv::Mat big = test::to_grey(room.render({test::sweep_views(1)[0]}, 280, 190, 190, 1));
-  const std::vector<BlurPath> truth = {curved(14, 15, 6), curved(10, 100, -7), curved(16, 60, 8), curved(12, 150, 5)};
+  const std::vector<BlurPath> truth = {test::curved(14, 15, 6), test::curved(10, 100, -7), test::curved(16, 60, 8), test::curved(12, 150, 5)};
   std::vector<cv::Mat> views;
   for (int i = 0; i < 4; ++i) {
     // Crops 8 px apart: the exposure-mean images of views of one plane.

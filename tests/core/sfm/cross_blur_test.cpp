@@ -11,21 +11,11 @@
 
 #include "core/sfm/cross_blur.hpp"
 #include "core/sfm/pair_flow.hpp"
+#include "blur_paths.hpp"
 #include "synthetic_room.hpp"
 
 namespace prism3d::sfm {
 namespace {
-
-// Curved paths of 11 instants, as a shaken camera's exposure draws them (px).
-BlurPath curved(double length, double angle_deg, double bend) {
-  BlurPath p;
-  const double a = angle_deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
-  for (int j = 0; j < 11; ++j) {
-    const double u = j / 10.0 - 0.5, along = length * u, across = bend * (u * u - 1.0 / 12);
-    p.emplace_back(static_cast<float>(c * along - s * across), static_cast<float>(s * along + c * across));
-  }
-  return centred(p);
-}
 
 TEST(CrossBlur, PathKernelPutsEqualMassAtEachDisplacement) {
   cv::Mat delta = cv::Mat::zeros(61, 61, CV_32F);
@@ -49,7 +39,7 @@ TEST(CrossBlur, EachViewBlurredAlongTheOthersPathGivesBothTheSameBlur) {
   test::SyntheticRoom room;
   cv::Mat sharp;
   test::to_grey(room.render({test::sweep_views(1)[0]}, 200, 150, 150, 1)).convertTo(sharp, CV_32F);
-  const BlurPath pa = curved(14, 20, 6), pb = curved(10, 110, -8);
+  const BlurPath pa = test::curved(14, 20, 6), pb = test::curved(10, 110, -8);
   const cv::Mat a = blur_along(sharp, pa), b = blur_along(sharp, pb);
   const cv::Rect inner(20, 20, 160, 110);  // away from the replicated borders
   const double before = cv::norm(a(inner), b(inner), cv::NORM_L1) / inner.area();
@@ -79,7 +69,7 @@ TEST(CrossBlur, FlowBetweenDifferentlyBlurredViewsMatchesTheirCentroids) {
   // b(x) = a(x - (9, 5)) before the blur: the exposure-mean images of two views of one plane.
   const cv::Mat a0 = big(cv::Rect(20, 20, 200, 140)).clone(), b0 = big(cv::Rect(11, 15, 200, 140)).clone();
   const cv::Point2f shift(9, 5);
-  const BlurPath pa = curved(16, 10, 10), pb = curved(12, 80, -9);
+  const BlurPath pa = test::curved(16, 10, 10), pb = test::curved(12, 80, -9);
   const cv::Mat a = blur_along(a0, pa), b = blur_along(b0, pb);
   auto dis = cv::DISOpticalFlow::create(2);
   const double raw = flow_error(compute_pair_flow(*dis, a, b), shift);
