@@ -11,16 +11,21 @@ BlurRender render_blurred(render::Rasterizer& rasterizer, const render::Gaussian
   if (views.empty()) throw std::invalid_argument("render_blurred: no virtual views");
   BlurRender out;
   out.views = rasterizer.forward_batch(g, views, opt);
+  average_views(out);
+  return out;
+}
+
+void average_views(BlurRender& out) {
+  if (out.views.empty()) throw std::invalid_argument("average_views: no virtual views");
   out.width = out.views.front().width;
   out.height = out.views.front().height;
   out.blurred.assign(static_cast<size_t>(out.width) * out.height * 3, 0.0f);
-  const float inv_n = 1.0f / static_cast<float>(views.size());
+  const float inv_n = 1.0f / static_cast<float>(out.views.size());
   for (const auto& v : out.views) {
     const float* c = v.color.data();
     float* b = out.blurred.data();
     for (size_t i = 0; i < out.blurred.size(); ++i) b[i] += c[i] * inv_n;
   }
-  return out;
 }
 
 namespace {

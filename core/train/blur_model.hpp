@@ -25,6 +25,8 @@ struct BlurBackward {
 
 BlurRender render_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,
                           std::span<const render::Camera> views, const render::RenderOptions& opt);
+// Sets out.blurred (and the size) to the mean of out.views: render_blurred's second half.
+void average_views(BlurRender& out);
 
 // Adds the Gaussian gradients of all views into `grads`; `stats` may be null.
 BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,

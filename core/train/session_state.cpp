@@ -61,6 +61,13 @@ void TrainingSession::reset_trajectory(int image) {
   traj_adam_[image].reset_all();
 }
 
+void TrainingSession::reset_gaussians(render::Gaussians g, int iteration) {
+  gaussians_ = std::move(g);
+  init_common();
+  iteration_ = std::clamp(iteration, 0, config_.iterations);
+  ++gaussians_version_;
+}
+
 void TrainingSession::set_parameter(const std::string& name, double value) {
   if (name == "pose_lr") {
     config_.pose_lr = value;

@@ -190,7 +190,9 @@ void TrainingSession::step_trajectory(int image, const std::vector<double>& grad
 
 IterationStats TrainingSession::run_iteration() {
   auto t0 = std::chrono::steady_clock::now();
+  StageClock clock;
   IterationStats st;
+  StageTimes& tm = st.times;
   st.iteration = iteration_;
   const int n_images = static_cast<int>(dataset_.views.size());
   if (iteration_ % n_images == 0 || order_.size() != static_cast<size_t>(n_images)) {
@@ -207,12 +209,20 @@ IterationStats TrainingSession::run_iteration() {
   opt.background = training_background(bg_mode_, rng_);
   const auto cams = virtual_cameras(k);
   const TrainView& view = dataset_.views[k];
-  BlurRender fwd = render_blurred(*rasterizer_, gaussians_, cams, opt);
+  clock.lap(tm.trajectory);
+  BlurRender fwd;
+  fwd.views = rasterizer_->forward_batch(gaussians_, cams, opt);
+  clock.lap(tm.forward);
+  average_views(fwd);
+  clock.lap(tm.blur_mean);
   PhotometricLossResult loss = loss_.compute(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data());
+  clock.lap(tm.loss);
   grads_.resize(gaussians_.size());
   grads_.set_zero();
+  clock.lap(tm.checks);
   double total = loss.value;
   if (config_.densify == "mcmc") total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
+  clock.lap(tm.regularisers);
   render::ScreenStats* stats = config_.densify == "adc" ? &screen_stats_ : nullptr;
   std::vector<std::vector<float>> event_grads;
   if (!event_targets_.empty()) {  // --event-loss (PRISM3D-E ablation)
@@ -225,26 +235,32 @@ IterationStats TrainingSession::run_iteration() {
     total += el.value;
     event_grads = std::move(el.d_renders);
   }
+  clock.lap(tm.event_loss);
   BlurBackward bb = event_grads.empty()
                         ? backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats)
                         : backward_blurred_with_view_grads(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image,
                                                            event_grads, grads_, stats);
+  clock.lap(tm.backward);
   std::vector<math::Vector6d> deps;
   for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));
   const auto us = math::Trajectory::sample_times(config_.virtual_views);
   std::vector<double> tgrad = trajectories_[k]->backward(us, deps);
+  clock.lap(tm.trajectory);
 
   bool finite = std::isfinite(total) && grads_finite(grads_);
   for (double x : tgrad) finite = finite && std::isfinite(x);
   st.loss = total;
   st.psnr_blur = eval::psnr(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data());
+  clock.lap(tm.checks);
   if (!finite) {
     // Nothing was applied yet: dropping the gradients undoes the step entirely.
     ++nan_skipped_;
     st.skipped_nonfinite = true;
   } else {
     adam_->step(gaussians_, grads_);
+    clock.lap(tm.adam);
     step_trajectory(k, tgrad);
+    clock.lap(tm.trajectory);
     StrategyContext ctx;
     ctx.means_lr = adam_->lr(GaussianParam::kMeans);
     ctx.scene_scale = static_cast<float>(scene_scale_);
@@ -255,6 +271,7 @@ IterationStats TrainingSession::run_iteration() {
     ctx.image_width = fwd.width;
     ctx.image_height = fwd.height;
     st.strategy = strategy_->step(iteration_, gaussians_, *adam_, ctx);
+    clock.lap(tm.strategy);
     if (ceiling_iteration_ < 0 && config_.max_gaussians > 0 &&
         (st.strategy.capped || gaussians_.size() >= std::size_t(config_.max_gaussians)))
       ceiling_iteration_ = iteration_ + 1;
@@ -262,7 +279,8 @@ IterationStats TrainingSession::run_iteration() {
   }
   image_loss_[k] = static_cast<float>(loss.value);
   ++iteration_;
-  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  tm.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  seconds_ += tm.total;
   LossPoint lp;
   lp.iteration = iteration_;
   lp.loss = static_cast<float>(total);

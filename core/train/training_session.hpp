@@ -16,6 +16,7 @@
 #include "core/train/loss.hpp"
 #include "core/train/rng.hpp"
 #include "core/train/snapshot.hpp"
+#include "core/train/stage_times.hpp"
 #include "core/train/strategy.hpp"
 #include "core/train/train_config.hpp"
 
@@ -28,6 +29,7 @@ struct IterationStats {
   double psnr_blur = 0;
   bool skipped_nonfinite = false;
   StrategyStepResult strategy;
+  StageTimes times;
 };
 
 class TrainingSession {
@@ -69,6 +71,9 @@ class TrainingSession {
   std::size_t undo_depth() const { return deleted_.size(); }
   static constexpr std::size_t kUndoDepth = 8;
   void reset_trajectory(int image);
+  // Replaces the Gaussians (fresh optimiser moments and strategy state) and continues from
+  // `iteration`: benchmarks start from a trained state this way.
+  void reset_gaussians(render::Gaussians g, int iteration);
   void set_parameter(const std::string& name, double value);
 
   // Camera of image k at exposure time u (for previews and outputs).
