@@ -69,6 +69,10 @@ class Rasterizer {
   // and sorting work between them where that is valid.
   virtual std::vector<Render> forward_batch(const Gaussians& g, std::span<const Camera> cams,
                                             const RenderOptions& opt);
+  // forward_batch into `out`, whose image buffers are reused when their sizes match: a trainer
+  // calling it every iteration then allocates (and page-faults) nothing.
+  virtual void forward_batch_into(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt,
+                                  std::vector<Render>& out);
 
   // Adds dL/dparameters into `grads` (which must already have g's size) and returns the
   // background and pose gradients. `stats` may be null.

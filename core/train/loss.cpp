@@ -7,9 +7,15 @@ namespace prism3d::train {
 
 PhotometricLossResult PhotometricLoss::compute(int width, int height, const float* rendered,
                                                const float* target) {
+  PhotometricLossResult out;
+  compute_into(width, height, rendered, target, out);
+  return out;
+}
+
+void PhotometricLoss::compute_into(int width, int height, const float* rendered, const float* target,
+                                   PhotometricLossResult& out) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("PhotometricLoss: empty image");
   const std::size_t n = std::size_t(width) * height * 3;
-  PhotometricLossResult out;
   out.d_image.assign(n, 0.0f);
   const float w_l1 = (1.0f - lambda_) / static_cast<float>(n);
   double l1 = 0.0;
@@ -23,7 +29,6 @@ PhotometricLossResult PhotometricLoss::compute(int width, int height, const floa
   out.l1 = l1 / static_cast<double>(n);
   out.ssim = ssim_.compute(width, height, 3, rendered, target, d, -lambda_);
   out.value = (1.0 - lambda_) * out.l1 + lambda_ * (1.0 - out.ssim);
-  return out;
 }
 
 RegulariserResult add_mcmc_regularisers(const render::Gaussians& g, float opacity_reg,

@@ -23,6 +23,8 @@ class PhotometricLoss {
   // `rendered` and `target` are HWC RGB (3 channels). The gradient is returned in d_image.
   PhotometricLossResult compute(int width, int height, const float* rendered,
                                 const float* target);
+  // compute() into `out`, reusing its gradient buffer (the trainer's every-iteration call).
+  void compute_into(int width, int height, const float* rendered, const float* target, PhotometricLossResult& out);
 
   float ssim_lambda() const { return lambda_; }
 

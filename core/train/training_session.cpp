@@ -210,12 +210,13 @@ IterationStats TrainingSession::run_iteration() {
   const auto cams = virtual_cameras(k);
   const TrainView& view = dataset_.views[k];
   clock.lap(tm.trajectory);
-  BlurRender fwd;
-  fwd.views = rasterizer_->forward_batch(gaussians_, cams, opt);
+  BlurRender& fwd = fwd_;
+  rasterizer_->forward_batch_into(gaussians_, cams, opt, fwd.views);
   clock.lap(tm.forward);
   average_views(fwd);
   clock.lap(tm.blur_mean);
-  PhotometricLossResult loss = loss_.compute(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data());
+  PhotometricLossResult& loss = loss_out_;
+  loss_.compute_into(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data(), loss);
   clock.lap(tm.loss);
   grads_.resize(gaussians_.size());
   grads_.set_zero();

@@ -11,6 +11,7 @@
 #include "core/render/rasterizer.hpp"
 #include "core/train/adam.hpp"
 #include "core/train/background.hpp"
+#include "core/train/blur_model.hpp"
 #include "core/train/dataset.hpp"
 #include "core/train/event_loss.hpp"
 #include "core/train/loss.hpp"
@@ -102,6 +103,9 @@ class TrainingSession {
   std::unique_ptr<render::Rasterizer> rasterizer_;
   render::ScreenStats screen_stats_;
   PhotometricLoss loss_;
+  // Per-iteration buffers kept between iterations so the loop allocates nothing.
+  BlurRender fwd_;
+  PhotometricLossResult loss_out_;
   Rng rng_;
   BackgroundMode bg_mode_ = BackgroundMode::kRandom;
   std::vector<int> order_;     // image order of the current epoch

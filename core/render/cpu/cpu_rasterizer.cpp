@@ -88,8 +88,8 @@ cpu::TileJob tile_job(const CpuFrame& f, int t) {
   return job;
 }
 
-Render rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512) {
-  Render out;
+// Fills `out` (its buffers reused when the size matches; every pixel is written).
+void rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512, Render& out) {
   const int w = f->camera.width, h = f->camera.height;
   const std::size_t np = std::size_t(w) * h;
   out.width = w, out.height = h;
@@ -105,7 +105,6 @@ Render rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512) {
     else cpu::forward_tile_avx2(job, img);
   }
   out.state = std::move(f);
-  return out;
 }
 
 }  // namespace
@@ -114,7 +113,9 @@ Render CpuRasterizer::forward(const Gaussians& g, const Camera& cam, const Rende
   check_inputs(g, cam, opt);
   auto f = acquire_frame(pool_);
   cpu::build_frame(g, cam, opt, threads_, avx512_, *f);
-  return rasterize(std::move(f), threads_, avx512_);
+  Render out;
+  rasterize(std::move(f), threads_, avx512_, out);
+  return out;
 }
 
 // The n virtual views of one exposure differ by a few millimetres, but exact results forbid
@@ -125,21 +126,31 @@ Render CpuRasterizer::forward(const Gaussians& g, const Camera& cam, const Rende
 // image is bitwise the one forward() gives, as forward() is thread-count independent.
 std::vector<Render> CpuRasterizer::forward_batch(const Gaussians& g, std::span<const Camera> cams,
                                                  const RenderOptions& opt) {
+  std::vector<Render> out;
+  forward_batch_into(g, cams, opt, out);
+  return out;
+}
+
+void CpuRasterizer::forward_batch_into(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt,
+                                       std::vector<Render>& out) {
   for (const Camera& c : cams) check_inputs(g, c, opt);
-  std::vector<Render> out(cams.size());
-  if (cams.size() < 2 || threads_ < 2) {
-    for (std::size_t k = 0; k < cams.size(); ++k) out[k] = forward(g, cams[k], opt);
-    return out;
-  }
+  out.resize(cams.size());
+  for (Render& r : out) r.state.reset();  // back to the pool before it hands frames out again
   std::vector<std::shared_ptr<CpuFrame>> frames(cams.size());
   for (auto& f : frames) f = acquire_frame(pool_);
   const int n_views = int(cams.size());
+  if (n_views < 2 || threads_ < 2) {
+    for (int k = 0; k < n_views; ++k) {
+      cpu::build_frame(g, cams[k], opt, threads_, avx512_, *frames[k]);
+      rasterize(std::move(frames[k]), threads_, avx512_, out[k]);
+    }
+    return;
+  }
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int k = 0; k < n_views; ++k) {
     cpu::build_frame(g, cams[k], opt, 1, avx512_, *frames[k]);
-    out[k] = rasterize(std::move(frames[k]), 1, avx512_);
+    rasterize(std::move(frames[k]), 1, avx512_, out[k]);
   }
-  return out;
 }
 
 BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
