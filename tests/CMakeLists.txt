@@ -10,6 +10,8 @@ prism3d_add_tests(core/train prism3d_train)
 prism3d_add_tests(core/sfm prism3d_sfm)
 prism3d_add_tests(core/synth prism3d_synth)
 prism3d_add_tests(app prism3d_core)
+# The docs and the citations of them in the sources (reads files only, links nothing of ours).
+prism3d_add_tests(docs)
 # End-to-end reliability (crash safety under SIGKILL, bad inputs through the CLI): they run the
 # real `prism3d` executable. The checkpoint reader is compiled in so that the test itself needs
 # only io (not the trainer and SfM libraries).

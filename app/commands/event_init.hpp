@@ -11,7 +11,7 @@
 
 namespace prism3d::app {
 
-// --edi-method exact|binned, --edi-bins N, --edi-c auto|scene|VALUE (METHOD.md "Decisions").
+// --edi-method exact|binned, --edi-bins N, --edi-c auto|scene|VALUE (docs/method.md#edi).
 events::EdiOptions parse_edi_options(Args& a);
 std::string edi_options_help();
 

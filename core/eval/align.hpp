@@ -1,5 +1,5 @@
 #pragma once
-// Umeyama alignment of point sets (camera centres) for pose evaluation (METHOD §9.3): Sim(3) for
+// Umeyama alignment of point sets (camera centres) for pose evaluation (docs/method.md#pose-errors): Sim(3) for
 // monocular SfM (arbitrary scale), SE(3) when the scale is known.
 #include <Eigen/Core>
 #include <span>

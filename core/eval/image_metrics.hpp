@@ -1,5 +1,5 @@
 #pragma once
-// Full-reference image metrics for evaluation (METHOD §5, §9): PSNR and SSIM on float RGB
+// Full-reference image metrics for evaluation (docs/method.md#image-metrics): PSNR and SSIM on float RGB
 // images, HWC interleaved, row-major, values nominally in [0, 1].
 //
 // SSIM: 11x11 Gaussian window (sigma 1.5), per channel, C1 = 0.01^2, C2 = 0.03^2, mean over

@@ -1,7 +1,7 @@
 #pragma once
-// Pose accuracy (METHOD §9.3, §8.6): APE of camera centres after Umeyama alignment (RMSE, mean,
-// median, max), rotation error in degrees, relative APE (÷ GT scene radius), and the
-// both-time-directions comparison of exposure sub-frame poses.
+// Pose accuracy (docs/method.md#pose-errors): APE of camera centres after Umeyama alignment (RMSE,
+// mean, median, max), rotation error in degrees, relative APE (÷ GT scene radius), and the
+// both-time-directions comparison of exposure sub-frame poses (docs/method.md#time-direction).
 #include <Eigen/Core>
 #include <span>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Per-image event slicing and binning (METHOD.md §10.6): the events of one exposure window found
+// Per-image event slicing and binning (docs/method.md#event-binning): the events of one exposure window found
 // by binary search on the sorted timestamps, grouped per pixel or counted into equal time bins.
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,7 @@
 namespace prism3d::events {
 
 // Indices [begin, end) of the events with t_start <= t <= t_end (both ends included, so an
-// event on the closing edge belongs to the exposure, as §10.6 clamps it into the last bin).
+// event on the closing edge belongs to the exposure, as binning clamps it into the last bin).
 struct EventRange {
   std::size_t begin = 0;
   std::size_t end = 0;

@@ -1,4 +1,4 @@
-// Sharpness / event-edge agreement energy and the 1-D golden-section search of §10.3.
+// Sharpness / event-edge agreement energy and the 1-D golden-section search (docs/method.md#contrast-threshold).
 #include "core/events/contrast_search.hpp"
 
 #include <algorithm>

@@ -1,21 +1,20 @@
 #pragma once
-// Contrast-threshold estimation for EDI (METHOD.md §10.3): energies of the latent image L_c that
-// are low when its edges agree with the events around the reference time, and a golden-section
-// search of the minimum over an interval of c.
-//   kEdgeAgreement (§10.3 literally): phi = w * mean|grad L_c| - mean edges(L_c) * edges(M), M the
-//     signed events with exp(-|t - t_ref| / decay) weights.
-//   kEventCorrelation (default): phi = -NCC(|grad L_c|, M+), M+ the unsigned event density with
-//     a short decay (a fraction of the exposure). Events near t_ref fire exactly where the edges
-//     are at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
-//     scale-free, so the monotone growth of |grad L_c| with c does not bias it (measured: the
-//     literal energy is nearly flat in c on the synthetic tests, see the events report).
-//   kFarGradient (default): phi = sum_x w(x) |grad L_c(x)| / sum_x w(x) over the pixels that have
-//     no event within near_s of t_ref, w(x) = their event count. At t_ref such a pixel lies
-//     between edges (every edge crossed it at another time), so the true latent is flat there:
-//     residual blur (c too small: ramps of the jump's sign) and overshoot (c too large: ramps of
-//     the other sign) both raise phi, and it has its minimum at the true threshold. Measured on
-//     `prism3d synth` rooms: the NCC energy kept falling up to c = 0.5 (estimates 0.34-0.42 for a
-//     true 0.2), this one has its minimum at 0.16-0.22.
+// Contrast-threshold estimation for EDI (docs/method.md#contrast-threshold): energies of the latent
+// image L_c that are low when its edges agree with the events around the reference time, and a
+// golden-section search of the minimum over an interval of c.
+//   kFarGradient (the default of EdiOptions::energy): phi = sum_x w(x) |grad L_c(x)| / sum_x w(x)
+//     over the pixels that have no event within near_s of t_ref, w(x) = their event count. At t_ref
+//     such a pixel lies between edges (every edge crossed it at another time), so the true latent
+//     is flat there: residual blur (c too small: ramps of the jump's sign) and overshoot (c too
+//     large: ramps of the other sign) both raise phi, and it has its minimum at the true threshold.
+//   kEventCorrelation (the fallback: deblur_image searches it when the kFarGradient minimum lies at
+//     the bottom of the range): phi = -NCC(|grad L_c|, M+), M+ the unsigned event density with a
+//     short decay (a fraction of the exposure). Events near t_ref fire exactly where the edges are
+//     at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
+//     scale-free, so the monotone growth of |grad L_c| with c does not bias it.
+//   kEdgeAgreement (EDI's original energy): phi = w * mean|grad L_c| - mean edges(L_c) * edges(M),
+//     M the signed events with exp(-|t - t_ref| / decay) weights. Why kFarGradient is the default:
+//     docs/benchmarks.md#measurements-behind-the-codes-choices.
 #include <cstdint>
 #include <functional>
 #include <vector>

@@ -141,9 +141,8 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     return options.method == EdiMethod::kExact ? edi_denominators_exact(pe, c) : edi_denominators_binned(bins, c);
   };
 
-  // Energy on the grey latent image in linear light, where the events measure the edges (measured:
-  // on sRGB-encoded latents the estimate is biased high, 0.39 for a true 0.25); saturated pixels
-  // are masked out.
+  // Energy on the grey latent image in linear light, where the events measure the edges (an
+  // sRGB-encoded latent biases the estimate high); saturated pixels are masked out.
   const std::vector<float> grey = luminance(linear);
   const double sat_linear = options.srgb ? srgb_to_linear(static_cast<float>(options.saturation)) : options.saturation;
   std::vector<std::uint8_t> mask(grey.size());
@@ -177,10 +176,9 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     SearchResult s = golden_section_minimise(phi, options.c_min, options.c_max, options.search_evaluations);
     result.energy_kind = options.energy;
     // The far-gradient energy needs pixels that saw no event near mid-exposure; under strong
-    // motion almost none do and it keeps falling to the bottom of the range (strong-shake room at
-    // level 11: c = 0.10 on 18 of 20 images, true 0.2, EDI 28.0 dB vs 29.2 at the true c). A
-    // minimum at the range end is no estimate: search the event-correlation energy instead
-    // (there: median 0.207, 28.8 dB).
+    // motion almost none do and it keeps falling to the bottom of the range. A minimum at the
+    // range end is no estimate: search the event-correlation energy instead
+    // (docs/benchmarks.md#measurements-behind-the-codes-choices).
     if (options.energy == ContrastEnergyKind::kFarGradient &&
         s.x <= options.c_min + 0.02 * (options.c_max - options.c_min)) {
       const ContrastEnergy ncc = make_energy(ContrastEnergyKind::kEventCorrelation);

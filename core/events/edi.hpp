@@ -1,5 +1,5 @@
 #pragma once
-// Event-based double integral (EDI, METHOD.md §10.1-10.2): pseudo-sharp images at mid-exposure
+// Event-based double integral (EDI, docs/method.md#edi): pseudo-sharp images at mid-exposure
 // from a blurry image and the events of its exposure, per image and for a whole scene folder.
 //
 // Model, per pixel, reference t_ref = (t_start + t_end) / 2, T = t_end - t_start:
@@ -26,13 +26,13 @@ namespace prism3d::events {
 
 enum class EdiMethod {
   kExact,   // E piecewise constant between each pixel's raw events, integrated exactly
-  kBinned,  // E sampled at the bin boundaries (E2NeRF style, §10.2)
+  kBinned,  // E sampled at the bin boundaries (E2NeRF style, docs/method.md#edi)
 };
 
 struct EdiOptions {
   EdiMethod method = EdiMethod::kExact;
   int bins = 13;                 // kBinned only
-  std::optional<double> c;       // fixed contrast threshold; empty: estimated per image (§10.3)
+  std::optional<double> c;       // fixed contrast threshold; empty: estimated per image (see contrast_search.hpp)
   double c_min = 0.1;            // search interval of the estimate
   double c_max = 0.5;
   // Scenes only, with c empty: estimate per image, then deblur every image with the median of the
@@ -41,7 +41,7 @@ struct EdiOptions {
   int search_evaluations = 15;   // golden-section evaluations of the energy
   ContrastEnergyKind energy = ContrastEnergyKind::kFarGradient;  // see contrast_search.hpp
   double tv_weight = 0.15;       // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
-  double event_decay_s = 1.0;    // kEdgeAgreement: temporal decay of the event image M (§10.3)
+  double event_decay_s = 1.0;    // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
   double near_fraction = 1.0 / 6;  // kFarGradient: "near t_ref" is within this fraction of T
   bool srgb = true;              // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
@@ -78,7 +78,7 @@ std::vector<float> luminance(const io::Image& linear);
 struct EdiImageResult {
   io::Image image;          // same encoding as the input
   double c = 0;             // threshold used (estimated or fixed)
-  double energy = 0;        // the §10.3 energy at c (computed also for a fixed c)
+  double energy = 0;        // the search's energy at c (computed also for a fixed c)
   // The energy the estimate came from: options.energy, or kEventCorrelation when the far-gradient
   // search ended at the bottom of the range.
   ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
@@ -102,7 +102,7 @@ struct EdiImage {
 struct EdiResult {
   std::vector<EdiImage> images;  // the order of images/ (file-name order)
 };
-// Every image of SCENE (FORMATS.md §1, §3) deblurred with events/events.{h5,txt} and
+// Every image of SCENE (docs/formats.md#scene-folder) deblurred with events/events.{h5,txt} and
 // events/exposures.txt. Throws prism3d::Error when the scene has no events or exposures, an
 // exposure names a missing image, an image has no exposure, or the sensor size differs from the
 // images'.

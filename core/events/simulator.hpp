@@ -1,5 +1,5 @@
 #pragma once
-// ESIM-style event simulation from a sequence of sharp frames (METHOD.md §10.5): per-pixel log
+// ESIM-style event simulation from a sequence of sharp frames (docs/method.md#event-simulator): per-pixel log
 // intensity, linear interpolation in log space between frames, per-pixel threshold mismatch,
 // per-event threshold noise, refractory period, time-sorted output.
 #include <cstdint>

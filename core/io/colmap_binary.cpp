@@ -1,4 +1,4 @@
-// COLMAP binary model files (METHOD.md §11.1): cameras.bin, images.bin, points3D.bin.
+// COLMAP binary model files (docs/formats.md#colmap-models): cameras.bin, images.bin, points3D.bin.
 #include <cstring>
 
 #include "core/io/atomic_file.hpp"

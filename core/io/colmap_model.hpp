@@ -1,6 +1,6 @@
 #pragma once
 // A COLMAP sparse model (cameras, images, points3D) as COLMAP 3.8 reads and writes it, binary or
-// text (METHOD.md §11.1, FORMATS.md §2). Poses are stored as COLMAP does: world-to-camera.
+// text (docs/formats.md#colmap-models). Poses are stored as COLMAP does: world-to-camera.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Event streams (FORMATS.md §3): events.txt (`t x y p`, seconds) and DSEC-like events.h5
+// Event streams (docs/formats.md#events): events.txt (`t x y p`, seconds) and DSEC-like events.h5
 // (events/t in microseconds + optional t_offset, events/x, events/y, events/p), and the
 // per-image exposure windows of events/exposures.txt (`NAME t_start t_end`).
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The LLFF layout of Deblur-NeRF / ExBluRF / E2NeRF (METHOD.md §11.2): poses_bounds.npy
+// The LLFF layout of Deblur-NeRF / ExBluRF / E2NeRF (docs/formats.md#llff): poses_bounds.npy
 // (c2w in LLFF axes + hwf + near/far) and optional hwf_cxcy.npy, converted to a COLMAP-equivalent
 // model in OpenCV axes (world-to-camera, PINHOLE).
 #include <filesystem>

@@ -1,4 +1,4 @@
-// 3DGS PLY reader/writer (METHOD.md §11.6).
+// 3DGS PLY reader/writer (docs/formats.md#gaussian-ply).
 #include "core/io/ply.hpp"
 
 #include <cmath>

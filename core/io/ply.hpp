@@ -1,5 +1,5 @@
 #pragma once
-// 3DGS PLY (METHOD.md §11.6): reads binary little-endian and ASCII, with or without normals,
+// 3DGS PLY (docs/formats.md#gaussian-ply): reads binary little-endian and ASCII, with or without normals,
 // SH degree 0..3 from the number of f_rest properties; writes binary LE with the 62 standard floats.
 #include <filesystem>
 

@@ -1,5 +1,5 @@
 #pragma once
-// A scene folder (FORMATS.md §1), discovered and validated: training images in file-name order,
+// A scene folder (docs/formats.md#scene-folder), discovered and validated: training images in file-name order,
 // the optional initial model (COLMAP sparse/ or the LLFF poses_bounds.npy, converted), events,
 // ground truth and scene.json. Large data (pixels, events) is not loaded here, only located.
 #include <Eigen/Core>

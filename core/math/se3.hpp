@@ -1,5 +1,5 @@
 #pragma once
-// SE(3) maths for poses and exposure trajectories (METHOD §8.4): twists ξ = (ρ, φ) with the
+// SE(3) maths for poses and exposure trajectories (docs/method.md#se3-maths): twists ξ = (ρ, φ) with the
 // translation part first, Exp/Log, adjoint, left/right Jacobians (Barfoot's Q block) and their
 // inverses. Templates on Scalar (double, float, ceres::Jet); poses are 4×4 homogeneous matrices.
 #include <Eigen/Core>

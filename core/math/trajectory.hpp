@@ -1,6 +1,6 @@
 #pragma once
-// Camera motion during one exposure (METHOD §8): a reference camera-to-world pose T_wc,init and
-// small se(3) knot deltas that the trainer optimises. pose(u) gives T_wc(u) for u ∈ [0, 1];
+// Camera motion during one exposure (docs/method.md#exposure-trajectory): a reference camera-to-world
+// pose T_wc,init and small se(3) knot deltas that the trainer optimises. pose(u) gives T_wc(u) for u ∈ [0, 1];
 // backward() maps per-pose gradients (right perturbations of T_wc) to knot gradients.
 #include <Eigen/Core>
 #include <memory>

@@ -1,6 +1,6 @@
 // Bézier (product of exponentials) trajectory. For Δ = E_0⋯E_M, E_j = Exp(b_j ξ_j),
 // S_j = E_{j+1}⋯E_M, a change dξ_j is the right perturbation ε = b_j Ad(S_j⁻¹) 𝒥_r(b_j ξ_j) dξ_j
-// of Δ (METHOD §8.4).
+// of Δ (docs/method.md#trajectory-gradients).
 #include <vector>
 
 #include "core/math/trajectory_curves.hpp"

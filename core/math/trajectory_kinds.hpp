@@ -25,7 +25,7 @@ class LinearTrajectory final : public Trajectory {
   PoseJacobian delta_jacobian(double u) const override;
 };
 
-// Four knots: cumulative uniform cubic B-spline on R³×SO(3) (METHOD §8.2).
+// Four knots: cumulative uniform cubic B-spline on R³×SO(3) (docs/method.md#trajectory-kinds).
 class CubicBsplineTrajectory final : public Trajectory {
  public:
   CubicBsplineTrajectory(const Eigen::Matrix4d& T_wc_init, bool recentre) : Trajectory(T_wc_init, 4, recentre) {}
@@ -35,7 +35,7 @@ class CubicBsplineTrajectory final : public Trajectory {
   PoseJacobian delta_jacobian(double u) const override;
 };
 
-// M+1 knots: Δ(u) = Π_j Exp(B_j(u) ξ_j), the PRISM3D default (METHOD §8.1, 9 knots).
+// M+1 knots: Δ(u) = Π_j Exp(B_j(u) ξ_j), the PRISM3D default (docs/method.md#exposure-trajectory, 9 knots).
 class BezierTrajectory final : public Trajectory {
  public:
   BezierTrajectory(const Eigen::Matrix4d& T_wc_init, int num_knots, bool recentre)

@@ -1,5 +1,5 @@
 #pragma once
-// The differentiable Gaussian rasterizer interface (METHOD.md §2-§4). The CPU reference
+// The differentiable Gaussian rasterizer interface (docs/method.md#rasterizer). The CPU reference
 // (double, brute force) and the fast CPU tile rasterizer implement it; an optional CUDA one will.
 //
 // Conventions (gsplat-compatible): pixel centres at +0.5, eps2d = 0.3, alpha <= 0.99,
@@ -48,7 +48,7 @@ struct RenderGradIn {
 struct BackwardResult {
   Eigen::Vector3f d_background = Eigen::Vector3f::Zero();
   // dL/d(delta) for the left perturbation V <- Exp(delta) V of the world-to-camera pose,
-  // delta = (rho, phi); includes the mean, covariance and SH view-direction paths (METHOD §3.3).
+  // delta = (rho, phi); includes the mean, covariance and SH view-direction paths (docs/method.md#pose-gradients).
   Eigen::Matrix<double, 6, 1> d_pose = Eigen::Matrix<double, 6, 1>::Zero();
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Per-Gaussian projection, spherical harmonics and their VJPs (METHOD.md §2.1, §3.2-§3.3, §4),
+// Per-Gaussian projection, spherical harmonics and their VJPs (docs/method.md#rasterizer),
 // templated on the scalar so the double reference and the float fast rasterizer share one
 // finite-difference-tested formula set. Pixel-level compositing lives in each rasterizer.
 #include <Eigen/Core>
@@ -87,7 +87,7 @@ T sigmoid(T x) {
 }
 
 // Limits of x/z and y/z used in the perspective Jacobian (the image plus 30 % of its half-width
-// each side; METHOD §2.1): xp/xn right/left, yp/yn down/up, all positive.
+// each side; docs/method.md#projection): xp/xn right/left, yp/yn down/up, all positive.
 template <class T>
 struct FovLimits {
   T xp, xn, yp, yn;
@@ -99,7 +99,7 @@ FovLimits<T> fov_limits(const Cam<T>& cam) {
           (cam.height - cam.cy) / cam.fy + T(0.3) * tan_fy, cam.cy / cam.fy + T(0.3) * tan_fy};
 }
 
-// The [min, max) tile rectangle of a splat at (mx, my) with radius r (METHOD §2.2), clamped to
+// The [min, max) tile rectangle of a splat at (mx, my) with radius r (docs/method.md#tile-binning), clamped to
 // the image's tiles; empty when min >= max on either axis.
 template <class T>
 void tile_rect(T mx, T my, T r, int width, int height, int tile_min[2], int tile_max[2]) {
@@ -110,7 +110,7 @@ void tile_rect(T mx, T my, T r, int width, int height, int tile_min[2], int tile
   tile_max[1] = std::clamp(int(std::ceil((my + r) / kTile)), 0, tiles_y);
 }
 
-// Projection and culling of Gaussian i (METHOD §2.1, §2.2 tile rectangle).
+// Projection and culling of Gaussian i (docs/method.md#projection, tile rectangle: #tile-binning).
 template <class T>
 Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T near_plane,
                       T far_plane, T eps2d) {
@@ -237,7 +237,7 @@ struct ScreenGrad {
 };
 
 // Adds the parameter gradients of Gaussian i to `grads` and returns its 6-vector pose gradient
-// (left perturbation V <- Exp(delta) V, delta = (rho, phi), METHOD §3.3: mean, covariance and SH
+// (left perturbation V <- Exp(delta) V, delta = (rho, phi), docs/method.md#pose-gradients: mean, covariance and SH
 // view-direction paths). positive_mask: bit ch set when the raw colour channel ch was > 0 in
 // forward (the clamp), or -1 to recompute it here.
 template <class T>

@@ -1,6 +1,6 @@
 #pragma once
 // `prism3d synth`: renders bursts of sharp sub-frames along shaken camera paths, averages them in
-// linear light into blur levels, simulates events, and writes one FORMATS.md §1 scene folder per
+// linear light into blur levels, simulates events, and writes one scene folder (docs/formats.md#scene-folder) per
 // level (OUT/<name>_L<level>/) with ground truth (sharp frames, poses, sub-frame poses, points).
 #include <cstdint>
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid poses for the scene generator: SE(3) exp/log (xi = [rho; phi], METHOD.md §8.4),
+// Rigid poses for the scene generator: SE(3) exp/log (xi = [rho; phi], docs/method.md#se3-maths),
 // look-at construction in OpenCV axes, and conversion to a render::Camera.
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -23,7 +23,7 @@ int add_texture(Scene& s, TK kind, std::uint64_t seed, const Rgb& a, const Rgb& 
 // Every texture repeat is stretched this much more than the `tile` sizes below say: a texture
 // that repeats every metre or so (with the checkered floor's 8x8 tiles per repeat) made the
 // views a periodic lattice, and wrong-but-consistent matches between repeats broke COLMAP even
-// on the sharp room (70 % APE, 129 deg rotation error at level 1, session 3) and our own SfM.
+// on the sharp room and our own SfM (docs/benchmarks.md#measurements-behind-the-codes-choices).
 constexpr double kRepeatStretch = 3.0;
 void add(Scene& s, MeshBuilder m, int tex) { s.objects.push_back({m.scale_uv(1.0 / kRepeatStretch).build(), tex}); }
 

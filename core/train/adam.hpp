@@ -65,7 +65,7 @@ class AdamGroup {
 enum class GaussianParam { kMeans = 0, kQuats, kLogScales, kOpacities, kSh0, kShRest };
 inline constexpr int kGaussianParamCount = 6;
 
-// Learning rates of the six groups (METHOD §6, gsplat defaults; means is before scene scaling).
+// Learning rates of the six groups (docs/method.md#optimiser, gsplat defaults; means is before scene scaling).
 struct GaussianLearningRates {
   float means = 1.6e-4f;
   float quats = 1e-3f;

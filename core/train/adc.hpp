@@ -1,5 +1,5 @@
 #pragma once
-// Classic adaptive density control of Inria 3DGS (METHOD §7.2), for the "w/o MCMC" ablation:
+// Classic adaptive density control of Inria 3DGS (docs/method.md#adc), for the "w/o MCMC" ablation:
 // clone small / split large Gaussians whose mean screen-space gradient is high, prune
 // transparent (and, late, huge) ones, and reset opacities periodically.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Background colour used when compositing renders during training (METHOD §5: one random colour
+// Background colour used when compositing renders during training (docs/method.md#background: one random colour
 // per iteration, shared by all virtual views of that iteration; black at evaluation).
 #include <Eigen/Core>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// The physical blur model (METHOD.md §8.3): a blurry image is the mean of n sharp renders along
+// The physical blur model (docs/method.md#blur-model): a blurry image is the mean of n sharp renders along
 // the exposure trajectory, each composited over the same background. Backward sends (1/n)·dL/dI
 // to every virtual view and returns each view's pose gradient.
 #include <Eigen/Core>

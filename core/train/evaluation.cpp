@@ -34,7 +34,7 @@ void clamp01(std::vector<float>& v) {
 }
 
 // Refines a test pose with the scene frozen: Adam on a right perturbation of camera-to-world,
-// L1 loss (BAD-Gaussians' NVS protocol, METHOD §9.2).
+// L1 loss (BAD-Gaussians' NVS protocol, docs/method.md#novel-views).
 Eigen::Matrix4d refine_pose(TrainingSession& s, const render::Camera& intr, const Eigen::Matrix4d& T0,
                             const io::Image& target, int steps, double lr) {
   math::Vector6d eps = math::Vector6d::Zero();

@@ -1,5 +1,5 @@
 #pragma once
-// Evaluation of a training session against gt/ (METHOD §9, FORMATS.md §5): deblurring at
+// Evaluation of a training session against gt/ (docs/method.md#evaluation, docs/formats.md#metrics): deblurring at
 // mid-exposure, novel views at the GT test poses after Sim(3) alignment (and after per-view pose
 // refinement with the scene frozen), and the accuracy of the mid-exposure poses.
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// The optional event term of PRISM3D-E (`--event-loss`, the ablation of METHOD.md §10): the
+// The optional event term of PRISM3D-E (`--event-loss`, docs/method.md#event-loss): the
 // predicted log-intensity change between the sharp renders at consecutive virtual-view times of
 // an image's exposure trajectory against c times the signed events of that time interval.
 //

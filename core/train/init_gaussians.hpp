@@ -1,6 +1,6 @@
 #pragma once
-// Initial Gaussians (METHOD §1.1) from an SfM point cloud or uniformly at random, and the scene
-// scale (METHOD §1.2) that scales the means learning rate and the 3-D size thresholds.
+// Initial Gaussians (docs/method.md#initial-gaussians) from an SfM point cloud or uniformly at random, and the scene
+// scale (docs/method.md#scene-scale) that scales the means learning rate and the 3-D size thresholds.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -36,8 +36,8 @@ render::Gaussians gaussians_from_points(std::span<const Eigen::Vector3d> points,
 
 // Adds points until the cloud holds min_count: each new point is a random existing point moved by
 // a normal offset of its own 3-NN spacing, with its colour. MCMC grows the Gaussians by 5 % per
-// refinement only, so a sparse SfM cloud (COLMAP on blurry images: 242 points on the forward
-// scene at level 7) ends a 3k-iteration run with ~700 Gaussians and cannot fit the images;
+// refinement only, so from a sparse SfM cloud (COLMAP's on blurry images) a run ends with too few
+// Gaussians to fit the images (docs/benchmarks.md#measurements-behind-the-codes-choices);
 // filling around the points keeps their geometry. Nothing happens to an empty cloud or one that
 // is large enough.
 void top_up_points(std::vector<Eigen::Vector3d>& points, std::vector<std::array<std::uint8_t, 3>>& rgb,

@@ -1,5 +1,5 @@
 #pragma once
-// Training objective (METHOD §5): photometric L = (1 - lambda) L1 + lambda (1 - SSIM) between the
+// Training objective (docs/method.md#losses): photometric L = (1 - lambda) L1 + lambda (1 - SSIM) between the
 // blurred render and the observed blurry image (lambda = 0.2), and the 3DGS-MCMC regularisers
 // opacity_reg * mean_i sigmoid(l_i) + scale_reg * mean_{i,k} exp(log s_ik).
 #include <vector>

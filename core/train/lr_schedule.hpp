@@ -1,5 +1,5 @@
 #pragma once
-// Learning-rate schedules (METHOD §6). Both are pure functions of the step, so the trainer can
+// Learning-rate schedules (docs/method.md#optimiser). Both are pure functions of the step, so the trainer can
 // set each group's lr at every iteration (and after a resume) without scheduler state.
 namespace prism3d::train {
 

@@ -1,8 +1,8 @@
 #pragma once
-// 3DGS-MCMC densification (METHOD §7.1): SGLD position noise every iteration, relocation of dead
+// 3DGS-MCMC densification (docs/method.md#mcmc): SGLD position noise every iteration, relocation of dead
 // Gaussians onto live ones sampled by opacity, and 5 % growth per refine up to cap_max.
 //
-// Choices where the reference code bases differ (documented in METHOD §7.1):
+// Choices where the reference code bases differ (docs/method.md#mcmc):
 // - o' = 1 - (1 - o)^(1/N) is clamped to [min_opacity, 1 - FLT_EPSILON] *before* s' is computed
 //   (gsplat HEAD); the formula is evaluated in double (gsplat uses float).
 // - Adam moments are zeroed for the sources and, unlike both code bases, also for the dead

@@ -1,5 +1,5 @@
 #pragma once
-// The run folder of `prism3d train` (FORMATS.md §4): config.json, checkpoint.p3d, log.csv at
+// The run folder of `prism3d train` (docs/formats.md#run-folder): config.json, checkpoint.p3d, log.csv at
 // checkpoints; point_cloud.ply, sparse/, trajectories.tum, deblurred/, novel/, metrics.json at
 // the end; eval.csv every --eval-every iterations. Every file is written atomically.
 #include <filesystem>

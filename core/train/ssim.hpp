@@ -1,6 +1,6 @@
 #pragma once
 // Fast SSIM for the training loss and its analytic gradient w.r.t. the rendered image.
-// Definition (METHOD §5): 11x11 Gaussian window (sigma 1.5, normalised 1-D kernel, separable),
+// Definition (docs/method.md#ssim): 11x11 Gaussian window (sigma 1.5, normalised 1-D kernel, separable),
 // per channel, C1 = 0.01^2, C2 = 0.03^2, mean of the SSIM map over all pixels and channels.
 // Border: zero padding, "same" output size (5 px), like Inria 3DGS `ssim()`. With zero padding
 // the blur matrix is symmetric, so the backward applies the very same blur to the adjoints.

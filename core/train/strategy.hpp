@@ -1,5 +1,5 @@
 #pragma once
-// Densification strategies (METHOD §7): the interface the trainer calls once per iteration, after
+// Densification strategies (docs/method.md#densification): the interface the trainer calls once per iteration, after
 // the optimiser step (gsplat HEAD order), plus the row operations on Gaussians they share.
 // A strategy edits the Gaussians and the optimiser state together so their rows stay aligned;
 // the trainer must resize its gradient buffers to g.size() afterwards (see topology_changed).
@@ -18,7 +18,7 @@ namespace prism3d::train {
 
 struct StrategyContext {
   float means_lr = 0.0f;       // current means learning rate (scene-scaled and decayed)
-  float scene_scale = 1.0f;    // METHOD §1.2; the "extent" of classic ADC
+  float scene_scale = 1.0f;    // docs/method.md#scene-scale; the "extent" of classic ADC
   int total_iterations = 0;
   Rng* rng = nullptr;          // required
   // Screen-space statistics accumulated by the rasterizer's backward since the last refine

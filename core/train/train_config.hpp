@@ -1,5 +1,5 @@
 #pragma once
-// Every parameter of a training run (written to RUN/config.json; defaults from METHOD.md "Decisions").
+// Every parameter of a training run (written to RUN/config.json; defaults: docs/method.md#defaults).
 #include <cstdint>
 #include <string>
 
@@ -32,10 +32,8 @@ struct TrainConfig {
   int checkpoint_every = 1000;
   int eval_every = 0;
   int publish_every = 10;         // snapshot period in iterations
-  // 5e-3, not BAD-Gaussians' 1e-3: their single Adam over all images' knots keeps moving an
-  // image's knots with momentum on the iterations that do not visit it (about 7x the step per
-  // visit with 20 images); ours steps an image only when it is visited. Measured on the strong-
-  // shake room at level 7, 3k its: deblur +2.15 dB over the input at 1e-3, +3.59 dB at 5e-3.
+  // 5e-3, not BAD-Gaussians' 1e-3: ours steps an image's knots only when it is visited, theirs
+  // with momentum on every iteration (docs/benchmarks.md#measurements-behind-the-codes-choices).
   double pose_lr = 5e-3;
   double straight_warmup = 0.25;   // fraction of the run with exposure curves kept straight
   int nvs_pose_steps = 200;

@@ -134,7 +134,7 @@ void TrainingSession::init_common() {
   if (config_.densify == "mcmc") {
     McmcOptions o;
     o.cap_max = growth_ceiling();
-    // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500 for the
+    // PRISM3D's window (docs/method.md#mcmc): refine in (500, T-1000), noise until T-500 for the
     // 7k default; shorter runs keep the same proportions so they still grow.
     const int T = config_.iterations;
     o.refine_start = std::min(500, T / 14);

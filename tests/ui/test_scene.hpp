@@ -50,7 +50,7 @@ inline render::Camera make_camera(int w, int h) {
   return c;
 }
 
-// Brute-force reference written from METHOD.md 2.1-2.3 and 4 (double precision, every pixel,
+// Brute-force reference written from docs/method.md#rasterizer (double precision, every pixel,
 // front to back, T-stop 1e-4), independent of the GL shaders.
 inline io::Image reference_render(const render::Gaussians& g, const render::Camera& cam, int sh_degree,
                                   const Eigen::Vector3d& bg) {

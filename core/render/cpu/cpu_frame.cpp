@@ -1,7 +1,7 @@
 // Projection, depth sort and tile binning of the fast CPU rasterizer.
 //
 // Binning is exact with respect to the compositing rule: a Gaussian is listed in a tile when
-// the tile lies in its 3-sigma tile rectangle (METHOD §2.2) AND some pixel centre of the tile
+// the tile lies in its 3-sigma tile rectangle (docs/method.md#tile-binning) AND some pixel centre of the tile
 // can reach alpha >= 1/255, i.e. sigma <= ln(255 o) (up to a small conservative margin); tiles
 // where that cannot happen would only contribute skipped Gaussians. Sorting once globally by
 // (depth, index) and filling tiles in that order gives depth-sorted tile lists without a
@@ -100,7 +100,7 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     for (uint32_t bits = pl.valid; bits != 0; bits &= bits - 1) {
       const int l = __builtin_ctz(bits);
       const std::size_t i = i0 + std::size_t(l);
-      // The tile rectangle of project() (METHOD §2.2).
+      // The tile rectangle of project() (docs/method.md#tile-binning).
       const float mx = pl.mean2d[0][l], my = pl.mean2d[1][l], r = pl.radius[l];
       int tile_min[2], tile_max[2];
       splat::tile_rect(mx, my, r, c.width, c.height, tile_min, tile_max);

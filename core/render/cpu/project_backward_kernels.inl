@@ -1,4 +1,4 @@
-// Lane-parallel splat::projection_backward (METHOD §3.2-§3.3: SH colour, EWA covariance, mean,
+// Lane-parallel splat::projection_backward (docs/method.md#backward: SH colour, EWA covariance, mean,
 // quaternion, log-scale, opacity and the left-perturbation pose gradient), written against the
 // SIMD trait `V` of the tile kernels. Same formulas, in the same order, as the scalar template
 // in splat_math.hpp, which stays the readable reference the tests hold both to. Included inside

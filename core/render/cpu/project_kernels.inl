@@ -1,5 +1,5 @@
 // Lane-parallel projection + SH colour (the formulas of splat::project and splat::sh_color_raw,
-// METHOD §2.1, §4), written once against the SIMD trait `V` of the tile kernels and instantiated
+// docs/method.md#projection), written once against the SIMD trait `V` of the tile kernels and instantiated
 // for AVX2 and AVX-512. Included inside an anonymous namespace; needs tile_job.hpp.
 //
 // The records are array-of-structures, so each block is first transposed into lane arrays;

@@ -54,7 +54,7 @@ struct TileGradOut {
   double d_bg[3];         // sum over the tile's pixels of T_final * dL/dC
 };
 
-// Projection of a block of Gaussians (METHOD §2.1, §4), lane-parallel: the inputs of splat::project
+// Projection of a block of Gaussians (docs/method.md#projection), lane-parallel: the inputs of splat::project
 // and splat::sh_color_raw for one camera, as plain data.
 struct ProjectIn {
   const float* means;           // [N][3]
@@ -65,7 +65,7 @@ struct ProjectIn {
   const float* sh_rest;         // [N][15][3]
   float R[9], t[3], center[3];  // world -> camera (row major), camera centre
   float fx, fy, cx, cy, width, height;
-  float lim_xp, lim_xn, lim_yp, lim_yn;  // FoV clamp of x/z and y/z (METHOD §2.1)
+  float lim_xp, lim_xn, lim_yp, lim_yn;  // FoV clamp of x/z and y/z (docs/method.md#projection)
   float near_plane, far_plane, eps2d, lambda_floor;
   int sh_degree;
 };

@@ -1,4 +1,4 @@
-// Per-tile forward and backward compositing (METHOD §2.3, §3.1), written once against a small
+// Per-tile forward and backward compositing (docs/method.md#compositing, #backward), written once against a small
 // SIMD trait `V` (lanes of one tile row) and instantiated for AVX2 and AVX-512 by the two
 // tile_kernels_*.cpp files. Included inside an anonymous namespace; needs tile_job.hpp.
 //

@@ -1,4 +1,4 @@
-// Double-precision brute-force rasterizer (METHOD §2-§4): every pixel walks all visible
+// Double-precision brute-force rasterizer (docs/method.md#rasterizer): every pixel walks all visible
 // Gaussians in depth order; backward replays the pixel's contributor list back to front.
 #include "core/render/reference/reference_rasterizer.hpp"
 

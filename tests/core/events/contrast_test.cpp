@@ -1,5 +1,5 @@
-// Contrast-threshold search (§10.3): Sobel / edge-map building blocks, the golden-section search,
-// and the estimate of c on a small moving texture whose events were made with c = 0.25.
+// Contrast-threshold search (docs/method.md#contrast-threshold): Sobel / edge-map building blocks,
+// the golden-section search, and the estimate of c on a small moving texture whose events were made with c = 0.25.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -29,7 +29,7 @@ struct BinaryCase {
   std::vector<std::string> fragments;
 };
 
-// Offsets follow METHOD.md §11.1 for make_test_model(): camera 1 is SIMPLE_PINHOLE (3 params),
+// Offsets follow docs/formats.md#colmap-models for make_test_model(): camera 1 is SIMPLE_PINHOLE (3 params),
 // image 10 is named "img_0.png".
 const std::vector<BinaryCase>& binary_cases() {
   static const std::vector<BinaryCase> cases = {

@@ -1,4 +1,4 @@
-// Scene folders (FORMATS.md §1): discovery of every part, the LLFF layout and its conversion to
+// Scene folders (docs/formats.md#scene-folder): discovery of every part, the LLFF layout and its conversion to
 // OpenCV axes, and the validation errors.
 #include <gtest/gtest.h>
 

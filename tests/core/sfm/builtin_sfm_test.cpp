@@ -143,7 +143,7 @@ TEST(BuiltinSfm, MotionBlurredSequenceStillRegisters) {
 // ~0.75 px, which marks heavy blur: the whole reconstruction is redone, by default on flow between
 // pairs blurred along each other's estimated blur paths, or on images low-passed by sigma 3, and
 // kept, as it registers every view. (Whether the pass is the more accurate is the benchmark's
-// question, docs/results.md, issue 6, sessions 10 and 12: on this small room it is within noise of
+// question, docs/benchmarks.md#initialisation: on this small room it is within noise of
 // the first.)
 TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithBlurPathsOrAStrongerLowPass) {
   test::SyntheticRoom room;
