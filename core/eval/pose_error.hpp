@@ -28,7 +28,7 @@ struct ApeResult {
   ErrorStats rotation_deg;  // angle between R_align R_est and R_gt
   // The same angles with the rotation aligned on its own (R* = chordal mean of R_gt R_estᵀ): the
   // centres fix the rotation poorly on a nearly straight path, and wrong centres turn every camera
-  // with them (forward L11: 179° after the centres' alignment, 2.2° on its own).
+  // with them (docs/benchmarks.md#measurements-behind-the-codes-choices).
   ErrorStats rotation_aligned_deg;
   Similarity3 alignment;    // est → gt
   double gt_radius = 0;     // scene_radius of the GT centres

@@ -25,8 +25,7 @@ struct SynthOptions {
   int texture_size = 512;       // procedural texture resolution (tests use less)
   std::uint64_t seed = 0;
   // The defaults make the benchmark at least as hard as the paper's (COLMAP holds to level 5,
-  // degrades at 7, fails at 9 and 11): on the room preset COLMAP 3.8 registers 20, 13, 0, 0, 0
-  // of 20 views at levels 1, 5, 7, 9, 11 (240x180, seed 3). 0.04 m / 2 deg left it 20/20 to L9.
+  // degrades at 7, fails at 9 and 11; docs/benchmarks.md#measurements-behind-the-codes-choices).
   double shake_trans = 0.1;     // scene units (metres) over the burst, scaled per preset
   double shake_rot_deg = 5.0;   // degrees over the burst
   double exposure_s = 0.1;      // time between the first and last sub-frame of a burst

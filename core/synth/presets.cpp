@@ -145,9 +145,9 @@ Scene make_forward(std::uint64_t seed) {
   Scene s;
   s.name = "forward";
   s.hfov_deg = 60;
-  // Its content is 3-20 m away: the default shake blurred it so little that COLMAP registered all
-  // 20 views at level 11; 1.8x rotation and 2x translation give 20, 20, 0, 0, 0 at levels
-  // 1, 5, 7, 9, 11 (COLMAP 3.8, 240x180, seed 3), the paper's pattern.
+  // Its content is 3-20 m away, so the default shake hardly blurs it; 1.8x rotation and 2x
+  // translation give the paper's pattern, COLMAP failing from level 7
+  // (docs/benchmarks.md#measurements-behind-the-codes-choices).
   s.shake_scale = 2.0;
   s.shake_rot_scale = 1.8;
   s.near_clip = 0.1;
