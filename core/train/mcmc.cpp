@@ -141,8 +141,14 @@ std::size_t McmcStrategy::add_new(render::Gaussians& g, GaussianAdam& opt, Rng& 
 void McmcStrategy::inject_noise(render::Gaussians& g, float means_lr, Rng& rng) const {
   const std::size_t n = g.size();
   const double scaler = double(options_.noise_lr) * double(means_lr);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d eps(rng.normal(), rng.normal(), rng.normal());
+  // The normals are drawn in Gaussian order, so the parallel loop gives the sequential result.
+  noise_.resize(3 * n);
+  rng.normals(noise_);
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (count > 2048)
+  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+    const std::size_t i = std::size_t(ii);
+    const Eigen::Vector3d eps(noise_[3 * i], noise_[3 * i + 1], noise_[3 * i + 2]);
     const double o = sigmoid(g.opacity_logits[i]);
     // sigmoid(-k (o - t)); written as 1 / (1 + exp(k (o - t))) it cannot overflow to NaN.
     const double gate = 1.0 / (1.0 + std::exp(double(options_.gate_k) * (o - options_.gate_t)));

@@ -67,6 +67,7 @@ class McmcStrategy final : public Strategy {
                                           std::span<const std::size_t> sampled) const;
 
   McmcOptions options_;
+  mutable std::vector<double> noise_;  // inject_noise's normals, kept so no call allocates
 };
 
 }  // namespace prism3d::train

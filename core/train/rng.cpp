@@ -23,6 +23,30 @@ double Rng::normal() {
   return r * std::cos(theta);
 }
 
+void Rng::normals(std::span<double> out) {
+  std::size_t k = 0;
+  if (k < out.size() && has_spare_) out[k++] = spare_, has_spare_ = false;
+  const std::size_t pairs = (out.size() - k + 1) / 2;
+  uniforms_.resize(2 * pairs);
+  for (double& x : uniforms_) x = uniform();
+  const double* u = uniforms_.data();
+  double* o = out.data() + k;
+  const std::size_t rest = out.size() - k;
+  const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(pairs);
+  double last_sin = 0.0;
+#pragma omp parallel for schedule(static) if (np > 4096)
+  for (std::ptrdiff_t p = 0; p < np; ++p) {
+    const double r = std::sqrt(-2.0 * std::log(1.0 - u[2 * p]));
+    const double theta = 2.0 * std::numbers::pi * u[2 * p + 1];
+    const std::size_t j = 2 * std::size_t(p);
+    o[j] = r * std::cos(theta);
+    const double s = r * std::sin(theta);
+    if (j + 1 < rest) o[j + 1] = s;
+    else last_sin = s;  // an odd count leaves the pair's second value for the next call
+  }
+  if (rest % 2 == 1) spare_ = last_sin, has_spare_ = true;
+}
+
 std::vector<std::size_t> Rng::sample_weighted(std::span<const float> weights, std::size_t count) {
   std::vector<double> cdf(weights.size());
   double total = 0.0;

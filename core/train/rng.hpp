@@ -21,6 +21,9 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // Standard normal (Box-Muller; the second value of each pair is kept for the next call).
   double normal();
+  // out.size() values, exactly those of as many normal() calls in a row; the uniforms are drawn
+  // in order and the Box-Muller pairs evaluated on all threads (the noise of every Gaussian).
+  void normals(std::span<double> out);
 
   // `count` indices drawn with replacement, P(i) proportional to weights[i] (weights >= 0, not
   // all zero). Inverse-CDF on double prefix sums, so the draw is exact and deterministic.
@@ -36,6 +39,7 @@ class Rng {
   std::mt19937_64 engine_;
   bool has_spare_ = false;
   double spare_ = 0.0;
+  std::vector<double> uniforms_;  // normals()' scratch (not part of the state)
 };
 
 }  // namespace prism3d::train

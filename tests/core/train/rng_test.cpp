@@ -76,3 +76,19 @@ TEST(Background, RandomIsUniformInUnitCubeAndSeeded) {
 
 }  // namespace
 }  // namespace prism3d::train
+
+// The batched draw behind the MCMC noise must be the sequence of single draws, whatever the
+// count's parity, a pending spare value, or whether its Box-Muller pairs run on threads.
+TEST(Rng, NormalsEqualSingleDrawsInOrder) {
+  for (std::size_t lead : {0u, 1u}) {
+    for (std::size_t count : {0u, 1u, 2u, 3u, 10u, 20001u, 20002u}) {
+      prism3d::train::Rng a(42), b(42);
+      for (std::size_t k = 0; k < lead; ++k) EXPECT_EQ(a.normal(), b.normal());
+      std::vector<double> batch(count);
+      a.normals(batch);
+      for (std::size_t k = 0; k < count; ++k) ASSERT_EQ(batch[k], b.normal()) << "count " << count << " at " << k;
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(a.normal(), b.normal()) << "state after " << count;
+      EXPECT_EQ(a.save_state(), b.save_state());
+    }
+  }
+}
