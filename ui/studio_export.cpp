@@ -5,6 +5,7 @@
 
 #include "core/common/error.hpp"
 #include "core/io/tum.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "ui/headless.hpp"
 #include "ui/render/projection.hpp"
 #include "ui/scene/exposure_pose.hpp"
@@ -24,23 +25,7 @@ render::Gaussians apply_crop(const render::Gaussians& g, const CropBox& box) {
         m[1] <= box.max.y() && m[2] <= box.max.z())
       keep.push_back(i);
   }
-  render::Gaussians out;
-  out.resize(keep.size());
-  const bool rest = g.sh_rest.size() == g.size() * render::kShRestCoeffs * 3;
-  for (size_t k = 0; k < keep.size(); ++k) {
-    const size_t i = keep[k];
-    std::copy_n(&g.means[3 * i], 3, &out.means[3 * k]);
-    std::copy_n(&g.quats[4 * i], 4, &out.quats[4 * k]);
-    std::copy_n(&g.log_scales[3 * i], 3, &out.log_scales[3 * k]);
-    out.opacity_logits[k] = g.opacity_logits[i];
-    std::copy_n(&g.sh0[3 * i], 3, &out.sh0[3 * k]);
-    if (rest)
-      std::copy_n(&g.sh_rest[i * render::kShRestCoeffs * 3], render::kShRestCoeffs * 3,
-                  &out.sh_rest[k * render::kShRestCoeffs * 3]);
-    else
-      std::fill_n(&out.sh_rest[k * render::kShRestCoeffs * 3], render::kShRestCoeffs * 3, 0.0f);
-  }
-  return out;
+  return render::select_gaussian_rows(g, keep);
 }
 
 io::Image render_sharp_view(const render::Gaussians& g, int sh_degree, const render::Camera& cam) {

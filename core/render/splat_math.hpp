@@ -7,18 +7,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/render/compositing_constants.hpp"
 #include "core/render/gaussians.hpp"
 #include "core/render/sh_constants.hpp"
 
 namespace prism3d::render::splat {
 
-inline constexpr double kMaxAlpha = 0.99;
-inline constexpr double kMinAlpha = 1.0 / 255.0;
-inline constexpr double kTransmittanceStop = 1e-4;
-inline constexpr int kTile = 16;
 // Classic 3DGS lambda_max floor (gsplat 1.x uses 0.01): r = ceil(3 sqrt(lambda_max)).
 inline constexpr double kLambdaFloor = 0.1;
-inline constexpr double kMinDepthAlpha = 1e-10;
 
 
 inline int sh_coeffs(int degree) { return (degree + 1) * (degree + 1); }

@@ -34,13 +34,14 @@ Eigen::Matrix3d rotation_of(const render::Gaussians& g, std::size_t i) {
 
 }  // namespace
 
+void AdcStrategy::reset_state(std::size_t n) { reset_screen_stats(stats_, n); }
+
 StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam& opt,
                                      const StrategyContext& ctx) {
   if (!ctx.rng) throw std::invalid_argument("AdcStrategy::step: StrategyContext.rng is null");
-  if (!ctx.screen_stats) throw std::invalid_argument("AdcStrategy::step: screen_stats is null");
   if (opt.size() != g.size())
     throw std::invalid_argument("AdcStrategy::step: optimiser and Gaussians sizes differ");
-  render::ScreenStats& st = *ctx.screen_stats;
+  render::ScreenStats& st = stats_;
   const std::size_t n0 = g.size();
   if (st.mean2d_grad_norm.size() != n0 || st.visible_count.size() != n0 ||
       st.max_radius.size() != n0)

@@ -33,7 +33,12 @@ class AdcStrategy final : public Strategy {
  public:
   explicit AdcStrategy(AdcOptions options = {});
 
-  // Needs ctx.screen_stats (sized g.size()) and ctx.rng. Order on a refine iteration:
+  // Classic 3DGS: opacity 0.1, scale 1 x the neighbour distance.
+  InitOptions initial_gaussians() const override { return {0.1f, 1.0f}; }
+  void reset_state(std::size_t n) override;
+  // The statistics the backward accumulates between refines (sized like the Gaussians).
+  render::ScreenStats* screen_stats() override { return &stats_; }
+  // Needs screen_stats() sized g.size() and ctx.rng. Order on a refine iteration:
   // clone, split, prune; then the statistics are cleared and resized; then the opacity reset.
   StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
                           const StrategyContext& ctx) override;
@@ -43,6 +48,7 @@ class AdcStrategy final : public Strategy {
 
  private:
   AdcOptions options_;
+  render::ScreenStats stats_;
 };
 
 // Clears the statistics and sizes them for n Gaussians.

@@ -3,6 +3,7 @@
 #include "core/common/error.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace prism3d::train {
 
@@ -28,19 +29,26 @@ void average_views(BlurRender& out) {
   }
 }
 
-namespace {
-
-// view_grad(k, d_view) writes view k's image gradient into d_view.
-template <typename ViewGrad>
-BlurBackward backward_views(render::Rasterizer& rasterizer, const render::Gaussians& g,
-                            std::span<const render::Camera> views, const render::RenderOptions& opt,
-                            const BlurRender& fwd, size_t pixels, render::GaussianGrads& grads,
-                            render::ScreenStats* stats, ViewGrad&& view_grad) {
-  std::vector<float> d_view(pixels);
+BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,
+                              std::span<const render::Camera> views, const render::RenderOptions& opt,
+                              const BlurRender& fwd, std::span<const float> d_blurred, render::GaussianGrads& grads,
+                              render::ScreenStats* stats, std::span<const std::vector<float>> d_views) {
+  if (d_blurred.size() != fwd.blurred.size())
+    throw Error("backward_blurred: the image gradient does not match the blurred image's size");
+  if (!d_views.empty() && d_views.size() != views.size())
+    throw Error("backward_blurred: one extra gradient per virtual view expected");
+  const float inv_n = 1.0f / static_cast<float>(views.size());
+  std::vector<float> d_view(d_blurred.size());
+  // Without per-view terms every view gets the same (1/n) dL/dI_blur: fill the buffer once.
+  if (d_views.empty())
+    for (size_t i = 0; i < d_view.size(); ++i) d_view[i] = d_blurred[i] * inv_n;
   BlurBackward out;
   out.d_pose.reserve(views.size());
   for (size_t k = 0; k < views.size(); ++k) {
-    view_grad(k, d_view);
+    if (!d_views.empty()) {
+      if (d_views[k].size() != d_view.size()) throw Error("backward_blurred: view gradient " + std::to_string(k) + " has the wrong size");
+      for (size_t i = 0; i < d_view.size(); ++i) d_view[i] = d_blurred[i] * inv_n + d_views[k][i];
+    }
     render::RenderGradIn in;
     in.d_color = d_view.data();
     auto r = rasterizer.backward(g, views[k], opt, fwd.views[k], in, grads, stats);
@@ -48,42 +56,6 @@ BlurBackward backward_views(render::Rasterizer& rasterizer, const render::Gaussi
     out.d_background += r.d_background;
   }
   return out;
-}
-
-}  // namespace
-
-BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,
-                              std::span<const render::Camera> views,
-                              const render::RenderOptions& opt, const BlurRender& fwd,
-                              std::span<const float> d_blurred, render::GaussianGrads& grads,
-                              render::ScreenStats* stats) {
-  if (d_blurred.size() != fwd.blurred.size())
-    throw std::invalid_argument("backward_blurred: gradient size does not match the image");
-  const float inv_n = 1.0f / static_cast<float>(views.size());
-  bool filled = false;  // every view gets the same (1/n)·dL/dI_blur: fill the buffer once
-  return backward_views(rasterizer, g, views, opt, fwd, d_blurred.size(), grads, stats,
-                        [&](size_t, std::vector<float>& d) {
-                          if (filled) return;
-                          for (size_t i = 0; i < d.size(); ++i) d[i] = d_blurred[i] * inv_n;
-                          filled = true;
-                        });
-}
-
-BlurBackward backward_blurred_with_view_grads(render::Rasterizer& rasterizer, const render::Gaussians& g,
-                                              std::span<const render::Camera> views,
-                                              const render::RenderOptions& opt, const BlurRender& fwd,
-                                              std::span<const float> d_blurred,
-                                              const std::vector<std::vector<float>>& d_views,
-                                              render::GaussianGrads& grads, render::ScreenStats* stats) {
-  if (d_blurred.size() != fwd.blurred.size() || d_views.size() != views.size())
-    throw Error("backward_blurred_with_view_grads: gradient sizes do not match the views");
-  const float inv_n = 1.0f / static_cast<float>(views.size());
-  return backward_views(rasterizer, g, views, opt, fwd, d_blurred.size(), grads, stats,
-                        [&](size_t k, std::vector<float>& d) {
-                          if (d_views[k].size() != d.size())
-                            throw Error("backward_blurred_with_view_grads: view gradient size");
-                          for (size_t i = 0; i < d.size(); ++i) d[i] = d_blurred[i] * inv_n + d_views[k][i];
-                        });
 }
 
 }  // namespace prism3d::train

@@ -28,20 +28,11 @@ BlurRender render_blurred(render::Rasterizer& rasterizer, const render::Gaussian
 // Sets out.blurred (and the size) to the mean of out.views: render_blurred's second half.
 void average_views(BlurRender& out);
 
-// Adds the Gaussian gradients of all views into `grads`; `stats` may be null.
+// Adds the Gaussian gradients of all views into `grads`; `stats` may be null. Each view's image
+// gets (1/n)·d_blurred, plus d_views[k] when per-view terms are given (the event loss).
 BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,
-                              std::span<const render::Camera> views,
-                              const render::RenderOptions& opt, const BlurRender& fwd,
-                              std::span<const float> d_blurred, render::GaussianGrads& grads,
-                              render::ScreenStats* stats);
-
-// backward_blurred with an extra per-view image gradient (each view gets (1/n)·d_blurred +
-// d_views[k]); one rasterizer backward per view, as backward_blurred.
-BlurBackward backward_blurred_with_view_grads(render::Rasterizer& rasterizer, const render::Gaussians& g,
-                                              std::span<const render::Camera> views,
-                                              const render::RenderOptions& opt, const BlurRender& fwd,
-                                              std::span<const float> d_blurred,
-                                              const std::vector<std::vector<float>>& d_views,
-                                              render::GaussianGrads& grads, render::ScreenStats* stats);
+                              std::span<const render::Camera> views, const render::RenderOptions& opt,
+                              const BlurRender& fwd, std::span<const float> d_blurred, render::GaussianGrads& grads,
+                              render::ScreenStats* stats, std::span<const std::vector<float>> d_views = {});
 
 }  // namespace prism3d::train

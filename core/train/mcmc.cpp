@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/train/loss.hpp"
+
 namespace prism3d::train {
 
 namespace {
@@ -148,7 +150,9 @@ void McmcStrategy::inject_noise(render::Gaussians& g, float means_lr, Rng& rng) 
 #pragma omp parallel for schedule(static) if (count > 2048)
   for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
     const std::size_t i = std::size_t(ii);
-    const Eigen::Vector3d eps(noise_[3 * i], noise_[3 * i + 1], noise_[3 * i + 2]);
+    // Draws 3i, 3i+1, 3i+2 fill z, y, x: the order seeded runs have always had (GCC evaluated
+    // the former `eps(rng.normal(), rng.normal(), rng.normal())` right to left).
+    const Eigen::Vector3d eps(noise_[3 * i + 2], noise_[3 * i + 1], noise_[3 * i]);
     const double o = sigmoid(g.opacity_logits[i]);
     // sigmoid(-k (o - t)); written as 1 / (1 + exp(k (o - t))) it cannot overflow to NaN.
     const double gate = 1.0 / (1.0 + std::exp(double(options_.gate_k) * (o - options_.gate_t)));
@@ -167,6 +171,10 @@ void McmcStrategy::inject_noise(render::Gaussians& g, float means_lr, Rng& rng) 
     if (!d.allFinite()) continue;
     for (int k = 0; k < 3; ++k) g.means[i * 3 + k] += static_cast<float>(d[k]);
   }
+}
+
+double McmcStrategy::add_regularisers(const render::Gaussians& g, render::GaussianGrads& grads) {
+  return add_mcmc_regularisers(g, options_.opacity_reg, options_.scale_reg, grads).value;
 }
 
 StrategyStepResult McmcStrategy::step(int iteration, render::Gaussians& g, GaussianAdam& opt,

@@ -31,6 +31,8 @@ struct McmcOptions {
   float gate_t = 0.005f;
   int n_max = 51;                   // binomial table size; N is clamped to [1, n_max]
   bool reset_dead_slot_moments = true;
+  float opacity_reg = 0.01f;        // loss weight of mean sigmoid(opacity logit)
+  float scale_reg = 0.01f;          // loss weight of mean exp(log scale)
 };
 
 // New opacity and scale factor for a Gaussian of opacity o shared among `copies` Gaussians
@@ -47,6 +49,10 @@ class McmcStrategy final : public Strategy {
  public:
   explicit McmcStrategy(McmcOptions options = {});
 
+  // gsplat's MCMC preset: opacity 0.5, scale 0.1 of the neighbour distance.
+  InitOptions initial_gaussians() const override { return {0.5f, 0.1f}; }
+  // The opacity and scale terms of 3DGS-MCMC (docs/method.md#regularisers).
+  double add_regularisers(const render::Gaussians& g, render::GaussianGrads& grads) override;
   StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
                           const StrategyContext& ctx) override;
   std::string name() const override { return "mcmc"; }

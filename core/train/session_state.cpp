@@ -4,7 +4,6 @@
 
 #include "core/common/error.hpp"
 #include "core/math/se3.hpp"
-#include "core/train/adc.hpp"
 #include "core/train/checkpoint.hpp"
 #include "core/train/training_session.hpp"
 
@@ -30,7 +29,7 @@ void TrainingSession::delete_gaussians(const std::vector<int>& indices) {
   deleted_.push_back(take_gaussian_rows(gaussians_, mask));
   if (deleted_.size() > kUndoDepth) deleted_.erase(deleted_.begin());
   adam_->remove_rows(mask);
-  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  strategy_->reset_state(gaussians_.size());
   ++gaussians_version_;
 }
 
@@ -40,7 +39,7 @@ std::size_t TrainingSession::undo_delete() {
   deleted_.pop_back();
   append_gaussians(gaussians_, back);
   adam_->append_rows(back.size());
-  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  strategy_->reset_state(gaussians_.size());
   ++gaussians_version_;
   return back.size();
 }

@@ -11,7 +11,9 @@
 
 #include "core/render/gaussians.hpp"
 #include "core/render/rasterizer.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "core/train/adam.hpp"
+#include "core/train/init_gaussians.hpp"
 #include "core/train/rng.hpp"
 
 namespace prism3d::train {
@@ -21,9 +23,6 @@ struct StrategyContext {
   float scene_scale = 1.0f;    // docs/method.md#scene-scale; the "extent" of classic ADC
   int total_iterations = 0;
   Rng* rng = nullptr;          // required
-  // Screen-space statistics accumulated by the rasterizer's backward since the last refine
-  // (ADC only; may be null for MCMC). ADC reads them, then clears and resizes them to g.size().
-  render::ScreenStats* screen_stats = nullptr;
   int virtual_views = 1;       // ADC divides its gradient threshold by this
   int image_width = 0;         // ADC converts pixel gradients to Inria's NDC units with these
   int image_height = 0;
@@ -44,26 +43,36 @@ struct StrategyStepResult {
   bool topology_changed() const { return relocated || added || cloned || split || pruned; }
 };
 
+// Everything in which the densification strategies differ lives behind this interface (the
+// pattern of gsplat's strategy/): the trainer calls initial_gaussians() before the first
+// Gaussians exist, reset_state() whenever rows are replaced wholesale (start, resume, an edit),
+// add_regularisers() and screen_stats() before/while the backward runs, and step() after the
+// optimiser step.
 class Strategy {
  public:
   virtual ~Strategy();
+  // Opacity and scale of the Gaussians made from the initial points.
+  virtual InitOptions initial_gaussians() const = 0;
+  // Forgets per-Gaussian state and sizes it for n Gaussians.
+  virtual void reset_state(std::size_t n) { (void)n; }
+  // Adds the strategy's regulariser gradients into grads and returns its loss value.
+  virtual double add_regularisers(const render::Gaussians& g, render::GaussianGrads& grads) {
+    (void)g, (void)grads;
+    return 0.0;
+  }
+  // Statistics the rasterizer's backward must accumulate for step(), or null.
+  virtual render::ScreenStats* screen_stats() { return nullptr; }
   virtual StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
                                   const StrategyContext& ctx) = 0;
   virtual std::string name() const = 0;
 };
 
-// Row operations on the SoA Gaussians (every attribute array).
-// Appends copies of rows src[k] (in order) at the end.
-void append_gaussian_rows(render::Gaussians& g, std::span<const std::size_t> src);
-// Copies every attribute of row src[k] onto row dst[k].
-void copy_gaussian_rows(render::Gaussians& g, std::span<const std::size_t> src,
-                        std::span<const std::size_t> dst);
-// Removes the rows whose mask entry is non-zero, keeping the order of the others.
-void remove_gaussian_rows(render::Gaussians& g, std::span<const std::uint8_t> remove);
-// Moves the rows whose mask entry is non-zero out of g, in order, and returns them.
-render::Gaussians take_gaussian_rows(render::Gaussians& g, std::span<const std::uint8_t> take);
-// Appends every row of src at the end of g.
-void append_gaussians(render::Gaussians& g, const render::Gaussians& src);
+// The row operations live in core/render/gaussian_rows.hpp; strategies use them unqualified.
+using render::append_gaussian_rows;
+using render::append_gaussians;
+using render::copy_gaussian_rows;
+using render::remove_gaussian_rows;
+using render::take_gaussian_rows;
 
 inline float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 inline float logit(float p) { return std::log(p / (1.0f - p)); }

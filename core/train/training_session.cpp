@@ -8,18 +8,15 @@
 #include "core/common/error.hpp"
 #include "core/eval/image_metrics.hpp"
 #include "core/render/cpu/cpu_rasterizer.hpp"
-#include "core/train/adc.hpp"
 #include "core/train/blur_model.hpp"
 #include "core/train/event_loss.hpp"
 #include "core/train/init_gaussians.hpp"
 #include "core/train/lr_schedule.hpp"
-#include "core/train/mcmc.hpp"
+#include "core/train/strategy_factory.hpp"
 
 namespace prism3d::train {
 namespace {
 
-constexpr float kOpacityReg = 0.01f;
-constexpr float kScaleReg = 0.01f;
 constexpr double kFinalLrFactor = 0.01;  // means and pose lr decay x0.01 over the run
 
 bool all_finite(const std::vector<float>& v) {
@@ -72,8 +69,6 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
   if (config_.iterations < 0) throw Error("--iters must be >= 0");
   if (config_.virtual_views < 1) throw Error("--virtual-views must be >= 1");
   if (config_.sh_degree < 0 || config_.sh_degree > 3) throw Error("--sh-degree must be 0..3");
-  if (config_.densify != "mcmc" && config_.densify != "adc")
-    throw Error("--densify: unknown strategy '" + config_.densify + "' (mcmc | adc)");
   bg_mode_ = parse_background_mode(config_.bg);
   std::vector<Eigen::Vector3d> centres;
   for (const auto& v : dataset_.views) centres.push_back(v.T_wc_init.block<3, 1>(0, 3));
@@ -93,10 +88,8 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
 TrainingSession::~TrainingSession() = default;
 
 void TrainingSession::init_fresh() {
-  const bool mcmc = config_.densify == "mcmc";
-  InitOptions io;
-  io.init_opacity = mcmc ? 0.5f : 0.1f;  // gsplat MCMC preset vs classic 3DGS
-  io.init_scale = mcmc ? 0.1f : 1.0f;
+  strategy_ = make_strategy(config_, growth_ceiling());
+  const InitOptions io = strategy_->initial_gaussians();
   auto pts = dataset_.points;
   auto rgb = dataset_.colors;
   subsample_points(pts, rgb, growth_ceiling(), rng_);
@@ -131,22 +124,7 @@ void TrainingSession::init_common() {
     traj_adam_.emplace_back(6, c);
     traj_adam_.back().resize_rows(t->num_params() / 6);
   }
-  if (config_.densify == "mcmc") {
-    McmcOptions o;
-    o.cap_max = growth_ceiling();
-    // PRISM3D's window (docs/method.md#mcmc): refine in (500, T-1000), noise until T-500 for the
-    // 7k default; shorter runs keep the same proportions so they still grow.
-    const int T = config_.iterations;
-    o.refine_start = std::min(500, T / 14);
-    o.refine_stop = T >= 7000 ? T - 1000 : static_cast<int>(T * 6 / 7);
-    o.noise_stop_before_end = std::min(500, T / 14);
-    strategy_ = std::make_unique<McmcStrategy>(o);
-  } else {
-    AdcOptions o;
-    o.max_gaussians = config_.max_gaussians > 0 ? std::size_t(config_.max_gaussians) : 0;
-    strategy_ = std::make_unique<AdcStrategy>(o);
-    reset_screen_stats(screen_stats_, gaussians_.size());
-  }
+  strategy_->reset_state(gaussians_.size());
   rasterizer_ = render::make_cpu_rasterizer(config_.threads);
   image_loss_.assign(dataset_.views.size(), 0.0f);
 }
@@ -222,9 +200,9 @@ IterationStats TrainingSession::run_iteration() {
   grads_.set_zero();
   clock.lap(tm.checks);
   double total = loss.value;
-  if (config_.densify == "mcmc") total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
+  total += strategy_->add_regularisers(gaussians_, grads_);
   clock.lap(tm.regularisers);
-  render::ScreenStats* stats = config_.densify == "adc" ? &screen_stats_ : nullptr;
+  render::ScreenStats* stats = strategy_->screen_stats();
   std::vector<std::vector<float>> event_grads;
   if (!event_targets_.empty()) {  // --event-loss (PRISM3D-E ablation)
     std::vector<const float*> renders;
@@ -237,10 +215,7 @@ IterationStats TrainingSession::run_iteration() {
     event_grads = std::move(el.d_renders);
   }
   clock.lap(tm.event_loss);
-  BlurBackward bb = event_grads.empty()
-                        ? backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats)
-                        : backward_blurred_with_view_grads(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image,
-                                                           event_grads, grads_, stats);
+  BlurBackward bb = backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats, event_grads);
   clock.lap(tm.backward);
   std::vector<math::Vector6d> deps;
   for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));
@@ -267,7 +242,6 @@ IterationStats TrainingSession::run_iteration() {
     ctx.scene_scale = static_cast<float>(scene_scale_);
     ctx.total_iterations = config_.iterations;
     ctx.rng = &rng_;
-    ctx.screen_stats = stats;
     ctx.virtual_views = config_.virtual_views;
     ctx.image_width = fwd.width;
     ctx.image_height = fwd.height;

@@ -101,7 +101,6 @@ class TrainingSession {
   std::vector<AdamGroup> traj_adam_;
   std::unique_ptr<Strategy> strategy_;
   std::unique_ptr<render::Rasterizer> rasterizer_;
-  render::ScreenStats screen_stats_;
   PhotometricLoss loss_;
   // Per-iteration buffers kept between iterations so the loop allocates nothing.
   BlurRender fwd_;

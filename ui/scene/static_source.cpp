@@ -10,6 +10,7 @@
 #include "core/io/colmap_model.hpp"
 #include "core/io/json.hpp"
 #include "core/io/ply.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "ui/scene/scene_source.hpp"
 
 namespace prism3d::ui {
@@ -46,27 +47,11 @@ class StaticSource final : public SceneSource {
   void delete_gaussians(std::vector<int> indices) override {
     std::lock_guard lock(mutex_);
     const auto& g = *snap_->gaussians;
-    std::vector<char> drop(g.size(), 0);
+    std::vector<std::uint8_t> drop(g.size(), 0);
     for (int i : indices)
       if (i >= 0 && static_cast<size_t>(i) < g.size()) drop[i] = 1;
-    auto kept = std::make_shared<render::Gaussians>();
-    size_t n = 0;
-    for (char d : drop) n += !d;
-    kept->resize(n);
-    size_t k = 0;
-    for (size_t i = 0; i < g.size(); ++i) {
-      if (drop[i]) continue;
-      std::copy_n(&g.means[3 * i], 3, &kept->means[3 * k]);
-      std::copy_n(&g.quats[4 * i], 4, &kept->quats[4 * k]);
-      std::copy_n(&g.log_scales[3 * i], 3, &kept->log_scales[3 * k]);
-      kept->opacity_logits[k] = g.opacity_logits[i];
-      std::copy_n(&g.sh0[3 * i], 3, &kept->sh0[3 * k]);
-      if (g.sh_rest.size() == g.size() * render::kShRestCoeffs * 3)
-        std::copy_n(&g.sh_rest[i * render::kShRestCoeffs * 3], render::kShRestCoeffs * 3,
-                    &kept->sh_rest[k * render::kShRestCoeffs * 3]);
-      ++k;
-    }
-    if (n == g.size()) return;
+    auto kept = std::make_shared<render::Gaussians>(render::select_unmasked_rows(g, drop));
+    if (kept->size() == g.size()) return;
     undo_.push_back(snap_->gaussians);  // snapshots are immutable: the old pointer is the undo
     if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
     publish(std::move(kept));

@@ -7,10 +7,12 @@
 // in small stack arrays (L1). Backward recomputes alpha exactly as forward does (same
 // instructions), walking the list back to front and un-compositing T by division.
 
-constexpr float kMaxAlphaF = 0.99f;
-constexpr float kMinAlphaF = 1.0f / 255.0f;
-constexpr float kTStopF = 1e-4f;
-constexpr float kMinDepthAlphaF = 1e-10f;
+constexpr float kMaxAlphaF = float(splat::kMaxAlpha);
+constexpr float kMinAlphaF = float(splat::kMinAlpha);
+constexpr float kTStopF = float(splat::kTransmittanceStop);
+constexpr float kMinDepthAlphaF = float(splat::kMinDepthAlpha);
+static_assert(kMaxAlphaF == 0.99f && kMinAlphaF == 1.0f / 255.0f && kTStopF == 1e-4f && kMinDepthAlphaF == 1e-10f,
+              "the float kernels use exactly these values");
 constexpr int kPrefetch = 8;
 
 template <class V>

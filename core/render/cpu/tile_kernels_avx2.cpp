@@ -1,6 +1,7 @@
 // AVX2 + FMA instantiation of the tile kernels (8 lanes = half a tile row); the baseline build.
 #include <immintrin.h>
 
+#include "core/render/compositing_constants.hpp"
 #include "core/render/cpu/tile_job.hpp"
 #include "core/render/sh_constants.hpp"
 

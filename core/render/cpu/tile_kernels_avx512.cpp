@@ -3,6 +3,7 @@
 // plain), and called only when the CPU reports avx512f/dq at run time.
 #include <immintrin.h>
 
+#include "core/render/compositing_constants.hpp"
 #include "core/render/cpu/tile_job.hpp"
 #include "core/render/sh_constants.hpp"
 

@@ -40,10 +40,11 @@ Scene make_scene() {
   return s;
 }
 
-StrategyContext context(Rng& rng, render::ScreenStats& stats, int views = 1) {
+// The strategy owns its statistics: copy the scene's into it, as the backward would have.
+StrategyContext context(Rng& rng, AdcStrategy& adc, const render::ScreenStats& stats, int views = 1) {
+  *adc.screen_stats() = stats;
   StrategyContext ctx;
   ctx.rng = &rng;
-  ctx.screen_stats = &stats;
   ctx.scene_scale = 1.0f;  // clone if max(s) <= 0.01
   ctx.virtual_views = views;
   ctx.image_width = 64;
@@ -57,7 +58,7 @@ TEST(AdcStrategy, ClonesSplitsAndPrunes) {
   GaussianAdam opt(4, GaussianLearningRates{}, 1.0f);
   AdcStrategy adc;
   Rng rng(1);
-  const auto r = adc.step(600, s.g, opt, context(rng, s.stats));
+  const auto r = adc.step(600, s.g, opt, context(rng, adc, s.stats));
   EXPECT_TRUE(r.refined);
   EXPECT_EQ(r.cloned, 1u);
   EXPECT_EQ(r.split, 1u);
@@ -66,8 +67,8 @@ TEST(AdcStrategy, ClonesSplitsAndPrunes) {
   // Kept: 0, 3, the clone of 0, two children of 1.
   ASSERT_EQ(s.g.size(), 5u);
   EXPECT_EQ(opt.size(), 5u);
-  EXPECT_EQ(s.stats.visible_count.size(), 5u);
-  EXPECT_EQ(s.stats.mean2d_grad_norm[0], 0.0f);
+  EXPECT_EQ(adc.screen_stats()->visible_count.size(), 5u);
+  EXPECT_EQ(adc.screen_stats()->mean2d_grad_norm[0], 0.0f);
   const auto& g = s.g;
   EXPECT_EQ(g.sh0[0], 0.0f);
   EXPECT_EQ(g.sh0[3], 3.0f);
@@ -97,7 +98,7 @@ TEST(AdcStrategy, MaxGaussiansCutsGrowthToTheCeiling) {
   o.max_gaussians = 5;
   AdcStrategy adc(o);
   Rng rng(1);
-  const auto r = adc.step(600, s.g, opt, context(rng, s.stats));
+  const auto r = adc.step(600, s.g, opt, context(rng, adc, s.stats));
   EXPECT_TRUE(r.capped);
   EXPECT_EQ(r.cloned, 1u);
   EXPECT_EQ(r.split, 0u);
@@ -107,7 +108,7 @@ TEST(AdcStrategy, MaxGaussiansCutsGrowthToTheCeiling) {
   auto s2 = make_scene();
   GaussianAdam opt2(4, GaussianLearningRates{}, 1.0f);
   AdcStrategy free_adc;
-  const auto r2 = free_adc.step(600, s2.g, opt2, context(rng, s2.stats));
+  const auto r2 = free_adc.step(600, s2.g, opt2, context(rng, free_adc, s2.stats));
   EXPECT_FALSE(r2.capped);
   EXPECT_EQ(r2.cloned + r2.split, 2u);
 }
@@ -120,9 +121,10 @@ TEST(AdcStrategy, ThresholdIsDividedByVirtualViews) {
   GaussianAdam opt(4, GaussianLearningRates{}, 1.0f), opt2(4, GaussianLearningRates{}, 1.0f);
   AdcStrategy adc;
   Rng rng(1);
-  const auto r1 = adc.step(600, s.g, opt, context(rng, s.stats, 1));
+  const auto r1 = adc.step(600, s.g, opt, context(rng, adc, s.stats, 1));
   EXPECT_EQ(r1.cloned + r1.split, 0u);
-  const auto r15 = adc.step(600, s2.g, opt2, context(rng, s2.stats, 15));
+  AdcStrategy adc15;
+  const auto r15 = adc15.step(600, s2.g, opt2, context(rng, adc15, s2.stats, 15));
   EXPECT_EQ(r15.cloned, 1u);  // 0
   EXPECT_EQ(r15.split, 3u);   // 1, 2, 3 (max scale 0.02 > 0.01); 2's children are then pruned
   EXPECT_EQ(r15.pruned, 2u);
@@ -136,7 +138,7 @@ TEST(AdcStrategy, PrunesHugeOnlyAfterTheFirstReset) {
     GaussianAdam opt(4, GaussianLearningRates{}, 1.0f);
     AdcStrategy adc;
     Rng rng(1);
-    const auto r = adc.step(it, s.g, opt, context(rng, s.stats));
+    const auto r = adc.step(it, s.g, opt, context(rng, adc, s.stats));
     EXPECT_EQ(r.pruned, it > 3000 ? 2u : 1u) << it;
   }
 }
@@ -153,7 +155,7 @@ TEST(AdcStrategy, OpacityResetCapsOpacityAndClearsItsMoments) {
   AdcStrategy adc(o);
   Rng rng(1);
   const auto before = s.g;
-  const auto r = adc.step(3000, s.g, opt, context(rng, s.stats));
+  const auto r = adc.step(3000, s.g, opt, context(rng, adc, s.stats));
   EXPECT_TRUE(r.opacity_reset);
   EXPECT_FALSE(r.refined);
   for (int i = 0; i < 4; ++i) {
@@ -162,7 +164,7 @@ TEST(AdcStrategy, OpacityResetCapsOpacityAndClearsItsMoments) {
     EXPECT_NE(opt.group(GaussianParam::kMeans).first_moment()[i * 3], 0.0f);
   }
   EXPECT_EQ(s.g.opacity_logits[2], before.opacity_logits[2]);  // already below 0.01
-  EXPECT_FALSE(adc.step(2999, s.g, opt, context(rng, s.stats)).opacity_reset);
+  EXPECT_FALSE(adc.step(2999, s.g, opt, context(rng, adc, s.stats)).opacity_reset);
 }
 
 TEST(AdcStrategy, RejectsMissingOrMismatchedStats) {
@@ -170,11 +172,12 @@ TEST(AdcStrategy, RejectsMissingOrMismatchedStats) {
   GaussianAdam opt(4, GaussianLearningRates{}, 1.0f);
   AdcStrategy adc;
   Rng rng(1);
-  auto ctx = context(rng, s.stats);
-  ctx.screen_stats = nullptr;
+  adc.reset_state(3);  // sized for other Gaussians
+  StrategyContext ctx;
+  ctx.rng = &rng;
   EXPECT_THROW(adc.step(600, s.g, opt, ctx), std::invalid_argument);
   s.stats.visible_count.pop_back();
-  EXPECT_THROW(adc.step(600, s.g, opt, context(rng, s.stats)), std::invalid_argument);
+  EXPECT_THROW(adc.step(600, s.g, opt, context(rng, adc, s.stats)), std::invalid_argument);
 }
 
 }  // namespace

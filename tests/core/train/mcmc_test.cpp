@@ -202,7 +202,8 @@ TEST(McmcStrategy, NoiseIsFullCovarianceTimesGate) {
   const float lr = 1.6e-4f;
   mcmc.inject_noise(g, lr, rng);
   for (int i = 0; i < 2; ++i) {
-    const Eigen::Vector3d eps(replay.normal(), replay.normal(), replay.normal());
+    const double n0 = replay.normal(), n1 = replay.normal(), n2 = replay.normal();
+    const Eigen::Vector3d eps(n2, n1, n0);  // the noise's documented draw order
     const double o = sigmoid(before.opacity_logits[i]);
     const double gate = 1.0 / (1.0 + std::exp(-100.0 * ((1.0 - o) - 0.995)));
     Eigen::Quaterniond q(before.quats[i * 4], before.quats[i * 4 + 1], before.quats[i * 4 + 2],
