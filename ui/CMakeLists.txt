@@ -32,18 +32,6 @@ add_custom_command(
 
 file(GLOB_RECURSE ui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ui_srcs EXCLUDE REGEX "/third_party/")
-# The trainer-backed scene source is built only once core/train/trainer.cpp exists.
-list(FILTER ui_srcs EXCLUDE REGEX "/scene/trainer_source\\.cpp$")
-set(PRISM3D_HAVE_TRAINER OFF)
-if(EXISTS ${PROJECT_SOURCE_DIR}/core/train/trainer.cpp)
-  set(PRISM3D_HAVE_TRAINER ON)
-endif()
-set(PRISM3D_HAVE_TRAINER ${PRISM3D_HAVE_TRAINER} PARENT_SCOPE)
-# The CPU rasterizer (strip images, look-through renders) is used once it exists.
-set(PRISM3D_HAVE_CPU_RASTERIZER OFF)
-if(EXISTS ${PROJECT_SOURCE_DIR}/core/render/cpu/cpu_rasterizer.hpp)
-  set(PRISM3D_HAVE_CPU_RASTERIZER ON)
-endif()
 
 # ImGui's OpenGL3 backend (vendored, MIT), built against glad instead of its own imgl3w loader,
 # which cannot find functions under OSMesa. Linked before libimgui.a so it wins over the
@@ -57,14 +45,6 @@ target_include_directories(prism3d_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(prism3d_ui PRIVATE /usr/include/imgui/backends)
 target_link_libraries(prism3d_ui PUBLIC prism3d_glad PkgConfig::IMGUI prism3d_render prism3d_io
   ${OpenCV_LIBS} Threads::Threads)
-if(PRISM3D_HAVE_TRAINER)
-  # Part of prism3d_ui itself, so every user of the ui (prism3d view/screenshot, the tests) gets
-  # live training; a separate library was linked by nothing, leaving `view SCENE` without it.
-  target_sources(prism3d_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scene/trainer_source.cpp)
-  target_link_libraries(prism3d_ui PUBLIC prism3d_train)
-  target_compile_definitions(prism3d_ui PUBLIC PRISM3D_HAVE_TRAINER=1)
-endif()
-if(PRISM3D_HAVE_CPU_RASTERIZER)
-  target_compile_definitions(prism3d_ui PUBLIC PRISM3D_HAVE_CPU_RASTERIZER=1)
-endif()
-message(STATUS "PRISM3D ui: trainer=${PRISM3D_HAVE_TRAINER} cpu_rasterizer=${PRISM3D_HAVE_CPU_RASTERIZER}")
+# The trainer is part of prism3d_ui itself, so every user of the ui (prism3d view/screenshot, the
+# tests) gets live training.
+target_link_libraries(prism3d_ui PUBLIC prism3d_train)

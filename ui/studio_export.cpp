@@ -8,9 +8,7 @@
 #include "ui/headless.hpp"
 #include "ui/render/projection.hpp"
 #include "ui/scene/exposure_pose.hpp"
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
 #include "core/render/cpu/cpu_rasterizer.hpp"
-#endif
 
 namespace prism3d::ui {
 namespace fs = std::filesystem;
@@ -44,7 +42,6 @@ render::Gaussians apply_crop(const render::Gaussians& g, const CropBox& box) {
 }
 
 io::Image render_sharp_view(const render::Gaussians& g, int sh_degree, const render::Camera& cam) {
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
   const std::unique_ptr<render::Rasterizer> cpu = render::make_cpu_rasterizer(0);
   render::RenderOptions opt;
   opt.sh_degree = sh_degree;
@@ -54,11 +51,6 @@ io::Image render_sharp_view(const render::Gaussians& g, int sh_degree, const ren
   img.height = r.height;
   img.data = std::move(r.color);
   return img;
-#else
-  SplatStyle style;
-  style.sh_degree = sh_degree;
-  return render_gaussians(g, cam, style, true);
-#endif
 }
 
 std::string trajectories_tum(const train::Snapshot& snap) {

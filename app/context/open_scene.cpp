@@ -11,14 +11,9 @@ std::shared_ptr<ui::SceneSource> open_scene_source(const std::string& path, cons
   if (path.empty()) return ui::make_static_source({}, 0, "(no scene)");
   const fs::path p(path);
   if (fs::is_directory(p) && fs::is_directory(p / "images") && !fs::exists(p / "point_cloud.ply")) {
-#if defined(PRISM3D_HAVE_TRAINER)
     train::TrainConfig config = train_config ? *train_config : train::TrainConfig{};
     config.scene = path;
     return ui::make_trainer_source(config);
-#else
-    (void)train_config;
-    throw Error(path + ": a scene folder needs the trainer, which this build lacks; open a run or a PLY");
-#endif
   }
   return ui::open_static_source(p);
 }

@@ -17,9 +17,7 @@
 #include "ui/scene/exposure_pose.hpp"
 #include "ui/render/projection.hpp"
 #include "core/io/atomic_file.hpp"
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
 #include "core/render/cpu/cpu_rasterizer.hpp"
-#endif
 
 namespace prism3d::ui::test {
 namespace {
@@ -78,7 +76,6 @@ TEST_P(StudioTest, DepthModeMatchesGolden) {
   expect_matches_golden(render_gaussians(make_scene(300, 7), make_camera(96, 72), style), "depth_96x72.png");
 }
 
-#if defined(PRISM3D_HAVE_CPU_RASTERIZER)
 TEST_P(StudioTest, SplatsMatchCpuRasterizer) {
   const auto g = make_scene(400, 21);
   const auto cam = make_camera(128, 96);
@@ -98,7 +95,6 @@ TEST_P(StudioTest, SplatsMatchCpuRasterizer) {
   EXPECT_LT(d.mean_abs, 1.0 / 255);
   EXPECT_LT(d.p99, 4.0 / 255);
 }
-#endif
 
 TEST_P(StudioTest, StudioLayoutMatchesGolden) {
   auto source = make_static_source(make_scene(300, 7), 3, "seeded test scene", make_trajectories(), train_intrinsics());

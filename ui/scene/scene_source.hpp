@@ -56,9 +56,7 @@ std::shared_ptr<SceneSource> open_static_source(const std::filesystem::path& pat
 // per image k. Throws prism3d::Error with file:line on a malformed line.
 std::vector<train::ImageTrajectory> read_tum_trajectories(const std::filesystem::path& file);
 
-#if defined(PRISM3D_HAVE_TRAINER)
-// A live trainer on a scene folder (only in builds that have core/train/trainer.cpp).
+// A live trainer on a scene folder.
 std::shared_ptr<SceneSource> make_trainer_source(train::TrainConfig config);
-#endif
 
 }  // namespace prism3d::ui

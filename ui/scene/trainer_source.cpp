@@ -1,5 +1,4 @@
 // The live scene source: a train::Trainer driven by commands and observed through snapshots.
-// Built into prism3d_ui_trainer only when core/train/trainer.cpp exists.
 #include "core/train/trainer.hpp"
 #include "ui/scene/scene_source.hpp"
 
