@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/command.hpp"
+#include "app/commands/init_options.hpp"
 #include "core/common/error.hpp"
 #include "core/render/cpu/cpu_rasterizer.hpp"
 
@@ -245,15 +246,8 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON lin
                  "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
                  "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
                  "  Seconds per training iteration (median, min) at each number of virtual views.\n"
-                 "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap]\n"
-                 "                            [--threads 2] [--max-side 640] [--resolution-retries 2]\n"
-                 "                            [--view-graph sequential|unordered] [--no-fine-refit]\n"
-                 "                            [--no-features] [--feature-weight 3] [--presmooth 1]\n"
-                 "                            [--heavy-pass paths|presmooth] [--heavy-presmooth 3]\n"
-                 "                            [--heavy-blur-error 0.5]\n"
-                 "                            [--focal F [--fix-focal]]\n"
-                 "                            [--gt-blur-paths | --blur-paths REL | --estimate-blur-paths]\n"
-                 "                            [--out DIR] [--verbose]\n"
+                 "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap] [init options]\n"
+                 "                            [--gt-blur-paths | --blur-paths REL] [--model REL] [--out DIR] [--verbose]\n"
                  "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
                  "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"
                  "  With SCENE/gt/subframes.txt also the APE against each exposure's mean pose and\n"
@@ -261,15 +255,14 @@ PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON lin
                  "  --gt-blur-paths (diagnostic): builtin's flow between pairs blurred along each\n"
                  "  other's true blur path (from gt/subframes.txt and the GT points); --blur-paths REL:\n"
                  "  the same with the paths in SCENE/REL (lines NAME dx1 dy1 dx2 dy2 ..., full-res px).\n"
-                 "  --estimate-blur-paths: the same with paths estimated from the blurry images.\n"
-                 "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--tracks half,full] [--threads 2]\n"
-                 "                            [--max-side 640] [--feature-weight 3] [--presmooth 1]\n"
+                 "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--tracks half,full] [init options]\n"
                  "  The builtin SfM's tracks (--tracks, a list of: half, full: DIS flow to half or full\n"
                  "  resolution; sift; half+sift; full+sift; model:DIR, the tracks of a COLMAP model of the\n"
                  "  same images, e.g. COLMAP's own) against the GT poses\n"
                  "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
                  "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
-                 "  started at the GT poses (what the tracks alone make of the right answer).",
+                 "  started at the GT poses (what the tracks alone make of the right answer).\n"
+                 "init options (bench init, bench tracks; defaults in parentheses):\n" + init_options_help(),
                  [](Args& a) -> int {
                    const std::string what = a.positional(0, "benchmark name");
                    auto it = benches().find(what);

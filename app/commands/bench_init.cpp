@@ -13,6 +13,7 @@
 
 #include "app/args.hpp"
 #include "app/commands/gt_poses.hpp"
+#include "app/commands/init_options.hpp"
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
@@ -164,19 +165,7 @@ int bench_init(Args& a) {
   std::vector<std::string> scenes(a.positionals().begin() + 1, a.positionals().end());
   const std::vector<std::string> methods = a.get_list("methods", "builtin,colmap");
   sfm::InitOptions base;
-  base.threads = a.get_int("threads", base.threads);
-  base.max_side = a.get_int("max-side", base.max_side);
-  base.fallback_resolutions = a.get_int("resolution-retries", base.fallback_resolutions);
-  base.focal_px = a.get_double("focal", 0);  // a diagnostic: is a failure the focal search's?
-  base.refine_focal = !a.flag("fix-focal");
-  base.fine_flow_refit = !a.flag("no-fine-refit");
-  base.feature_tracks = !a.flag("no-features");
-  base.feature_weight = a.get_double("feature-weight", base.feature_weight);
-  base.presmooth_px = a.get_double("presmooth", base.presmooth_px);
-  base.heavy_presmooth_px = a.get_double("heavy-presmooth", base.heavy_presmooth_px);
-  base.heavy_blur_error_px = a.get_double("heavy-blur-error", base.heavy_blur_error_px);
-  base.heavy_pass = sfm::parse_heavy_pass(a.get_or("heavy-pass", "paths"));
-  const std::string graph = a.get_or("view-graph", "sequential");
+  add_init_options(a, base);
   const std::string out_dir = a.get_or("out", "");
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
   const std::string import_rel = a.get_or("model", "");
@@ -185,11 +174,8 @@ int bench_init(Args& a) {
   const bool gt_paths = a.flag("gt-blur-paths");
   // ... or with paths from a file SCENE/REL (an estimator's; core/sfm/blur_paths_file.hpp).
   const std::string paths_rel = a.get_or("blur-paths", "");
-  base.estimate_blur_paths = a.flag("estimate-blur-paths");
   a.finish();
   if (scenes.empty()) throw UsageError("bench init: give at least one scene folder");
-  if (graph == "unordered") base.view_graph = sfm::ViewGraphMode::kUnordered;
-  else if (graph != "sequential") throw UsageError("--view-graph must be sequential or unordered");
   base.quiet = !verbose;
   for (const auto& m : methods) sfm::parse_init_method(m);
 
@@ -214,8 +200,8 @@ int bench_init(Args& a) {
       row.total = static_cast<int>(sfm::scene_image_paths(scene).size());
       sfm::InitOptions o = base;
       o.method = sfm::parse_init_method(method);
-      if (!import_rel.empty()) o.import_model = fs::path(scene) / import_rel;
-      if (o.method == sfm::InitMethod::kBuiltin) o.blur_paths = blur_paths;
+      if (!import_rel.empty()) o.import.model = fs::path(scene) / import_rel;
+      if (o.method == sfm::InitMethod::kBuiltin) o.flow.blur_paths = blur_paths;
       try {
         const sfm::InitResult r = sfm::initialize(scene, o);
         row.registered = static_cast<int>(r.model.images.size());

@@ -17,6 +17,7 @@
 
 #include "app/args.hpp"
 #include "app/commands/gt_poses.hpp"
+#include "app/commands/init_options.hpp"
 #include "core/common/error.hpp"
 #include "core/eval/pose_error.hpp"
 #include "core/io/colmap_model.hpp"
@@ -149,10 +150,7 @@ Row measure(const std::string& scene, const std::string& source, const std::vect
 int bench_tracks(Args& a) {
   std::vector<std::string> scenes(a.positionals().begin() + 1, a.positionals().end());
   sfm::InitOptions o;
-  o.threads = a.get_int("threads", o.threads);
-  o.max_side = a.get_int("max-side", o.max_side);
-  o.feature_weight = a.get_double("feature-weight", o.feature_weight);
-  o.presmooth_px = a.get_double("presmooth", o.presmooth_px);
+  add_init_options(a, o);
   o.quiet = true;
   const std::string against = a.get_or("gt", "mid");
   const std::vector<std::string> sources = a.get_list("tracks", "half,full");

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/command.hpp"
+#include "app/commands/init_options.hpp"
 #include "app/commands/train_options.hpp"
 #include "core/common/error.hpp"
 #include "core/io/json.hpp"
@@ -69,7 +70,11 @@ int demo_main(Args& a) {
   // SfM does not yet register this small, strongly blurred scene reliably (see the README), and
   // a wrong start would hide what the blur model does. `--init builtin` runs it anyway.
   tc.init = "gt-oracle";
+  // PRISM3D-E: the scene gets events, and the initialisation runs on their EDI images (the
+  // oracle's poses would not need them).
+  if (a.flag("events")) so.events = true, tc.init = "builtin";
   tc = parse_train_options(a, tc);
+  add_training_init_options(a, tc, quiet);
   a.finish();
 
   if (!quiet) std::fprintf(stderr, "demo: synthesising a blurred '%s' scene into %s\n", so.preset.c_str(), so.out.string().c_str());
@@ -93,7 +98,9 @@ int demo_main(Args& a) {
 
 PRISM3D_COMMAND("demo", "synthesise a blurred scene, train PRISM3D on it, report the gain",
                  "usage: prism3d demo [--out DIR] [--headless] [--preset room|object|forward] [--level L]\n"
-                 "                    [--views N] [--seed S] [train options, e.g. --iters N]\n"
+                 "                    [--views N] [--seed S] [train and init options, e.g. --iters N]\n"
+                 "  --events: the scene gets events and training initialises from their EDI images\n"
+                 "  (--init builtin unless given).\n"
                  "Needs an X display for scene synthesis (VTK): scripts/demo.sh uses xvfb-run when there is none.",
                  demo_main);
 

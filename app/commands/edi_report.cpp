@@ -1,95 +1,12 @@
 #include "app/commands/edi_report.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "app/args.hpp"
 
-#include "core/eval/image_metrics.hpp"
-#include "core/io/image.hpp"
-#include "core/io/json.hpp"
-
 namespace prism3d::app {
-namespace fs = std::filesystem;
-
-EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const events::EdiResult& result,
-                           const events::EdiOptions& options, const fs::path& json_path) {
-  const bool binned = options.method == events::EdiMethod::kBinned;
-  io::Json report = io::Json::object();
-  report["scene"] = scene.string();
-  report["method"] = binned ? "binned" : "exact";
-  if (binned) report["bins"] = options.bins;
-  report["c"] = options.c ? io::Json(*options.c) : io::Json(options.share_c ? "scene" : "auto");
-  report["space"] = options.srgb ? "linear" : "display";
-  io::Json images = io::Json::array();
-  const fs::path sharp_dir = scene / "gt" / "sharp";
-  EdiReport r;
-  std::vector<double> cs;
-  for (const auto& img : result.images) {
-    io::Json e = io::Json::object();
-    e["name"] = img.name;
-    e["c"] = img.c;
-    e["energy"] = img.energy;
-    e["energy_kind"] = img.energy_kind == events::ContrastEnergyKind::kFarGradient     ? "far"
-                       : img.energy_kind == events::ContrastEnergyKind::kEventCorrelation ? "ncc"
-                                                                                          : "edges";
-    e["events"] = static_cast<double>(img.events);
-    e["exposure_s"] = img.exposure_s;
-    if (std::isfinite(img.c)) cs.push_back(img.c);
-    if (fs::is_regular_file(sharp_dir / img.name)) {
-      const io::Image gt = io::read_image(sharp_dir / img.name);
-      const io::Image blurry = io::read_image(scene / "images" / img.name);
-      if (gt.width == img.image.width && gt.height == img.image.height) {
-        const int w = gt.width, h = gt.height;
-        const double p = eval::psnr(w, h, img.image.data.data(), gt.data.data());
-        const double s = eval::ssim(w, h, img.image.data.data(), gt.data.data());
-        const double ip = eval::psnr(w, h, blurry.data.data(), gt.data.data());
-        const double is = eval::ssim(w, h, blurry.data.data(), gt.data.data());
-        e["psnr"] = p;
-        e["ssim"] = s;
-        e["input_psnr"] = ip;
-        e["input_ssim"] = is;
-        if (std::isfinite(p) && std::isfinite(ip)) {
-          r.mean_psnr += p;
-          r.mean_input_psnr += ip;
-          r.mean_ssim += s;
-          r.mean_input_ssim += is;
-          ++r.n_gt;
-        }
-      }
-    }
-    images.push_back(std::move(e));
-  }
-  report["images"] = std::move(images);
-  io::Json mean = io::Json::object();
-  r.n_c = static_cast<int>(cs.size());
-  if (r.n_c) {
-    for (double c : cs) r.mean_c += c;
-    r.mean_c /= r.n_c;
-    std::sort(cs.begin(), cs.end());
-    const size_t m = cs.size() / 2;
-    r.median_c = cs.size() % 2 ? cs[m] : 0.5 * (cs[m - 1] + cs[m]);
-    mean["c"] = r.mean_c;
-    mean["median_c"] = r.median_c;
-  }
-  if (r.n_gt) {
-    r.mean_psnr /= r.n_gt;
-    r.mean_ssim /= r.n_gt;
-    r.mean_input_psnr /= r.n_gt;
-    r.mean_input_ssim /= r.n_gt;
-    mean["psnr"] = r.mean_psnr;
-    mean["ssim"] = r.mean_ssim;
-    mean["input_psnr"] = r.mean_input_psnr;
-    mean["input_ssim"] = r.mean_input_ssim;
-  }
-  report["mean"] = std::move(mean);
-  fs::create_directories(json_path.parent_path());
-  io::write_json_file(json_path, report);
-  return r;
-}
 
 double parse_positive_option(const std::string& value, const std::string& option, const std::string& words) {
   try {

@@ -1,24 +1,14 @@
 #pragma once
-// edi.json (per image: c, energy, events; PSNR/SSIM of EDI and blurry images when gt/sharp
-// exists) for `prism3d edi` and the EDI scene copies of `--events`.
-#include <filesystem>
-
-#include "core/events/edi.hpp"
-
+// The EDI options shared by `prism3d edi` and the EDI scene copies of `--events`: edi.json
+// (core/events/edi_report.hpp) and the threshold option's parser.
 #include <string>
+
+#include "core/events/edi_report.hpp"
 
 namespace prism3d::app {
 
-struct EdiReport {
-  double mean_c = 0, median_c = 0;  // over the finite per-image thresholds (0 when none)
-  int n_c = 0;
-  int n_gt = 0;                     // images compared with gt/sharp
-  double mean_psnr = 0, mean_ssim = 0, mean_input_psnr = 0, mean_input_ssim = 0;
-};
-
-EdiReport write_edi_report(const std::filesystem::path& scene, const std::filesystem::path& out_dir,
-                           const events::EdiResult& result, const events::EdiOptions& options,
-                           const std::filesystem::path& json_path);
+using events::EdiReport;
+using events::write_edi_report;
 
 // A threshold option's value: a finite number > 0, else a UsageError naming --option and what it
 // accepts (`words`, e.g. "'auto', 'scene' or ", precedes "a positive number").

@@ -5,10 +5,11 @@
 #include <thread>
 
 #include "app/command.hpp"
-#include "app/commands/event_init.hpp"
+#include "app/commands/init_options.hpp"
 #include "app/commands/train_options.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/common/error.hpp"
+#include "core/common/log.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/json.hpp"
 #include "core/train/trainer.hpp"
@@ -62,32 +63,6 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
 
 namespace {
 
-// PRISM3D-E before training: EDI images and the model initialized from them in RUN/edi/
-// (--events), and the threshold of the event term (--event-loss without --event-c). A resumed
-// run keeps what its config.json says.
-void prepare_events(train::TrainConfig& cfg, const events::EdiOptions& edi, bool quiet) {
-  const std::filesystem::path work = std::filesystem::path(cfg.out) / "edi";
-  double median_c = 0;
-  if (cfg.events) {
-    sfm::InitOptions so;
-    so.method = sfm::parse_init_method(cfg.init);
-    so.quiet = quiet;
-    const EventInitResult r = initialize_from_events(cfg.scene, work, so, edi);
-    io::write_colmap_model_binary(r.init.model, work / "sparse");
-    cfg.init_model = (work / "sparse").string();
-    median_c = r.edi.median_c;
-    if (!quiet)
-      std::fprintf(stderr, "train: initialized from EDI images (%s): %d/%d registered\n", r.init.stats.method.c_str(),
-                   r.init.stats.registered_images, r.init.stats.total_images);
-  }
-  if (cfg.event_loss && !(cfg.event_c > 0)) {
-    if (!cfg.events) median_c = write_edi_scene(cfg.scene, work, edi, quiet).median_c;
-    if (!(median_c > 0)) throw Error(cfg.scene + ": no contrast threshold could be estimated; pass --event-c");
-    cfg.event_c = median_c;
-    if (!quiet) std::fprintf(stderr, "train: event loss with c = %.4f (median EDI estimate)\n", cfg.event_c);
-  }
-}
-
 int train_main(Args& a) {
   train::TrainConfig base;
   if (auto resume = a.get("resume")) {
@@ -100,15 +75,17 @@ int train_main(Args& a) {
   if (cfg.resume.empty() || !a.positionals().empty()) cfg.scene = a.positional(0, "SCENE");
   if (cfg.out.empty() && cfg.resume.empty()) throw UsageError("--out RUN is required");
   bool quiet = a.flag("quiet");
-  a.flag("verbose");
-  const events::EdiOptions edi = parse_edi_options(a);
+  if (a.flag("verbose")) set_log_level(LogLevel::kDebug);
+  add_training_init_options(a, cfg, quiet);
   a.finish();
-  if (cfg.resume.empty() && (cfg.events || cfg.event_loss)) prepare_events(cfg, edi, quiet);
   return run_training(cfg, quiet);
 }
 
 PRISM3D_COMMAND("train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)",
-                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help(), train_main);
+                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help() +
+                     "init builtin|colmap options (defaults in parentheses; --threads sets the SfM's too):\n" +
+                     init_options_help(false),
+                 train_main);
 
 }  // namespace
 }  // namespace prism3d::app

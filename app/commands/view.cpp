@@ -6,6 +6,7 @@
 #include <map>
 
 #include "app/command.hpp"
+#include "app/commands/init_options.hpp"
 #include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/glfw_window.hpp"
@@ -158,7 +159,8 @@ int run_view(Args& a) {
   wo.start = a.flag("start");
   wo.frame_stats = a.flag("frame-stats");
   wo.viewport_budget_ms = a.get_double("viewport-budget", 40.0);
-  const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{});
+  train::TrainConfig tc = parse_train_options(a, train::TrainConfig{});
+  add_training_init_options(a, tc, false);
   a.finish();
   Backend backend = parse_backend(backend_name);
   if (backend == Backend::kAuto) {
@@ -191,7 +193,7 @@ int run_view(Args& a) {
 const CommandRegistrar kViewCommand(Command{"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY",
                  "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
                  "         [--frames N] [--screenshot PNG] [--start] [--frame-stats] [--state-log FILE]\n"
-                 "         [train options for a SCENE folder, e.g. --init gt-oracle --iters N]\n"
+                 "         [train and init options for a SCENE folder, e.g. --init gt-oracle --iters N, --events]\n"
                  "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"
                  "  --frames N closes after N frames (with --screenshot: saves the last one).\n"
                  "  --start starts training at once; --frame-stats prints frame times (median,\n"

@@ -1,10 +1,9 @@
 #pragma once
 // Incremental reconstruction started from several focal lengths, keeping the model that
-// registers the most images and, among those, explains the most observations. Without EXIF the
-// focal length is estimated from two-view geometry, and under heavy blur that estimate can be
-// far off (room at level 11: 104 px estimated, 171 true); a start far below the truth converges
-// to a depth-reversed model (70 % APE) with a reprojection error as low as the right one's but
-// with 40 % fewer consistent observations, so the observation count tells the two apart.
+// registers the most images and, among those, explains the most observations: under heavy blur
+// the estimated focal can be far off, and a start far below the truth converges to a
+// depth-reversed model as low in error as the right one but with fewer consistent observations
+// (docs/benchmarks.md).
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,11 +19,10 @@ struct FocalStartOptions {
   int max_refined_starts = 2;
   double same_focal = 0.03;   // starts closer than this (relative) count as one
   // Models whose focal length leaves [min, max] x the longest image side ran away (an almost
-  // affine solution: forward preset at level 11 went 212 -> 27000 px) and are not kept.
+  // affine solution) and are not kept.
   double min_focal_side = 0.25, max_focal_side = 4.0;
   // So did models whose focal moved more than this factor from their start: the starts are 1.4x
-  // apart, so a right model is reached from a start near it (forward L11 went 360 -> 921 px, GT
-  // 208, with every camera step reversed, and explained the most observations).
+  // apart, so a right model is reached from a start near it.
   double max_focal_change = 2.0;
 };
 

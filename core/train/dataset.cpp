@@ -10,6 +10,8 @@
 
 #include "core/common/error.hpp"
 #include "core/io/scene.hpp"
+#include "core/common/log.hpp"
+#include "core/events/edi_scene.hpp"
 #include "core/sfm/initialize.hpp"
 
 namespace prism3d::train {
@@ -132,8 +134,17 @@ io::Image downsample_image(const io::Image& image, int factor) {
   return out;
 }
 
-TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample,
-                                const fs::path& model_override, std::size_t max_image_bytes) {
+namespace {
+
+// What load_train_dataset runs when it makes the initial model itself.
+struct ModelSource {
+  sfm::InitOptions sfm;       // builtin | colmap (method set from init)
+  bool events = false;        // on EDI images of the events
+  bool edi_threshold = false;  // estimate the EDI threshold even without events
+};
+
+TrainDataset load_dataset(const fs::path& scene, const std::string& init, int downsample, const fs::path& model_override,
+                          std::size_t max_image_bytes, const ModelSource& source) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -143,14 +154,23 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
 
   fs::path model_dir;
   bool have_model = false;
+  const bool runs_sfm = model_override.empty() && (init == "builtin" || init == "colmap");
+  if (source.events && model_override.empty() && !runs_sfm)
+    throw Error("--events initializes from the EDI images: use --init builtin or colmap, not " + init);
   if (!model_override.empty()) {
     model_dir = model_override;
-  } else if (init == "builtin" || init == "colmap") {
+  } else if (runs_sfm) {
     // Robust initialisation runs here (dense-flow SfM, or COLMAP as the baseline); the result is
     // kept in RUN/sparse by the run outputs.
-    sfm::InitOptions so;
+    sfm::InitOptions so = source.sfm;
     so.method = init == "builtin" ? sfm::InitMethod::kBuiltin : sfm::InitMethod::kColmap;
-    sfm::InitResult r = sfm::initialize(scene, so);
+    sfm::InitResult r = source.events ? sfm::initialize_from_events(scene, so) : sfm::initialize(scene, so);
+    if (source.events) {
+      ds.edi_median_c = r.stats.edi_median_c;
+      if (!so.quiet)
+        logf(LogLevel::kInfo, "train: initialized from EDI images (%s): %d/%d registered", r.stats.method.c_str(),
+             r.stats.registered_images, r.stats.total_images);
+    }
     ds.init_model = std::move(r.model);
     model_dir = scene / "images";
     have_model = true;
@@ -277,7 +297,32 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
       ds.gt.test_T_wc.push_back(c2w_from_colmap(im->qvec, im->tvec));
     }
   }
+  if (source.edi_threshold && !source.events) {
+    const fs::path& dir = source.sfm.events.edi_dir;
+    ds.edi_median_c = events::write_edi_scene(scene, dir.empty() ? events::temporary_edi_folder() : dir,
+                                              source.sfm.events.edi, source.sfm.quiet)
+                          .median_c;
+    if (!source.sfm.quiet) logf(LogLevel::kInfo, "train: event loss with c = %.4f (median EDI estimate)", ds.edi_median_c);
+  }
   return ds;
+}
+
+}  // namespace
+
+TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample,
+                                const fs::path& model_override, std::size_t max_image_bytes) {
+  return load_dataset(scene, init, downsample, model_override, max_image_bytes, ModelSource{});
+}
+
+TrainDataset load_train_dataset(const TrainConfig& config, const fs::path& model_override) {
+  ModelSource source;
+  source.sfm = config.sfm;
+  if (source.sfm.events.edi_dir.empty() && !config.out.empty()) source.sfm.events.edi_dir = fs::path(config.out) / "edi";
+  source.events = config.events;
+  // A resumed run keeps the threshold its config.json says.
+  source.edi_threshold = config.event_loss && !(config.event_c > 0) && config.resume.empty();
+  return load_dataset(config.scene, config.init, config.downsample, model_override,
+                      std::size_t(std::max(0, config.max_image_mb)) << 20, source);
 }
 
 }  // namespace prism3d::train

@@ -13,6 +13,8 @@
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
 #include "core/render/camera.hpp"
+#include "core/sfm/init_options.hpp"
+#include "core/train/train_config.hpp"
 
 namespace prism3d::train {
 
@@ -42,11 +44,13 @@ struct TrainDataset {
   std::vector<std::array<std::uint8_t, 3>> colors;
   std::string init_method;  // what produced poses and points ("import", "gt-oracle", ...)
   io::ColmapModel init_model;  // the initial model as loaded (written to RUN/sparse)
+  double edi_median_c = 0;     // PRISM3D-E: median contrast threshold of the EDI images (0: none made)
   GroundTruth gt;
 };
 
-// init: "import" (SCENE/sparse[/0]) or "gt-oracle" (gt/sparse: the oracle baseline that reads
-// ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error naming the file.
+// init: "builtin" or "colmap" (sfm::initialize with default options), "import" (SCENE/sparse[/0])
+// or "gt-oracle" (gt/sparse: the oracle baseline that reads ground-truth poses and points; the
+// paper's "*" rows). Throws prism3d::Error naming the file.
 // model_override: read the initial model from there instead of running `init` again (a resumed
 // or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
 // max_image_bytes > 0: the decoded training images (float RGB at the training resolution) must
@@ -54,6 +58,12 @@ struct TrainDataset {
 TrainDataset load_train_dataset(const std::filesystem::path& scene, const std::string& init,
                                 int downsample, const std::filesystem::path& model_override = {},
                                 std::size_t max_image_bytes = 0);
+
+// The dataset of a training run: config.init on config.scene, builtin and colmap with config.sfm;
+// with config.events (PRISM3D-E) they run on EDI images of the events, and with config.event_loss
+// and no config.event_c the EDI images' median threshold is estimated (edi_median_c). The EDI
+// scene copy goes to config.sfm.events.edi_dir, else RUN/edi, else a temporary folder.
+TrainDataset load_train_dataset(const TrainConfig& config, const std::filesystem::path& model_override = {});
 
 // Camera-to-world from a COLMAP world-to-camera (qvec w,x,y,z; tvec) and back.
 Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& qvec, const Eigen::Vector3d& tvec);

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/sfm/init_options.hpp"
+
 namespace prism3d::train {
 
 struct TrainConfig {
@@ -41,6 +43,7 @@ struct TrainConfig {
   int nvs_pose_steps = 200;
   std::string bg = "random";      // random | black | white
   std::string resume;             // run folder to resume from
+  sfm::InitOptions sfm;           // init builtin|colmap (and --events): the SfM's options (not in config.json)
 };
 
 }  // namespace prism3d::train

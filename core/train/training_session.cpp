@@ -63,9 +63,7 @@ std::filesystem::path resumed_model_dir(const TrainConfig& c) {
 }  // namespace
 
 TrainingSession::TrainingSession(TrainConfig config)
-    : TrainingSession(config, load_train_dataset(config.scene, config.init, config.downsample,
-                                                 resumed_model_dir(config),
-                                                 std::size_t(std::max(0, config.max_image_mb)) << 20)) {}
+    : TrainingSession(config, load_train_dataset(config, resumed_model_dir(config))) {}
 
 TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
     : config_(std::move(config)), dataset_(std::move(dataset)), rng_(config_.seed) {
@@ -81,6 +79,7 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
   if (!(scene_scale_ > 1e-9)) scene_scale_ = 1.0;
   init_fresh();
   if (config_.event_loss) {
+    if (!(config_.event_c > 0)) config_.event_c = dataset_.edi_median_c;  // the median EDI estimate, if made
     if (!(config_.event_c > 0)) throw Error("--event-loss needs a contrast threshold > 0 (config event_c)");
     std::vector<std::string> names;
     for (const auto& v : dataset_.views) names.push_back(v.name);

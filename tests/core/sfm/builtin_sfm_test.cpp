@@ -92,7 +92,7 @@ double max_relative_rotation_deg(const io::ColmapModel& model, const std::vector
 InitOptions quiet_options() {
   InitOptions o;
   o.quiet = std::getenv("PRISM3D_SFM_VERBOSE") == nullptr;
-  o.grid_spacing = 8;
+  o.flow.grid_spacing = 8;
   return o;
 }
 
@@ -155,11 +155,11 @@ TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithBlurPathsOrAStronger
     names.push_back("img_" + std::to_string(k) + ".png");
   }
   InitOptions o = quiet_options();
-  o.heavy_presmooth_px = 0;  // off: the first model as it is
+  o.heavy_blur.presmooth_px = 0;  // off: the first model as it is
   const InitResult first = initialize_builtin(images, names, o);
   ASSERT_EQ(first.stats.registered_images, kViews);
   EXPECT_EQ(first.stats.presmooth_px, 1.0);
-  EXPECT_GT(first.stats.mean_reprojection_error_px, o.heavy_blur_error_px);
+  EXPECT_GT(first.stats.mean_reprojection_error_px, o.heavy_blur.error_px);
   EXPECT_FALSE(first.stats.blur_paths);
   const InitResult r = initialize_builtin(images, names, quiet_options());
   EXPECT_EQ(r.stats.registered_images, kViews);
@@ -168,7 +168,7 @@ TEST(BuiltinSfm, HeavyBlurIsSeenInTheFirstModelAndRedoneWithBlurPathsOrAStronger
   EXPECT_GT(r.stats.seconds, first.stats.seconds);  // both passes are counted
   EXPECT_LT(ape_of(r.model, names, views).relative_rmse, 0.25);
   InitOptions sigma = quiet_options();
-  sigma.heavy_pass = HeavyPass::kPresmooth;
+  sigma.heavy_blur.pass = HeavyPass::kPresmooth;
   const InitResult s3 = initialize_builtin(images, names, sigma);
   EXPECT_EQ(s3.stats.registered_images, kViews);
   EXPECT_EQ(s3.stats.presmooth_px, 3.0);
@@ -207,8 +207,8 @@ TEST(BuiltinSfm, UnorderedShuffledImagesWithSimpleRadial) {
     names.push_back(s.names[i]);
   }
   InitOptions o = quiet_options();
-  o.view_graph = ViewGraphMode::kUnordered;
-  o.camera_model = math::CameraModel::kSimpleRadial;
+  o.view_graph.mode = ViewGraphMode::kUnordered;
+  o.reconstruction.camera_model = math::CameraModel::kSimpleRadial;
   const InitResult r = initialize_builtin(images, names, o);
   EXPECT_EQ(r.stats.registered_images, kViews);
   EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
@@ -247,10 +247,10 @@ TEST(BuiltinSfm, AnUnregistrableViewKeepsTheFullResolutionModel) {
 TEST(BuiltinSfm, FullResolutionRefitIsKeptOnSharpImagesAndImprovesPoses) {
   const auto& s = sharp();
   InitOptions o = quiet_options();
-  o.feature_tracks = false;  // the refit's own effect
-  o.fine_flow_refit = false;
+  o.features.enabled = false;  // the refit's own effect
+  o.refit.fine_flow = false;
   const InitResult coarse = initialize_builtin(s.images, s.names, o);
-  o.fine_flow_refit = true;
+  o.refit.fine_flow = true;
   const InitResult fine = initialize_builtin(s.images, s.names, o);
   EXPECT_FALSE(coarse.stats.fine_refit);
   ASSERT_TRUE(fine.stats.fine_refit);
@@ -310,9 +310,9 @@ TEST(BuiltinSfm, FeatureTracksAreOnTheTruthAndImprovePoses) {
   EXPECT_LT(rs, 0.1);
 
   InitOptions o = quiet_options();
-  o.feature_tracks = false;
+  o.features.enabled = false;
   const InitResult flow_only = initialize_builtin(s.images, s.names, o);
-  o.feature_tracks = true;
+  o.features.enabled = true;
   const InitResult with_features = initialize_builtin(s.images, s.names, o);
   EXPECT_EQ(flow_only.stats.feature_tracks, 0);
   EXPECT_GT(with_features.stats.feature_tracks, 100);

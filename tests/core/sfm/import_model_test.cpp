@@ -103,14 +103,14 @@ TEST(ImportModel, FitsModelAndPointsToImagesAndInitializeImports) {
   m.images.at(1).name = "x.png";
   m.images.at(2).name = "y.png";
   io::write_colmap_model_binary(m, scene / "other");
-  o.import_model = scene / "other";
+  o.import.model = scene / "other";
   try {
     initialize(scene, o);
     FAIL() << "expected prism3d::Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("images"), std::string::npos);
   }
-  o.import_model = scene / "missing";
+  o.import.model = scene / "missing";
   EXPECT_THROW(initialize(scene, o), Error);
   fs::remove_all(scene);
 }

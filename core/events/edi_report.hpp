@@ -1,0 +1,20 @@
+#pragma once
+// edi.json (per image: c, energy, events; PSNR/SSIM of EDI and blurry images when gt/sharp
+// exists) for `prism3d edi` and the EDI scene copies of PRISM3D-E.
+#include <filesystem>
+
+#include "core/events/edi.hpp"
+
+namespace prism3d::events {
+
+struct EdiReport {
+  double mean_c = 0, median_c = 0;  // over the finite per-image thresholds (0 when none)
+  int n_c = 0;
+  int n_gt = 0;                     // images compared with gt/sharp
+  double mean_psnr = 0, mean_ssim = 0, mean_input_psnr = 0, mean_input_ssim = 0;
+};
+
+EdiReport write_edi_report(const std::filesystem::path& scene, const std::filesystem::path& out_dir,
+                           const EdiResult& result, const EdiOptions& options, const std::filesystem::path& json_path);
+
+}  // namespace prism3d::events
