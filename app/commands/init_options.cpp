@@ -176,15 +176,25 @@ void add_init_options(Args& a, InitOptions& options) {
 }
 
 std::string init_options_help(bool with_threads) {
+  constexpr size_t kIndent = 30, kWidth = 100;
   const InitOptions defaults;
   std::string out;
   for (const InitFlag& f : init_flags()) {
     if (!with_threads && std::string(f.name) == "threads") continue;
-    std::string head = std::string("  --") + f.name + (*f.value ? std::string(" ") + f.value : "");
-    head.resize(std::max<size_t>(head.size() + 1, 30), ' ');
-    out += head + f.help;
-    if (f.show) out += " (" + f.show(defaults) + ")";
-    out += "\n";
+    std::string line = std::string("  --") + f.name + (*f.value ? std::string(" ") + f.value : "");
+    line += line.size() < kIndent ? std::string(kIndent - line.size(), ' ') : "\n" + std::string(kIndent, ' ');
+    std::string text = f.help;
+    if (f.show) text += " (" + f.show(defaults) + ")";
+    // Word-wrapped under the column where the help starts.
+    const size_t nl = line.rfind('\n');
+    size_t col = nl == std::string::npos ? line.size() : line.size() - nl - 1;
+    std::istringstream words(text);
+    for (std::string w; words >> w;) {
+      if (col > kIndent && col + 1 + w.size() > kWidth) line += "\n" + std::string(kIndent, ' '), col = kIndent;
+      if (col > kIndent) line += ' ', ++col;
+      line += w, col += w.size();
+    }
+    out += line + "\n";
   }
   return out;
 }

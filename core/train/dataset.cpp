@@ -166,6 +166,8 @@ TrainDataset load_dataset(const fs::path& scene, const std::string& init, int do
     so.method = init == "builtin" ? sfm::InitMethod::kBuiltin : sfm::InitMethod::kColmap;
     sfm::InitResult r = source.events ? sfm::initialize_from_events(scene, so) : sfm::initialize(scene, so);
     if (source.events) {
+      // The model beside the EDI images it came from, as `init --events` leaves them.
+      io::write_colmap_model_binary(r.model, so.events.edi_dir / "sparse");
       ds.edi_median_c = r.stats.edi_median_c;
       if (!so.quiet)
         logf(LogLevel::kInfo, "train: initialized from EDI images (%s): %d/%d registered", r.stats.method.c_str(),
@@ -298,10 +300,8 @@ TrainDataset load_dataset(const fs::path& scene, const std::string& init, int do
     }
   }
   if (source.edi_threshold && !source.events) {
-    const fs::path& dir = source.sfm.events.edi_dir;
-    ds.edi_median_c = events::write_edi_scene(scene, dir.empty() ? events::temporary_edi_folder() : dir,
-                                              source.sfm.events.edi, source.sfm.quiet)
-                          .median_c;
+    ds.edi_median_c =
+        events::write_edi_scene(scene, source.sfm.events.edi_dir, source.sfm.events.edi, source.sfm.quiet).median_c;
     if (!source.sfm.quiet) logf(LogLevel::kInfo, "train: event loss with c = %.4f (median EDI estimate)", ds.edi_median_c);
   }
   return ds;
@@ -317,7 +317,8 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
 TrainDataset load_train_dataset(const TrainConfig& config, const fs::path& model_override) {
   ModelSource source;
   source.sfm = config.sfm;
-  if (source.sfm.events.edi_dir.empty() && !config.out.empty()) source.sfm.events.edi_dir = fs::path(config.out) / "edi";
+  if (source.sfm.events.edi_dir.empty())
+    source.sfm.events.edi_dir = config.out.empty() ? events::temporary_edi_folder() : fs::path(config.out) / "edi";
   source.events = config.events;
   // A resumed run keeps the threshold its config.json says.
   source.edi_threshold = config.event_loss && !(config.event_c > 0) && config.resume.empty();

@@ -303,7 +303,7 @@ TEST(BuiltinSfm, FeatureTracksAreOnTheTruthAndImprovePoses) {
   for (const auto& t : sift.tracks)
     for (const auto& o : t.obs) {
       ASSERT_GT(o.weight, 0.0f);
-      ASSERT_LE(o.weight, quiet_options().feature_weight);
+      ASSERT_LE(o.weight, quiet_options().features.weight);
     }
   const double rs = residual_at_truth(sift, s.views);
   std::printf("median residual of the SIFT tracks at the true poses: %.3f px\n", rs);
