@@ -8,6 +8,7 @@
 
 #include "core/common/error.hpp"
 #include "core/events/edi.hpp"
+#include "core/events/edi_scene.hpp"
 #include "core/io/events.hpp"
 #include "core/io/image.hpp"
 
@@ -118,6 +119,35 @@ TEST(EdiScene, InconsistentExposuresAreClearErrors) {
   EXPECT_THROW(deblur_scene_with_events(root, opt), Error);
   fs::remove_all(root / "events");
   EXPECT_THROW(deblur_scene_with_events(root, opt), Error);
+}
+
+}  // namespace
+}  // namespace prism3d::events
+
+// The EDI scene copy an initialiser runs on (PRISM3D-E): images/ with the scene's names, edi.json,
+// the median threshold; the user's scene untouched.
+namespace prism3d::events {
+namespace {
+
+TEST(EdiScene, SceneCopyHoldsTheEdiImagesUnderTheSceneNames) {
+  const fs::path root = make_scene("copy");
+  const fs::path work = root.parent_path() / "edi_scene_copy_work";
+  fs::remove_all(work);
+  EdiOptions opt;
+  opt.c = 0.3;
+  const EdiSceneCopy copy = write_edi_scene(root, work, opt, true);
+  EXPECT_EQ(copy.folder, work);
+  EXPECT_EQ(copy.images, 2);
+  EXPECT_DOUBLE_EQ(copy.median_c, 0.3);
+  EXPECT_TRUE(fs::exists(work / "edi.json"));
+  const EdiResult direct = deblur_scene_with_events(root, opt);
+  for (const auto& img : direct.images) {
+    ASSERT_TRUE(fs::exists(work / "images" / img.name)) << img.name;
+    const io::Image written = io::read_image(work / "images" / img.name);
+    EXPECT_EQ(written.width, img.image.width);
+  }
+  EXPECT_FALSE(fs::exists(root / "edi.json"));
+  EXPECT_NE(temporary_edi_folder(), temporary_edi_folder());
 }
 
 }  // namespace
