@@ -98,7 +98,9 @@ const std::vector<InitFlag>& init_flags() {
       {"estimate-blur-paths", "",
        "blur-equalised flow from the first pass on (by default only the heavy pass uses it; worse at light blur)",
        "flow.estimate_blur_paths", nullptr,
-       [](Args& a, InitOptions& o) { o.flow.estimate_blur_paths = a.flag("estimate-blur-paths") || o.flow.estimate_blur_paths; }},
+       [](Args& a, InitOptions& o) {
+         o.flow.estimate_blur_paths = a.flag("estimate-blur-paths") || o.flow.estimate_blur_paths;
+       }},
       {"no-features", "", "flow tracks only (by default SIFT tracks, matched on the pairs the flow trusts, are added)",
        "features.enabled", nullptr,
        [](Args& a, InitOptions& o) { o.features.enabled = !a.flag("no-features") && o.features.enabled; }},
@@ -109,7 +111,9 @@ const std::vector<InitFlag>& init_flags() {
        "when the first model's mean reprojection error (working px) exceeds this (heavy blur), the reconstruction "
        "runs again, kept if it registers as many views",
        "heavy_blur.error_px", [](const InitOptions& o) { return number(o.heavy_blur.error_px); },
-       [](Args& a, InitOptions& o) { o.heavy_blur.error_px = a.get_double("heavy-blur-error", o.heavy_blur.error_px); }},
+       [](Args& a, InitOptions& o) {
+         o.heavy_blur.error_px = a.get_double("heavy-blur-error", o.heavy_blur.error_px);
+       }},
       {"heavy-pass", "paths|presmooth",
        "that pass: flow between pairs blurred along each other's estimated blur path, or images low-passed by "
        "--heavy-presmooth",
@@ -131,7 +135,9 @@ const std::vector<InitFlag>& init_flags() {
        "reconstruction.focal_px", [](const InitOptions& o) { return number(o.reconstruction.focal_px); },
        [](Args& a, InitOptions& o) { o.reconstruction.focal_px = a.get_double("focal", o.reconstruction.focal_px); }},
       {"fix-focal", "", "do not refine the focal length", "reconstruction.refine_focal", nullptr,
-       [](Args& a, InitOptions& o) { o.reconstruction.refine_focal = !a.flag("fix-focal") && o.reconstruction.refine_focal; }},
+       [](Args& a, InitOptions& o) {
+         o.reconstruction.refine_focal = !a.flag("fix-focal") && o.reconstruction.refine_focal;
+       }},
       {"camera", "pinhole|simple_radial", "camera model", "reconstruction.camera_model",
        [](const InitOptions& o) { return std::string(sfm::init_camera_model_name(o.reconstruction.camera_model)); },
        [](Args& a, InitOptions& o) {
@@ -143,9 +149,12 @@ const std::vector<InitFlag>& init_flags() {
        [](Args& a, InitOptions& o) {
          if (auto v = a.get("colmap")) o.colmap.binary = *v;
        }},
-      {"sequential-matcher", "", "COLMAP's sequential_matcher instead of exhaustive_matcher", "colmap.sequential_matcher",
+      {"sequential-matcher", "", "COLMAP's sequential_matcher instead of exhaustive_matcher",
+       "colmap.sequential_matcher",
        nullptr,
-       [](Args& a, InitOptions& o) { o.colmap.sequential_matcher = a.flag("sequential-matcher") || o.colmap.sequential_matcher; }},
+       [](Args& a, InitOptions& o) {
+         o.colmap.sequential_matcher = a.flag("sequential-matcher") || o.colmap.sequential_matcher;
+       }},
       {"keep-workspace", "", "keep COLMAP's temporary workspace", "colmap.keep_workspace", nullptr,
        [](Args& a, InitOptions& o) { o.colmap.keep_workspace = a.flag("keep-workspace") || o.colmap.keep_workspace; }},
       {"threads", "N", "threads (0: all cores)", "threads", [](const InitOptions& o) { return number(o.threads); },
@@ -217,8 +226,8 @@ void add_edi_options(Args& a, InitOptions& options) {
 
 std::string edi_options_help() {
   const events::EdiOptions d;
-  return "  --edi-method exact|binned  EDI from raw events (default) or from --edi-bins bins (" + std::to_string(d.bins) +
-         ")\n"
+  return "  --edi-method exact|binned  EDI from raw events (default) or from --edi-bins bins (" +
+         std::to_string(d.bins) + ")\n"
          "  --edi-c auto|scene|C   contrast threshold: estimated per image (default), the scene median of\n"
          "                         the estimates, or fixed\n";
 }

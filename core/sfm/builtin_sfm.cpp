@@ -235,7 +235,8 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
     if (!options.quiet) {
       char head[160];
       if (heavy.heavy)
-        std::snprintf(head, sizeof head, "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, ",
+        std::snprintf(head, sizeof head,
+                      "[init] mean reprojection error %.3f px (working resolution) > %.3f: heavy blur, ",
                       heavy.working_error_px, options.heavy_blur.error_px);
       else
         std::snprintf(head, sizeof head, "[init] %d/%d views registered: ", summary.have_model ? summary.registered : 0,

@@ -138,9 +138,10 @@ int init_threads(const InitOptions& options) {
 
 std::string describe(const InitOptions& o) {
   std::ostringstream s;
-  s << "method=" << to_string(o.method) << " threads=" << init_threads(o) << " view_graph.mode=" << to_string(o.view_graph.mode)
-    << " view_graph.sequence_offsets=";
-  for (size_t i = 0; i < o.view_graph.sequence_offsets.size(); ++i) s << (i ? "," : "") << o.view_graph.sequence_offsets[i];
+  s << "method=" << to_string(o.method) << " threads=" << init_threads(o)
+    << " view_graph.mode=" << to_string(o.view_graph.mode) << " view_graph.sequence_offsets=";
+  const auto& offsets = o.view_graph.sequence_offsets;
+  for (size_t i = 0; i < offsets.size(); ++i) s << (i ? "," : "") << offsets[i];
   s << " flow.max_side=" << o.flow.max_side << " flow.presmooth_px=" << o.flow.presmooth_px
     << " flow.grid_spacing=" << o.flow.grid_spacing << " flow.query_frames=" << o.flow.query_frames
     << " flow.fb_threshold_px=" << o.flow.fb_threshold_px << " flow.dis_preset=" << o.flow.dis_preset
@@ -148,7 +149,8 @@ std::string describe(const InitOptions& o) {
     << " features.enabled=" << o.features.enabled << " features.weight=" << o.features.weight
     << " heavy_blur.pass=" << to_string(o.heavy_blur.pass) << " heavy_blur.error_px=" << o.heavy_blur.error_px
     << " heavy_blur.presmooth_px=" << o.heavy_blur.presmooth_px << " refit.fine_flow=" << o.refit.fine_flow
-    << " refit.fine_max_error_ratio=" << o.refit.fine_max_error_ratio << " retries.resolutions=" << o.retries.resolutions
+    << " refit.fine_max_error_ratio=" << o.refit.fine_max_error_ratio
+    << " retries.resolutions=" << o.retries.resolutions
     << " reconstruction.focal_px=" << o.reconstruction.focal_px
     << " reconstruction.refine_focal=" << o.reconstruction.refine_focal
     << " reconstruction.camera_model=" << init_camera_model_name(o.reconstruction.camera_model);

@@ -13,7 +13,8 @@ WorkingImages to_working(const std::vector<io::Image>& images, int max_side, dou
   WorkingImages w;
   const int W = images.front().width, H = images.front().height;
   const double s = std::max(1.0, static_cast<double>(std::max(W, H)) / std::max(16, max_side));
-  const cv::Size size(std::max(16, static_cast<int>(std::lround(W / s))), std::max(16, static_cast<int>(std::lround(H / s))));
+  const cv::Size size(std::max(16, static_cast<int>(std::lround(W / s))),
+                      std::max(16, static_cast<int>(std::lround(H / s))));
   w.sx = static_cast<double>(W) / size.width;
   w.sy = static_cast<double>(H) / size.height;
   for (const auto& img : images) {

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
-#include "core/io/scene.hpp"
 #include "core/common/log.hpp"
 #include "core/events/edi_scene.hpp"
+#include "core/io/scene.hpp"
 #include "core/sfm/initialize.hpp"
 
 namespace prism3d::train {
@@ -143,8 +143,8 @@ struct ModelSource {
   bool edi_threshold = false;  // estimate the EDI threshold even without events
 };
 
-TrainDataset load_dataset(const fs::path& scene, const std::string& init, int downsample, const fs::path& model_override,
-                          std::size_t max_image_bytes, const ModelSource& source) {
+TrainDataset load_dataset(const fs::path& scene, const std::string& init, int downsample,
+                          const fs::path& model_override, std::size_t max_image_bytes, const ModelSource& source) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -299,10 +299,12 @@ TrainDataset load_dataset(const fs::path& scene, const std::string& init, int do
       ds.gt.test_T_wc.push_back(c2w_from_colmap(im->qvec, im->tvec));
     }
   }
-  if (source.edi_threshold && !source.events) {
-    ds.edi_median_c =
-        events::write_edi_scene(scene, source.sfm.events.edi_dir, source.sfm.events.edi, source.sfm.quiet).median_c;
-    if (!source.sfm.quiet) logf(LogLevel::kInfo, "train: event loss with c = %.4f (median EDI estimate)", ds.edi_median_c);
+  if (source.edi_threshold) {
+    if (!source.events)
+      ds.edi_median_c =
+          events::write_edi_scene(scene, source.sfm.events.edi_dir, source.sfm.events.edi, source.sfm.quiet).median_c;
+    if (!source.sfm.quiet && ds.edi_median_c > 0)
+      logf(LogLevel::kInfo, "train: event loss with c = %.4f (median EDI estimate)", ds.edi_median_c);
   }
   return ds;
 }
