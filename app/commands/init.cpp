@@ -5,6 +5,7 @@
 #include "app/command.hpp"
 #include "app/commands/init_options.hpp"
 #include "core/common/error.hpp"
+#include "core/common/log.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/sfm/initialize.hpp"
 
@@ -24,7 +25,7 @@ int run_init(app::Args& a) {
   if (const auto m = a.get("model")) o.import.model = *m;
   app::add_init_options(a, o);
   o.quiet = a.flag("quiet");
-  a.flag("verbose");
+  if (a.flag("verbose")) set_log_level(LogLevel::kDebug);  // also the options the SfM runs with
   const bool text = a.flag("text");
   const bool use_events = a.flag("events");
   app::add_edi_options(a, o);
@@ -72,5 +73,5 @@ PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points
                  "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
                  "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
                  + app::edi_options_help() +
-                 "common: --text (write text instead of binary) --quiet",
+                 "common: --text (write text instead of binary) --quiet --verbose",
                  run_init);
