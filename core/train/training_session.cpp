@@ -19,10 +19,25 @@ namespace {
 
 constexpr double kFinalLrFactor = 0.01;  // means and pose lr decay x0.01 over the run
 
+// A branch-free pass over every value (x - x is NaN exactly for NaN and Inf), on all threads:
+// the answer does not depend on how the array is split.
 bool all_finite(const std::vector<float>& v) {
-  for (float x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
+  const float* p = v.data();
+  int bad = 0;
+#pragma omp parallel for reduction(| : bad) schedule(static) if (n > (1 << 16))
+  for (std::ptrdiff_t i = 0; i < n; ++i) bad |= !((p[i] - p[i]) == 0.0f);
+  return bad == 0;
+}
+
+// Gaussians::set_zero on all threads (the gradient buffer is 59 floats a Gaussian).
+void zero_grads(render::GaussianGrads& g) {
+  for (auto* v : {&g.means, &g.quats, &g.log_scales, &g.opacity_logits, &g.sh0, &g.sh_rest}) {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v->size());
+    float* p = v->data();
+#pragma omp parallel for schedule(static) if (n > (1 << 16))
+    for (std::ptrdiff_t i = 0; i < n; ++i) p[i] = 0.0f;
+  }
 }
 
 bool grads_finite(const render::GaussianGrads& g) {
@@ -196,7 +211,7 @@ IterationStats TrainingSession::run_iteration() {
   loss_.compute_into(fwd.width, fwd.height, fwd.blurred.data(), view.image.data.data(), loss);
   clock.lap(tm.loss);
   grads_.resize(gaussians_.size());
-  grads_.set_zero();
+  zero_grads(grads_);
   clock.lap(tm.checks);
   double total = loss.value;
   total += strategy_->add_regularisers(gaussians_, grads_);
