@@ -1,14 +1,17 @@
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+list(REMOVE_ITEM app_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 # The GUI commands need ui/ and the GL contexts; without PRISM3D_GUI they are left out.
 set(gui_command_regex "/commands/(view|screenshot)\\.cpp$")
 list(FILTER app_srcs EXCLUDE REGEX "${gui_command_regex}")
-# Commands register themselves statically, so they are linked as objects, not from an archive.
-add_executable(prism3d ${app_srcs})
-target_include_directories(prism3d PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(prism3d PRIVATE prism3d_core)
+# The commands are listed in app/command_table.cpp, so they can live in a library that tests/app links.
+add_library(prism3d_app STATIC ${app_srcs})
+target_include_directories(prism3d_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(prism3d_app PUBLIC prism3d_core)
 if(TARGET benchmark::benchmark)
-  target_link_libraries(prism3d PRIVATE benchmark::benchmark)
+  target_link_libraries(prism3d_app PUBLIC benchmark::benchmark)
 endif()
+add_executable(prism3d ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+target_link_libraries(prism3d PRIVATE prism3d_app)
 
 if(PRISM3D_GUI)
   # app/context: the only code that creates GL contexts (GLFW window, EGL, OSMesa).
@@ -25,6 +28,7 @@ if(PRISM3D_GUI)
   target_link_libraries(prism3d_context PUBLIC prism3d_ui OpenGL::EGL PkgConfig::OSMESA glfw)
   file(GLOB gui_command_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
   list(FILTER gui_command_srcs INCLUDE REGEX "${gui_command_regex}")
-  target_sources(prism3d PRIVATE ${gui_command_srcs})
-  target_link_libraries(prism3d PRIVATE prism3d_context prism3d_ui)
+  target_sources(prism3d_app PRIVATE ${gui_command_srcs})
+  target_compile_definitions(prism3d_app PRIVATE PRISM3D_WITH_GUI=1)
+  target_link_libraries(prism3d_app PUBLIC prism3d_context prism3d_ui)
 endif()

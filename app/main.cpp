@@ -1,7 +1,6 @@
-// prism3d: one executable, git-style subcommands (../shared/docs/CLI.md).
+// prism3d: one executable, git-style subcommands (app/command_table.cpp, docs/cli.md).
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -10,25 +9,7 @@
 #include "app/command.hpp"
 #include "core/common/error.hpp"
 
-namespace prism3d::app {
-std::vector<Command>& command_registry() {
-  static std::vector<Command> commands;
-  return commands;
-}
-}  // namespace prism3d::app
-
 namespace {
-
-void print_help() {
-  auto& cmds = prism3d::app::command_registry();
-  std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });
-  std::printf(
-      "prism3d - sharp 3D Gaussian scenes from motion-blurred photos\n\n"
-      "usage: prism3d <command> [options]   (prism3d <command> --help for details)\n\n"
-      "commands:\n");
-  for (const auto& c : cmds) std::printf("  %-12s %s\n", c.name.c_str(), c.summary.c_str());
-  std::printf("\ncommon options: --quiet, --verbose, --threads N\n");
-}
 
 // libgomp reads its wait policy once, when it is loaded, and by default spins idle workers:
 // on this 2-core machine under load that spinning took 65 % of a training iteration (perf), and
@@ -47,13 +28,14 @@ int main(int argc, char** argv) {
   prefer_passive_openmp(argv);
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
       std::string(argv[1]) == "help") {
-    print_help();
+    // `prism3d help --markdown`: docs/cli.md.
+    const bool markdown = argc == 3 && std::string(argv[1]) == "help" && std::string(argv[2]) == "--markdown";
+    std::fputs((markdown ? commands_markdown() : commands_help()).c_str(), stdout);
     return argc < 2 ? 2 : 0;
   }
   const std::string name = argv[1];
-  auto& cmds = command_registry();
-  auto it = std::find_if(cmds.begin(), cmds.end(), [&](const Command& c) { return c.name == name; });
-  if (it == cmds.end()) {
+  const Command* it = find_command(name);
+  if (!it) {
     std::fprintf(stderr, "prism3d: unknown command '%s' (see prism3d --help)\n", name.c_str());
     return 2;
   }

@@ -9,7 +9,10 @@ prism3d_add_tests(core/events prism3d_events)
 prism3d_add_tests(core/train prism3d_train)
 prism3d_add_tests(core/sfm prism3d_sfm)
 prism3d_add_tests(core/synth prism3d_synth)
-prism3d_add_tests(app prism3d_core)
+prism3d_add_tests(app prism3d_app)
+if(TARGET test_app)
+  add_dependencies(test_app prism3d)  # tests/app/cli_doc_test.cpp runs the executable
+endif()
 # End-to-end reliability (crash safety under SIGKILL, bad inputs through the CLI): they run the
 # real `prism3d` executable. The checkpoint reader is compiled in so that the test itself needs
 # only io (not the trainer and SfM libraries).

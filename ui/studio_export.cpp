@@ -9,7 +9,7 @@
 #include "ui/render/projection.hpp"
 #include "ui/scene/exposure_pose.hpp"
 #if defined(PRISM3D_HAVE_CPU_RASTERIZER)
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #endif
 
 namespace prism3d::ui {
@@ -45,7 +45,7 @@ render::Gaussians apply_crop(const render::Gaussians& g, const CropBox& box) {
 
 io::Image render_sharp_view(const render::Gaussians& g, int sh_degree, const render::Camera& cam) {
 #if defined(PRISM3D_HAVE_CPU_RASTERIZER)
-  const std::unique_ptr<render::Rasterizer> cpu = render::make_cpu_rasterizer(0);
+  const std::unique_ptr<render::Rasterizer> cpu = render::make_rasterizer(render::Backend::kCpu, 0);
   render::RenderOptions opt;
   opt.sh_degree = sh_degree;
   render::Render r = cpu->forward(g, cam, opt);

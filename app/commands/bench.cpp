@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "core/common/error.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 
 namespace prism3d::app {
 namespace {
@@ -137,13 +137,10 @@ int bench_raster(Args& a) {
   const int runs = a.get_int("runs", 20);
   const int batch_views = a.get_int("batch-views", 15);
   const int degree = a.get_int("sh-degree", 3);
-  const std::string isa = a.get_or("isa", "auto");
+  render::RasterizerOptions raster;
+  raster.cpu_isa = a.get_choice("isa", render::CpuIsa::kAuto);
   a.finish();
   if (runs < 1) throw UsageError("--runs must be >= 1");
-  render::CpuIsa isa_sel = render::CpuIsa::kAuto;
-  if (isa == "avx2") isa_sel = render::CpuIsa::kAvx2;
-  else if (isa == "avx512") isa_sel = render::CpuIsa::kAvx512;
-  else if (isa != "auto") throw UsageError("--isa must be auto, avx2 or avx512");
   for (const std::string& cnt : counts) {
     const int n = parse_count(cnt);
     const Gaussians g = room_scene(n, 12345);
@@ -154,7 +151,9 @@ int bench_raster(Args& a) {
       const Camera cam = bench_camera(w, h);
       for (const std::string& th : threads_list) {
         const int threads = std::stoi(th);
-        render::CpuRasterizer rast(threads, isa_sel);
+        raster.threads = threads;
+        const auto rasterizer = render::make_rasterizer(render::Backend::kCpu, raster);
+        render::Rasterizer& rast = *rasterizer;
         render::RenderOptions opt;
         opt.sh_degree = degree;
         opt.background = Eigen::Vector3f(0.1f, 0.2f, 0.3f);
@@ -201,7 +200,7 @@ int bench_raster(Args& a) {
             "\"forward_min_ms\":%.2f,\"forward_backward_min_ms\":%.2f,\"forward_backward_cpu_min_ms\":%.2f,"
             "\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
             "\"peak_rss_mb\":%.1f}\n",
-            w, h, n, threads, rast.uses_avx512() ? "avx512" : "avx2", degree, runs, median(fwd),
+            w, h, n, threads, rast.kernels().c_str(), degree, runs, median(fwd),
             median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd),
             minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
         std::fflush(stdout);
@@ -234,47 +233,49 @@ const std::map<std::string, std::function<int(Args&)>>& benches() {
 
 }  // namespace
 
-PRISM3D_COMMAND("bench", "benchmarks (raster, train, init, tracks); one JSON line per configuration",
-                 "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
-                 "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
-                 "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
-                 "                            [--isa auto|avx2|avx512]\n"
-                 "  Renders a fixed seeded room-like scene; prints median forward,\n"
-                 "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
-                 "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
-                 "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
-                 "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
-                 "  Seconds per training iteration (median, min) at each number of virtual views.\n"
-                 "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap]\n"
-                 "                            [--threads 2] [--max-side 640] [--resolution-retries 2]\n"
-                 "                            [--view-graph sequential|unordered] [--no-fine-refit]\n"
-                 "                            [--no-features] [--feature-weight 3] [--presmooth 1]\n"
-                 "                            [--heavy-pass paths|presmooth] [--heavy-presmooth 3]\n"
-                 "                            [--heavy-blur-error 0.5]\n"
-                 "                            [--focal F [--fix-focal]]\n"
-                 "                            [--gt-blur-paths | --blur-paths REL | --estimate-blur-paths]\n"
-                 "                            [--out DIR] [--verbose]\n"
-                 "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
-                 "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"
-                 "  With SCENE/gt/subframes.txt also the APE against each exposure's mean pose and\n"
-                 "  the floor (those mean poses against the mid-exposure GT).\n"
-                 "  --gt-blur-paths (diagnostic): builtin's flow between pairs blurred along each\n"
-                 "  other's true blur path (from gt/subframes.txt and the GT points); --blur-paths REL:\n"
-                 "  the same with the paths in SCENE/REL (lines NAME dx1 dy1 dx2 dy2 ..., full-res px).\n"
-                 "  --estimate-blur-paths: the same with paths estimated from the blurry images.\n"
-                 "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--tracks half,full] [--threads 2]\n"
-                 "                            [--max-side 640] [--feature-weight 3] [--presmooth 1]\n"
-                 "  The builtin SfM's tracks (--tracks, a list of: half, full: DIS flow to half or full\n"
-                 "  resolution; sift; half+sift; full+sift; model:DIR, the tracks of a COLMAP model of the\n"
-                 "  same images, e.g. COLMAP's own) against the GT poses\n"
-                 "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
-                 "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
-                 "  started at the GT poses (what the tracks alone make of the right answer).",
-                 [](Args& a) -> int {
-                   const std::string what = a.positional(0, "benchmark name");
-                   auto it = benches().find(what);
-                   if (it == benches().end()) throw UsageError("unknown benchmark '" + what + "'");
-                   return it->second(a);
-                 });
+int bench_command(Args& a) {
+  const std::string what = a.positional(0, "benchmark name");
+  auto it = benches().find(what);
+  if (it == benches().end()) throw UsageError("unknown benchmark '" + what + "'");
+  return it->second(a);
+}
+
+std::string bench_usage() {
+  return "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
+         "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
+         "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
+         "                            [--isa auto|avx2|avx512]\n"
+         "  Renders a fixed seeded room-like scene; prints median forward,\n"
+         "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
+         "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
+         "usage: prism3d bench train SCENE [--views 15,1] [--iters 30] [--warmup 5]\n"
+         "                            [--init gt-oracle] [--downsample 1] [--threads N]\n"
+         "  Seconds per training iteration (median, min) at each number of virtual views.\n"
+         "usage: prism3d bench init SCENE_L1 SCENE_L3 ... [--methods builtin,colmap]\n"
+         "                            [--threads 2] [--max-side 640] [--resolution-retries 2]\n"
+         "                            [--view-graph sequential|unordered] [--no-fine-refit]\n"
+         "                            [--no-features] [--feature-weight 3] [--presmooth 1]\n"
+         "                            [--heavy-pass paths|presmooth] [--heavy-presmooth 3]\n"
+         "                            [--heavy-blur-error 0.5]\n"
+         "                            [--focal F [--fix-focal]]\n"
+         "                            [--gt-blur-paths | --blur-paths REL | --estimate-blur-paths]\n"
+         "                            [--out DIR] [--verbose]\n"
+         "  Registered/total, points, mean track length, reprojection error, Sim(3) camera-centre\n"
+         "  RMSE / GT scene radius, mean/max rotation error, seconds; needs SCENE/gt/sparse.\n"
+         "  With SCENE/gt/subframes.txt also the APE against each exposure's mean pose and\n"
+         "  the floor (those mean poses against the mid-exposure GT).\n"
+         "  --gt-blur-paths (diagnostic): builtin's flow between pairs blurred along each\n"
+         "  other's true blur path (from gt/subframes.txt and the GT points); --blur-paths REL:\n"
+         "  the same with the paths in SCENE/REL (lines NAME dx1 dy1 dx2 dy2 ..., full-res px).\n"
+         "  --estimate-blur-paths: the same with paths estimated from the blurry images.\n"
+         "usage: prism3d bench tracks SCENE... [--gt mid|mean] [--tracks half,full] [--threads 2]\n"
+         "                            [--max-side 640] [--feature-weight 3] [--presmooth 1]\n"
+         "  The builtin SfM's tracks (--tracks, a list of: half, full: DIS flow to half or full\n"
+         "  resolution; sift; half+sift; full+sift; model:DIR, the tracks of a COLMAP model of the\n"
+         "  same images, e.g. COLMAP's own) against the GT poses\n"
+         "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
+         "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
+         "  started at the GT poses (what the tracks alone make of the right answer).";
+}
 
 }  // namespace prism3d::app

@@ -16,7 +16,7 @@ int bench_train(Args& a) {
   const std::string scene = a.positional(1, "SCENE");
   train::TrainConfig base;
   base.scene = scene;
-  base.init = a.get_or("init", "gt-oracle");
+  base.init = a.get_choice("init", train::InitSource::kGtOracle);
   base.downsample = a.get_int("downsample", 1);
   base.threads = a.get_int("threads", 0);
   const int iters = a.get_int("iters", 30);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/train_options.hpp"
 #include "core/common/error.hpp"
 #include "core/io/json.hpp"
@@ -68,7 +69,7 @@ int demo_main(Args& a) {
   // Oracle initialisation (gt/sparse poses + points, the paper's "*" rows): the builtin dense-flow
   // SfM does not yet register this small, strongly blurred scene reliably (see the README), and
   // a wrong start would hide what the blur model does. `--init builtin` runs it anyway.
-  tc.init = "gt-oracle";
+  tc.init = train::InitSource::kGtOracle;
   tc = parse_train_options(a, tc);
   a.finish();
 
@@ -81,8 +82,7 @@ int demo_main(Args& a) {
   run_training(tc, quiet);
   print_metrics(tc.out);
   // With a display and a studio build, open the finished run in the studio.
-  const auto& cmds = command_registry();
-  const bool have_view = std::any_of(cmds.begin(), cmds.end(), [](const Command& c) { return c.name == "view"; });
+  const bool have_view = find_command("view") != nullptr;
   if (!headless && std::getenv("DISPLAY") && have_view) {
     std::fprintf(stderr, "demo: opening the studio (close the window to finish)\n");
     const std::string cmd = "\"" + fs::read_symlink("/proc/self/exe").string() + "\" view \"" + tc.out + "\"";
@@ -91,11 +91,13 @@ int demo_main(Args& a) {
   return 0;
 }
 
-PRISM3D_COMMAND("demo", "synthesise a blurred scene, train PRISM3D on it, report the gain",
-                 "usage: prism3d demo [--out DIR] [--headless] [--preset room|object|forward] [--level L]\n"
-                 "                    [--views N] [--seed S] [train options, e.g. --iters N]\n"
-                 "Needs an X display for scene synthesis (VTK): scripts/demo.sh uses xvfb-run when there is none.",
-                 demo_main);
-
 }  // namespace
+
+int demo_command(Args& a) { return demo_main(a); }
+std::string demo_usage() {
+  return "usage: prism3d demo [--out DIR] [--headless] [--preset room|object|forward] [--level L]\n"
+         "                    [--views N] [--seed S] [train options, e.g. --iters N]\n"
+         "Needs an X display for scene synthesis (VTK): scripts/demo.sh uses xvfb-run when there is none.";
+}
+
 }  // namespace prism3d::app

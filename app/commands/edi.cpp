@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/edi_report.hpp"
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
@@ -51,15 +51,7 @@ int edi_main(Args& a) {
     opt.share_c = true;
   else if (c_arg != "auto")
     opt.c = parse_c(c_arg, "c");
-  const std::string energy = a.get_or("energy", "far");
-  if (energy == "far")
-    opt.energy = events::ContrastEnergyKind::kFarGradient;
-  else if (energy == "ncc")
-    opt.energy = events::ContrastEnergyKind::kEventCorrelation;
-  else if (energy == "edges")
-    opt.energy = events::ContrastEnergyKind::kEdgeAgreement;
-  else
-    throw UsageError("--energy: expected far, ncc or edges, got '" + energy + "'");
+  opt.energy = a.get_choice("energy", events::ContrastEnergyKind::kFarGradient);
   if (auto range = a.get("c-range")) {
     const auto comma = range->find(',');
     if (comma == std::string::npos) throw UsageError("--c-range expects LO,HI");
@@ -95,10 +87,9 @@ int edi_main(Args& a) {
   return 0;
 }
 
-// Registered without PRISM3D_COMMAND: with g++ 12 its documented braced form,
-// `PRISM3D_COMMAND({...})`, expands to `Command{{...}}`, which does not compile (reported).
-const CommandRegistrar edi_registrar(Command{"edi", "event-based deblurring of every image (pseudo-sharp images, EDI)",
-                                             kUsage, edi_main});
-
 }  // namespace
+
+int edi_command(Args& a) { return edi_main(a); }
+std::string edi_usage() { return kUsage; }
+
 }  // namespace prism3d::app

@@ -20,7 +20,7 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
   const bool binned = options.method == events::EdiMethod::kBinned;
   io::Json report = io::Json::object();
   report["scene"] = scene.string();
-  report["method"] = binned ? "binned" : "exact";
+  report["method"] = to_string(options.method);
   if (binned) report["bins"] = options.bins;
   report["c"] = options.c ? io::Json(*options.c) : io::Json(options.share_c ? "scene" : "auto");
   report["space"] = options.srgb ? "linear" : "display";
@@ -33,9 +33,7 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
     e["name"] = img.name;
     e["c"] = img.c;
     e["energy"] = img.energy;
-    e["energy_kind"] = img.energy_kind == events::ContrastEnergyKind::kFarGradient     ? "far"
-                       : img.energy_kind == events::ContrastEnergyKind::kEventCorrelation ? "ncc"
-                                                                                          : "edges";
+    e["energy_kind"] = to_string(img.energy_kind);
     e["events"] = static_cast<double>(img.events);
     e["exposure_s"] = img.exposure_s;
     if (std::isfinite(img.c)) cs.push_back(img.c);

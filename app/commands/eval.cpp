@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "core/common/error.hpp"
 #include "core/io/json.hpp"
 #include "core/train/evaluation.hpp"
@@ -38,11 +38,13 @@ int eval_main(Args& a) {
   return 0;
 }
 
-PRISM3D_COMMAND("eval", "recompute metrics.json of a run against the scene's gt/",
-                "usage: prism3d eval RUN [--scene SCENE] [--nvs-pose-steps N] [--threads N]\n"
-                "  Loads RUN/checkpoint.p3d (with RUN/sparse as the initial model), renders the\n"
-                "  deblurred (u = 0.5) and novel views, writes RUN/metrics.json and prints it.",
-                eval_main);
-
 }  // namespace
+
+int eval_command(Args& a) { return eval_main(a); }
+std::string eval_usage() {
+  return "usage: prism3d eval RUN [--scene SCENE] [--nvs-pose-steps N] [--threads N]\n"
+         "  Loads RUN/checkpoint.p3d (with RUN/sparse as the initial model), renders the\n"
+         "  deblurred (u = 0.5) and novel views, writes RUN/metrics.json and prints it.";
+}
+
 }  // namespace prism3d::app

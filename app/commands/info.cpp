@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "core/common/error.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/io/events.hpp"
@@ -189,15 +189,21 @@ Json summarize(const fs::path& path) {
 
 }  // namespace
 
-PRISM3D_COMMAND("info", "JSON summary of a scene, COLMAP model, PLY, events file or run",
-                 "usage: prism3d info PATH\n\n"
-                 "PATH is a scene folder (images/ ...), a COLMAP model folder, a 3DGS .ply, an events\n"
-                 "file (.h5 / .txt), or a training run folder (config.json, metrics.json).\n"
-                 "Prints one JSON object to stdout; exit 1 when PATH is missing or unreadable.",
-                 [](prism3d::app::Args& a) -> int {
-                   const std::string path = a.positional(0, "PATH");
-                   a.finish();
-                   const Json j = summarize(path);
-                   std::printf("%s\n", prism3d::io::dump_json(j, 2).c_str());
-                   return 0;
-                 });
+namespace prism3d::app {
+
+int info_command(Args& a) {
+  const std::string path = a.positional(0, "PATH");
+  a.finish();
+  const Json j = summarize(path);
+  std::printf("%s\n", prism3d::io::dump_json(j, 2).c_str());
+  return 0;
+}
+
+std::string info_usage() {
+  return "usage: prism3d info PATH\n\n"
+         "PATH is a scene folder (images/ ...), a COLMAP model folder, a 3DGS .ply, an events\n"
+         "file (.h5 / .txt), or a training run folder (config.json, metrics.json).\n"
+         "Prints one JSON object to stdout; exit 1 when PATH is missing or unreadable.";
+}
+
+}  // namespace prism3d::app

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/event_init.hpp"
 #include "core/common/error.hpp"
 #include "core/io/colmap_model.hpp"
@@ -108,43 +108,48 @@ int run_init(app::Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model",
-                 "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
-                 "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
-                 "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
-                 "           colmap    COLMAP 3.8 CLI on CPU (feature_extractor, matcher, mapper)\n"
-                 "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
-                 "                     intrinsics rescaled to the image size\n"
-                 "builtin options:\n"
-                 "  --view-graph sequential|unordered  name-order sequence (default) or photo set\n"
-                 "  --offsets 1,2,3     sequence pairs (k, k+d)\n"
-                 "  --max-side 640      working resolution (px)\n"
-                 "  --resolution-retries 2  while views stay unregistered, again at 3/4 the working\n"
-                 "                      side (kept only if it registers more views); 0: never\n"
-                 "  --no-fine-refit     keep the model of half-resolution flow (by default it is refit\n"
-                 "                      with full-resolution flow tracks, kept when they fit better)\n"
-                 "  --no-features       flow tracks only (by default SIFT tracks, matched on the pairs\n"
-                 "                      the flow trusts, are added)\n"
-                 "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
-                 "  --presmooth 1       Gaussian sigma (px at working resolution) of the grey images flow\n"
-                 "                      and SIFT see; 0: none\n"
-                 "  --heavy-blur-error 0.5  when the first model's mean reprojection error (working px)\n"
-                 "                      exceeds this (heavy blur), the reconstruction runs again, kept\n"
-                 "                      if it registers as many views: with --heavy-pass paths\n"
-                 "                      (default) on flow between pairs blurred along each other's\n"
-                 "                      estimated blur path; with --heavy-pass presmooth on images\n"
-                 "                      low-passed by --heavy-presmooth 3 (0: no heavy pass at all)\n"
-                 "  --estimate-blur-paths  blur-equalised flow from the first pass on (by default only\n"
-                 "                      the heavy pass uses it; worse at light blur, docs/results.md)\n"
-                 "  --grid 10           query grid spacing (px at working resolution)\n"
-                 "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
-                 "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"
-                 "  --fix-focal         do not refine the focal length\n"
-                 "  --camera pinhole|simple_radial\n"
-                 "colmap options: --colmap PATH (default /usr/bin/colmap) --sequential-matcher --keep-workspace\n"
-                 "events (PRISM3D-E):\n"
-                 "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
-                 "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
-                 + app::edi_options_help() +
-                 "common: --text (write text instead of binary) --threads N --quiet",
-                 run_init);
+namespace prism3d::app {
+
+int init_command(Args& a) { return run_init(a); }
+std::string init_usage() {
+  return "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
+         "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
+         "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
+         "           colmap    COLMAP 3.8 CLI on CPU (feature_extractor, matcher, mapper)\n"
+         "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
+         "                     intrinsics rescaled to the image size\n"
+         "builtin options:\n"
+         "  --view-graph sequential|unordered  name-order sequence (default) or photo set\n"
+         "  --offsets 1,2,3     sequence pairs (k, k+d)\n"
+         "  --max-side 640      working resolution (px)\n"
+         "  --resolution-retries 2  while views stay unregistered, again at 3/4 the working\n"
+         "                      side (kept only if it registers more views); 0: never\n"
+         "  --no-fine-refit     keep the model of half-resolution flow (by default it is refit\n"
+         "                      with full-resolution flow tracks, kept when they fit better)\n"
+         "  --no-features       flow tracks only (by default SIFT tracks, matched on the pairs\n"
+         "                      the flow trusts, are added)\n"
+         "  --feature-weight 3  weight of a SIFT observation (x a flow observation's)\n"
+         "  --presmooth 1       Gaussian sigma (px at working resolution) of the grey images flow\n"
+         "                      and SIFT see; 0: none\n"
+         "  --heavy-blur-error 0.5  when the first model's mean reprojection error (working px)\n"
+         "                      exceeds this (heavy blur), the reconstruction runs again, kept\n"
+         "                      if it registers as many views: with --heavy-pass paths\n"
+         "                      (default) on flow between pairs blurred along each other's\n"
+         "                      estimated blur path; with --heavy-pass presmooth on images\n"
+         "                      low-passed by --heavy-presmooth 3 (0: no heavy pass at all)\n"
+         "  --estimate-blur-paths  blur-equalised flow from the first pass on (by default only\n"
+         "                      the heavy pass uses it; worse at light blur, docs/results.md)\n"
+         "  --grid 10           query grid spacing (px at working resolution)\n"
+         "  --query-frames 0 (every frame)  --fb-threshold 1.0 (px)   --dis-preset 0|1|2\n"
+         "  --focal F           focal length in px (default: EXIF, else searched on the best pairs)\n"
+         "  --fix-focal         do not refine the focal length\n"
+         "  --camera pinhole|simple_radial\n"
+         "colmap options: --colmap PATH (default /usr/bin/colmap) --sequential-matcher --keep-workspace\n"
+         "events (PRISM3D-E):\n"
+         "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
+         "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
+         + app::edi_options_help() +
+         "common: --text (write text instead of binary) --threads N --quiet";
+}
+
+}  // namespace prism3d::app

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/colmap_model.hpp"
@@ -13,7 +13,7 @@
 #include "core/io/ply.hpp"
 #include "core/math/render_camera.hpp"
 #include "core/math/undistort.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 
 namespace prism3d::app {
 namespace {
@@ -52,6 +52,7 @@ int render_main(Args& a) {
   const std::string size = a.get_or("size", "");
   const int sh_degree = a.get_int("sh-degree", 3);
   const int threads = a.get_int("threads", 0);
+  const render::Backend backend = a.get_choice("backend", render::Backend::kCpu);
   const bool quiet = a.flag("quiet");
   a.finish();
   if (camera_dir.empty() || out_dir.empty()) throw UsageError("--camera and --out are required");
@@ -64,7 +65,7 @@ int render_main(Args& a) {
   const io::ColmapModel model = io::read_colmap_model(camera_dir);
   if (model.images.empty()) throw Error(camera_dir + ": the model has no images (no poses to render)");
   fs::create_directories(out_dir);
-  auto rast = render::make_cpu_rasterizer(threads);
+  auto rast = render::make_rasterizer(backend, threads);
   render::RenderOptions opt;
   opt.sh_degree = std::min(sh_degree, ply.sh_degree);
   Progress bar("render", static_cast<long>(model.images.size()), quiet);
@@ -94,12 +95,13 @@ int render_main(Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND("render", "render a run or 3DGS PLY at the poses of a COLMAP model",
-                "usage: prism3d render RUN|PLY --camera COLMAP_MODEL --out DIR [--size WxH]\n"
-                "                      [--sh-degree 3] [--threads N] [--quiet]\n"
-                "  Renders RUN/point_cloud.ply (or PLY) once per image of COLMAP_MODEL (cameras +\n"
-                "  images, bin or txt; distorted cameras through their undistorted pinhole) and\n"
-                "  writes DIR/<image name>.png. --size rescales the intrinsics.",
-                render_main);
+int render_command(Args& a) { return render_main(a); }
+std::string render_usage() {
+  return "usage: prism3d render RUN|PLY --camera COLMAP_MODEL --out DIR [--size WxH]\n"
+         "                      [--sh-degree 3] [--threads N] [--backend cpu] [--quiet]\n"
+         "  Renders RUN/point_cloud.ply (or PLY) once per image of COLMAP_MODEL (cameras +\n"
+         "  images, bin or txt; distorted cameras through their undistorted pinhole) and\n"
+         "  writes DIR/<image name>.png. --size rescales the intrinsics.";
+}
 
 }  // namespace prism3d::app

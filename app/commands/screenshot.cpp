@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/open_scene.hpp"
@@ -47,8 +47,8 @@ int run_screenshot(Args& a) {
   const int live = a.get_int("live-train", 0);
   train::TrainConfig tc;
   tc.iterations = 3000;
-  tc.init = "gt-oracle";
-  tc = parse_train_options(a, tc);
+  tc.init = train::InitSource::kGtOracle;
+  tc = parse_train_options(a, tc, {"backend"});
   tc.out = "";  // --out is the PNG here: a live capture writes no run folder
   a.finish();
   if (!out) throw UsageError("--out PNG is required");
@@ -99,19 +99,19 @@ int run_screenshot(Args& a) {
 
 }  // namespace
 
-// Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
-const CommandRegistrar kScreenshotCommand(Command{"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport",
-                 "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
-                 "         [--panel viewport|studio|exposure] [--size WxH] [--image NAME --u 0.5]\n"
-                 "         [--mode colour|depth|alpha|centres] [--quiet]\n"
-                 "         [--live-train ITER [train options, e.g. --iters N --init gt-oracle]]\n"
-                 "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
-                 "  training view at exposure time u. studio: the whole UI (default 1280x800).\n"
-                 "  exposure: the exposure scrubber and image strip alone (input, re-blurred,\n"
-                 "  sharp at u, GT, error) of --image (default: the first view).\n"
-                 "  --live-train ITER (SCENE folder, --panel studio): trains on the scene while\n"
-                 "  drawing the studio, saves the frame at iteration ITER (still training) and\n"
-                 "  prints the frame times measured meanwhile. Defaults: --init gt-oracle --iters 3000.",
-                 run_screenshot});
+int screenshot_command(Args& a) { return run_screenshot(a); }
+std::string screenshot_usage() {
+  return "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
+         "         [--panel viewport|studio|exposure] [--size WxH] [--image NAME --u 0.5]\n"
+         "         [--mode colour|depth|alpha|centres] [--quiet]\n"
+         "         [--live-train ITER [train options, e.g. --iters N --init gt-oracle]]\n"
+         "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
+         "  training view at exposure time u. studio: the whole UI (default 1280x800).\n"
+         "  exposure: the exposure scrubber and image strip alone (input, re-blurred,\n"
+         "  sharp at u, GT, error) of --image (default: the first view).\n"
+         "  --live-train ITER (SCENE folder, --panel studio): trains on the scene while\n"
+         "  drawing the studio, saves the frame at iteration ITER (still training) and\n"
+         "  prints the frame times measured meanwhile. Defaults: --init gt-oracle --iters 3000.";
+}
 
 }  // namespace prism3d::app

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "core/common/error.hpp"
 #include "core/synth/generator.hpp"
 
@@ -53,42 +53,46 @@ const char* kUsage =
     "--shake-rot in degrees over the whole burst (x1.8 on forward). Needs an X display: without one run under\n"
     "xvfb-run -a -s \"-screen 0 1280x800x24\" prism3d synth ...";
 
-// Unbraced: the braced form expands to Command{{...}}, which g++ 12 rejects.
-PRISM3D_COMMAND("synth", "benchmark scene generator: blur levels, events, ground truth", kUsage,
-                 [](prism3d::app::Args& a) -> int {
-                   prism3d::synth::SynthOptions o;
-                   o.events = a.flag("events");
-                   o.events_txt = a.flag("events-txt");
-                   const bool quiet = a.flag("quiet");
-                   a.flag("verbose");
-                   const auto out = a.get("out");
-                   o.preset = a.get_or("preset", "all");
-                   o.mesh = a.get_or("mesh", "");
-                   o.views = a.get_int("views", o.views);
-                   o.subframes = a.get_int("subframes", o.subframes);
-                   if (auto l = a.get("levels")) o.levels = parse_levels(*l);
-                   o.test_views = a.get_int("test-views", o.test_views);
-                   o.seed = static_cast<std::uint64_t>(a.get_int("seed", 0));
-                   if (auto s = a.get("size")) parse_size(*s, o.width, o.height);
-                   o.supersample = a.get_int("supersample", o.supersample);
-                   o.shake_trans = a.get_double("shake-trans", o.shake_trans);
-                   o.shake_rot_deg = a.get_double("shake-rot", o.shake_rot_deg);
-                   o.exposure_s = a.get_double("exposure", o.exposure_s);
-                   o.gap_s = a.get_double("gap", o.gap_s);
-                   o.points = a.get_int("points", o.points);
-                   o.esim.c_pos = a.get_double("c-pos", o.esim.c_pos);
-                   o.esim.c_neg = a.get_double("c-neg", o.esim.c_neg);
-                   a.get("threads");
-                   a.finish();
-                   if (!out) throw prism3d::app::UsageError("missing --out DIR");
-                   o.out = *out;
-                   if (!quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "synth %s\n", line.c_str()); };
-                   const auto reports = prism3d::synth::generate(o);
-                   for (const auto& r : reports)
-                     std::printf("%s: %zu level folders in %s, %.1f MB, %.1f s, %d renders, %zu events\n",
-                                 r.name.c_str(), r.folders.size(), o.out.string().c_str(), r.bytes / 1e6,
-                                 r.seconds, r.renders, r.events);
-                   return 0;
-                 });
-
 }  // namespace
+
+namespace prism3d::app {
+
+int synth_command(Args& a) {
+  prism3d::synth::SynthOptions o;
+  o.events = a.flag("events");
+  o.events_txt = a.flag("events-txt");
+  const bool quiet = a.flag("quiet");
+  a.flag("verbose");
+  const auto out = a.get("out");
+  o.preset = a.get_or("preset", "all");
+  o.mesh = a.get_or("mesh", "");
+  o.views = a.get_int("views", o.views);
+  o.subframes = a.get_int("subframes", o.subframes);
+  if (auto l = a.get("levels")) o.levels = parse_levels(*l);
+  o.test_views = a.get_int("test-views", o.test_views);
+  o.seed = static_cast<std::uint64_t>(a.get_int("seed", 0));
+  if (auto s = a.get("size")) parse_size(*s, o.width, o.height);
+  o.supersample = a.get_int("supersample", o.supersample);
+  o.shake_trans = a.get_double("shake-trans", o.shake_trans);
+  o.shake_rot_deg = a.get_double("shake-rot", o.shake_rot_deg);
+  o.exposure_s = a.get_double("exposure", o.exposure_s);
+  o.gap_s = a.get_double("gap", o.gap_s);
+  o.points = a.get_int("points", o.points);
+  o.esim.c_pos = a.get_double("c-pos", o.esim.c_pos);
+  o.esim.c_neg = a.get_double("c-neg", o.esim.c_neg);
+  a.get("threads");
+  a.finish();
+  if (!out) throw prism3d::app::UsageError("missing --out DIR");
+  o.out = *out;
+  if (!quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "synth %s\n", line.c_str()); };
+  const auto reports = prism3d::synth::generate(o);
+  for (const auto& r : reports)
+    std::printf("%s: %zu level folders in %s, %.1f MB, %.1f s, %d renders, %zu events\n",
+                r.name.c_str(), r.folders.size(), o.out.string().c_str(), r.bytes / 1e6,
+                r.seconds, r.renders, r.events);
+  return 0;
+}
+
+std::string synth_usage() { return kUsage; }
+
+}  // namespace prism3d::app

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/event_init.hpp"
 #include "app/commands/train_options.hpp"
 #include "core/io/colmap_model.hpp"
@@ -27,7 +27,7 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
   if (!quiet)
     std::fprintf(stderr, "train: %zu images, %zu initial Gaussians, %d iterations, %d virtual views (%s, %s)\n",
                  snap->trajectories.size(), snap->gaussians ? snap->gaussians->size() : size_t{0},
-                 cfg.iterations, cfg.virtual_views, cfg.traj.c_str(), cfg.densify.c_str());
+                 cfg.iterations, cfg.virtual_views, to_string(cfg.traj), to_string(cfg.densify));
   trainer.start();
   Progress bar("train", cfg.iterations, quiet);
   bool ceiling_said = false;
@@ -70,7 +70,7 @@ void prepare_events(train::TrainConfig& cfg, const events::EdiOptions& edi, bool
   double median_c = 0;
   if (cfg.events) {
     sfm::InitOptions so;
-    so.method = sfm::parse_init_method(cfg.init);
+    so.method = sfm::parse_init_method(to_string(cfg.init));
     so.quiet = quiet;
     const EventInitResult r = initialize_from_events(cfg.scene, work, so, edi);
     io::write_colmap_model_binary(r.init.model, work / "sparse");
@@ -107,8 +107,11 @@ int train_main(Args& a) {
   return run_training(cfg, quiet);
 }
 
-PRISM3D_COMMAND("train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)",
-                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help(), train_main);
-
 }  // namespace
+
+int train_command(Args& a) { return train_main(a); }
+std::string train_usage() {
+  return "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help();
+}
+
 }  // namespace prism3d::app

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <map>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/glfw_window.hpp"
@@ -158,7 +158,7 @@ int run_view(Args& a) {
   wo.start = a.flag("start");
   wo.frame_stats = a.flag("frame-stats");
   wo.viewport_budget_ms = a.get_double("viewport-budget", 40.0);
-  const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{});
+  const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{}, {"backend"});
   a.finish();
   Backend backend = parse_backend(backend_name);
   if (backend == Backend::kAuto) {
@@ -187,20 +187,20 @@ int run_view(Args& a) {
 
 }  // namespace
 
-// Registered directly: PRISM3D_COMMAND({...}) expands to Command{{...}}, which does not compile.
-const CommandRegistrar kViewCommand(Command{"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY",
-                 "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
-                 "         [--frames N] [--screenshot PNG] [--start] [--frame-stats] [--state-log FILE]\n"
-                 "         [train options for a SCENE folder, e.g. --init gt-oracle --iters N]\n"
-                 "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"
-                 "  --frames N closes after N frames (with --screenshot: saves the last one).\n"
-                 "  --start starts training at once; --frame-stats prints frame times (median,\n"
-                 "  p95) measured while training ran; --state-log FILE logs state changes and\n"
-                 "  control positions (for scripted input tests). Keys: Space start/pause/resume,\n"
-                 "  Left/Right exposure u -/+ 0.1, Escape quit.\n"
-                 "  --viewport-budget MS: the viewport lowers its resolution (to 1/4) to keep\n"
-                 "  its frames near MS while slow (40; 0: always full resolution).\n"
-                 "  egl|osmesa: renders N headless studio frames (a smoke test).",
-                 run_view});
+int view_command(Args& a) { return run_view(a); }
+std::string view_usage() {
+  return "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
+         "         [--frames N] [--screenshot PNG] [--start] [--frame-stats] [--state-log FILE]\n"
+         "         [train options for a SCENE folder, e.g. --init gt-oracle --iters N]\n"
+         "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"
+         "  --frames N closes after N frames (with --screenshot: saves the last one).\n"
+         "  --start starts training at once; --frame-stats prints frame times (median,\n"
+         "  p95) measured while training ran; --state-log FILE logs state changes and\n"
+         "  control positions (for scripted input tests). Keys: Space start/pause/resume,\n"
+         "  Left/Right exposure u -/+ 0.1, Escape quit.\n"
+         "  --viewport-budget MS: the viewport lowers its resolution (to 1/4) to keep\n"
+         "  its frames near MS while slow (40; 0: always full resolution).\n"
+         "  egl|osmesa: renders N headless studio frames (a smoke test).";
+}
 
 }  // namespace prism3d::app

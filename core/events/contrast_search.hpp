@@ -20,6 +20,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/common/enum_names.hpp"
 #include "core/events/binning.hpp"
 
 namespace prism3d::events {
@@ -45,6 +46,8 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s);
 
 enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient };
+PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kFarGradient, "far"},
+                   {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"})
 
 struct ContrastEnergyTerms {
   double tv = 0;         // mean |grad L| over valid pixels

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/events/binning.hpp"
+#include "core/common/enum_names.hpp"
 #include "core/events/contrast_search.hpp"
 #include "core/io/events.hpp"
 #include "core/io/colour.hpp"
@@ -28,6 +29,7 @@ enum class EdiMethod {
   kExact,   // E piecewise constant between each pixel's raw events, integrated exactly
   kBinned,  // E sampled at the bin boundaries (E2NeRF style, §10.2)
 };
+PRISM3D_ENUM_NAMES(EdiMethod, {EdiMethod::kExact, "exact"}, {EdiMethod::kBinned, "binned"})
 
 struct EdiOptions {
   EdiMethod method = EdiMethod::kExact;

@@ -74,17 +74,35 @@ void Trajectory::project_to_straight_motion() {
   }
 }
 
+TrajectoryKind trajectory_kind(std::string_view name) {
+  if (name == "cubic_bspline") return TrajectoryKind::kSpline;
+  try {
+    return from_string<TrajectoryKind>(name);
+  } catch (const Error& e) {
+    throw Error(std::string("trajectory kind: ") + e.what());
+  }
+}
+
+std::unique_ptr<Trajectory> make_trajectory(TrajectoryKind kind, int control_points, const Eigen::Matrix4d& T_wc_init,
+                                            bool recentre) {
+  switch (kind) {
+    case TrajectoryKind::kStatic:
+      return std::make_unique<StaticTrajectory>(T_wc_init);
+    case TrajectoryKind::kLinear:
+      return std::make_unique<LinearTrajectory>(T_wc_init, recentre);
+    case TrajectoryKind::kSpline:
+      return std::make_unique<CubicBsplineTrajectory>(T_wc_init, recentre);
+    case TrajectoryKind::kBezier:
+      break;
+  }
+  if (control_points < 1 || control_points > 64)
+    throw Error("trajectory 'bezier': control points must be in [1, 64], got " + std::to_string(control_points));
+  return std::make_unique<BezierTrajectory>(T_wc_init, control_points, recentre);
+}
+
 std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
                                             const Eigen::Matrix4d& T_wc_init, bool recentre) {
-  if (kind == "static") return std::make_unique<StaticTrajectory>(T_wc_init);
-  if (kind == "linear") return std::make_unique<LinearTrajectory>(T_wc_init, recentre);
-  if (kind == "spline" || kind == "cubic_bspline") return std::make_unique<CubicBsplineTrajectory>(T_wc_init, recentre);
-  if (kind == "bezier") {
-    if (control_points < 1 || control_points > 64)
-      throw Error("trajectory 'bezier': control points must be in [1, 64], got " + std::to_string(control_points));
-    return std::make_unique<BezierTrajectory>(T_wc_init, control_points, recentre);
-  }
-  throw Error("unknown trajectory kind '" + std::string(kind) + "' (expected static, linear, spline or bezier)");
+  return make_trajectory(trajectory_kind(kind), control_points, T_wc_init, recentre);
 }
 
 }  // namespace prism3d::math

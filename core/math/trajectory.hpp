@@ -9,9 +9,18 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/enum_names.hpp"
 #include "core/math/se3.hpp"
 
 namespace prism3d::math {
+
+// The exposure-trajectory models (--traj).
+enum class TrajectoryKind { kBezier, kSpline, kLinear, kStatic };
+PRISM3D_ENUM_NAMES(TrajectoryKind, {TrajectoryKind::kBezier, "bezier"}, {TrajectoryKind::kSpline, "spline"},
+                   {TrajectoryKind::kLinear, "linear"}, {TrajectoryKind::kStatic, "static"})
+// A TrajectoryKind name, or "cubic_bspline" (what Trajectory::kind() calls a spline); throws
+// prism3d::Error otherwise.
+TrajectoryKind trajectory_kind(std::string_view name);
 
 using PoseJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
@@ -63,9 +72,11 @@ class Trajectory {
   std::vector<double> params_;
 };
 
-// kind: "static" | "linear" | "spline" or "cubic_bspline" | "bezier". control_points is the number
-// of Bézier knots (M+1 ≥ 1, default 9); linear (2 knots), spline (4) and static (0) ignore it.
-// Throws prism3d::Error for an unknown kind or a bad knot count.
+// control_points is the number of Bézier knots (M+1 ≥ 1, default 9); linear (2 knots), spline (4)
+// and static (0) ignore it. Throws prism3d::Error for a bad knot count.
+std::unique_ptr<Trajectory> make_trajectory(TrajectoryKind kind, int control_points,
+                                            const Eigen::Matrix4d& T_wc_init, bool recentre = false);
+// The same by name (trajectory_kind); throws prism3d::Error for an unknown one.
 std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
                                             const Eigen::Matrix4d& T_wc_init, bool recentre = false);
 

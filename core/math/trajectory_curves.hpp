@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "core/math/se3.hpp"
+#include "core/math/trajectory.hpp"
 
 namespace prism3d::math {
 
@@ -77,12 +78,18 @@ template <class S> Mat4<S> bezier_delta(const S* params, int num_knots, double u
   return D;
 }
 
-// Δ(u) for a kind name as make_trajectory accepts it ("static", "linear", "cubic_bspline"/"spline",
-// "bezier"); an unknown kind gives the identity.
+// Δ(u) for a kind name as make_trajectory accepts it (trajectory_kind).
 template <class S> Mat4<S> trajectory_delta(std::string_view kind, const S* params, int num_knots, double u) {
-  if (kind == "linear") return linear_delta<S>(params, u);
-  if (kind == "cubic_bspline" || kind == "spline") return cubic_bspline_delta<S>(params, u);
-  if (kind == "bezier") return bezier_delta<S>(params, num_knots, u);
+  switch (trajectory_kind(kind)) {
+    case TrajectoryKind::kLinear:
+      return linear_delta<S>(params, u);
+    case TrajectoryKind::kSpline:
+      return cubic_bspline_delta<S>(params, u);
+    case TrajectoryKind::kBezier:
+      return bezier_delta<S>(params, num_knots, u);
+    case TrajectoryKind::kStatic:
+      break;
+  }
   return Mat4<S>::Identity();
 }
 

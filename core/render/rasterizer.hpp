@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/render/camera.hpp"
@@ -75,6 +76,9 @@ class Rasterizer {
   virtual BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
                                   const Render& fwd, const RenderGradIn& grad_in,
                                   GaussianGrads& grads, ScreenStats* stats = nullptr) = 0;
+
+  // Which kernels run, for benchmark reports (the CPU backend: "avx2" or "avx512").
+  virtual std::string kernels() const { return ""; }
 };
 
 }  // namespace prism3d::render

@@ -1,17 +1,6 @@
 #include "core/train/background.hpp"
 
-#include <string>
-
-#include "core/common/error.hpp"
-
 namespace prism3d::train {
-
-BackgroundMode parse_background_mode(std::string_view text) {
-  if (text == "random") return BackgroundMode::kRandom;
-  if (text == "black") return BackgroundMode::kBlack;
-  if (text == "white") return BackgroundMode::kWhite;
-  throw Error("option --bg: expected random, black or white, got '" + std::string(text) + "'");
-}
 
 Eigen::Vector3f training_background(BackgroundMode mode, Rng& rng) {
   switch (mode) {

@@ -2,16 +2,14 @@
 // Background colour used when compositing renders during training (METHOD §5: one random colour
 // per iteration, shared by all virtual views of that iteration; black at evaluation).
 #include <Eigen/Core>
-#include <string_view>
-
+#include "core/common/enum_names.hpp"
 #include "core/train/rng.hpp"
 
 namespace prism3d::train {
 
 enum class BackgroundMode { kRandom, kBlack, kWhite };
-
-// Parses "random" | "black" | "white" (the --bg option); throws prism3d::Error otherwise.
-BackgroundMode parse_background_mode(std::string_view text);
+PRISM3D_ENUM_NAMES(BackgroundMode, {BackgroundMode::kRandom, "random"}, {BackgroundMode::kBlack, "black"},
+                   {BackgroundMode::kWhite, "white"})
 
 // The colour for one training iteration. Only kRandom draws from `rng` (three uniforms in [0,1)).
 Eigen::Vector3f training_background(BackgroundMode mode, Rng& rng);

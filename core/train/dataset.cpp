@@ -132,38 +132,36 @@ io::Image downsample_image(const io::Image& image, int factor) {
   return out;
 }
 
-TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, int downsample,
+TrainDataset load_train_dataset(const fs::path& scene, InitSource init, int downsample,
                                 const fs::path& model_override, std::size_t max_image_bytes) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
   ds.scene = scene;
   ds.downsample = downsample;
-  ds.init_method = init;
+  ds.init_method = to_string(init);
 
   fs::path model_dir;
   bool have_model = false;
   if (!model_override.empty()) {
     model_dir = model_override;
-  } else if (init == "builtin" || init == "colmap") {
+  } else if (init == InitSource::kBuiltin || init == InitSource::kColmap) {
     // Robust initialisation runs here (dense-flow SfM, or COLMAP as the baseline); the result is
     // kept in RUN/sparse by the run outputs.
     sfm::InitOptions so;
-    so.method = init == "builtin" ? sfm::InitMethod::kBuiltin : sfm::InitMethod::kColmap;
+    so.method = init == InitSource::kBuiltin ? sfm::InitMethod::kBuiltin : sfm::InitMethod::kColmap;
     sfm::InitResult r = sfm::initialize(scene, so);
     ds.init_model = std::move(r.model);
     model_dir = scene / "images";
     have_model = true;
-  } else if (init == "import") {
+  } else if (init == InitSource::kImport) {
     model_dir = io::find_colmap_model_dir(scene);
     if (model_dir.empty())
       throw Error(scene.string() + ": --init import needs a COLMAP/VGGSfM model in sparse/0 or sparse/");
-  } else if (init == "gt-oracle") {
+  } else if (init == InitSource::kGtOracle) {
     model_dir = scene / "gt" / "sparse";
     if (!fs::is_directory(model_dir))
       throw Error(scene.string() + ": --init gt-oracle needs gt/sparse (ground-truth model)");
-  } else {
-    throw Error("--init: unknown method '" + init + "' (builtin | colmap | import | gt-oracle)");
   }
   if (!have_model) ds.init_model = io::read_colmap_model(model_dir);
   const auto& model = ds.init_model;
@@ -243,7 +241,7 @@ TrainDataset load_train_dataset(const fs::path& scene, const std::string& init, 
   // Ground truth, for evaluation only.
   fs::path gt_sparse = scene / "gt" / "sparse";
   if (fs::is_directory(gt_sparse)) {
-    io::ColmapModel gt = init == "gt-oracle" ? model : io::read_colmap_model(gt_sparse);
+    io::ColmapModel gt = init == InitSource::kGtOracle ? model : io::read_colmap_model(gt_sparse);
     std::map<std::string, const io::ColmapImage*> gt_by_name;
     for (const auto& [id, im] : gt.images) gt_by_name[im.name] = &im;
     ds.gt.has_poses = true;

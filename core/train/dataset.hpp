@@ -13,6 +13,7 @@
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
 #include "core/render/camera.hpp"
+#include "core/train/train_config.hpp"
 
 namespace prism3d::train {
 
@@ -45,13 +46,14 @@ struct TrainDataset {
   GroundTruth gt;
 };
 
-// init: "import" (SCENE/sparse[/0]) or "gt-oracle" (gt/sparse: the oracle baseline that reads
-// ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error naming the file.
+// init: builtin or colmap (run here), import (SCENE/sparse[/0]) or gt-oracle (gt/sparse: the oracle
+// baseline that reads ground-truth poses and points; the paper's "*" rows). Throws prism3d::Error
+// naming the file.
 // model_override: read the initial model from there instead of running `init` again (a resumed
 // or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
 // max_image_bytes > 0: the decoded training images (float RGB at the training resolution) must
 // fit, checked from the file headers before anything is decoded.
-TrainDataset load_train_dataset(const std::filesystem::path& scene, const std::string& init,
+TrainDataset load_train_dataset(const std::filesystem::path& scene, InitSource init,
                                 int downsample, const std::filesystem::path& model_override = {},
                                 std::size_t max_image_bytes = 0);
 

@@ -118,10 +118,10 @@ io::Json metrics_to_json(const Metrics& m, const TrainingSession& s, double rss)
   put(poses, "rot_err_aligned_deg", m.rot_err_aligned_deg);
   j["poses"] = poses;
   io::Json cfg = io::Json::object();
-  cfg["traj"] = s.config().traj;
-  cfg["densify"] = s.config().densify;
+  cfg["traj"] = to_string(s.config().traj);
+  cfg["densify"] = to_string(s.config().densify);
   cfg["virtual_views"] = s.config().virtual_views;
-  cfg["init"] = s.config().init;
+  cfg["init"] = to_string(s.config().init);
   cfg["events"] = s.config().events;
   j["config"] = cfg;
   io::Json per = io::Json::array();

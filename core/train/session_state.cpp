@@ -30,7 +30,7 @@ void TrainingSession::delete_gaussians(const std::vector<int>& indices) {
   deleted_.push_back(take_gaussian_rows(gaussians_, mask));
   if (deleted_.size() > kUndoDepth) deleted_.erase(deleted_.begin());
   adam_->remove_rows(mask);
-  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  if (config_.densify == Densify::kAdc) reset_screen_stats(screen_stats_, gaussians_.size());
   ++gaussians_version_;
 }
 
@@ -40,7 +40,7 @@ std::size_t TrainingSession::undo_delete() {
   deleted_.pop_back();
   append_gaussians(gaussians_, back);
   adam_->append_rows(back.size());
-  if (config_.densify == "adc") reset_screen_stats(screen_stats_, gaussians_.size());
+  if (config_.densify == Densify::kAdc) reset_screen_stats(screen_stats_, gaussians_.size());
   ++gaussians_version_;
   return back.size();
 }
@@ -62,17 +62,10 @@ void TrainingSession::reset_trajectory(int image) {
 }
 
 void TrainingSession::set_parameter(const std::string& name, double value) {
-  if (name == "pose_lr") {
-    config_.pose_lr = value;
-  } else if (name == "iterations") {
-    config_.iterations = std::max(iteration_, static_cast<int>(value));
-  } else if (name == "virtual_views") {
-    config_.virtual_views = std::max(1, static_cast<int>(value));
-  } else if (name == "sh_degree") {
-    config_.sh_degree = std::clamp(static_cast<int>(value), 0, 3);
-  } else {
-    throw Error("unknown trainer parameter '" + name + "' (pose_lr, iterations, virtual_views, sh_degree)");
-  }
+  const auto* option = find_live_option(train_options(), name);
+  if (!option)
+    throw Error("unknown trainer parameter '" + name + "' (" + live_option_names(train_options()) + ")");
+  option->live(config_, value, LiveContext{iteration_});
 }
 
 std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, bool include_gaussians) const {
@@ -149,15 +142,15 @@ void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
   a.i64["order"].assign(order_.begin(), order_.end());
   a.f64["seconds"] = {seconds_};
   a.bytes["rng"] = rng_.save_state();
-  a.bytes["traj_kind"] = config_.traj;
-  a.bytes["densify"] = config_.densify;
+  a.bytes["traj_kind"] = to_string(config_.traj);
+  a.bytes["densify"] = to_string(config_.densify);
   write_checkpoint(path, a);
 }
 
 void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   CheckpointArchive a = read_checkpoint(path);
   auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
-  if (a.get_bytes("traj_kind") != config_.traj || a.get_bytes("densify") != config_.densify)
+  if (a.get_bytes("traj_kind") != to_string(config_.traj) || a.get_bytes("densify") != to_string(config_.densify))
     fail("was written with --traj " + a.get_bytes("traj_kind") + " --densify " + a.get_bytes("densify") +
          "; resume with the same settings");
   const auto& state = a.get_i64("state");

@@ -9,6 +9,7 @@
 
 #include "core/render/camera.hpp"
 #include "core/render/gaussians.hpp"
+#include "core/train/train_config.hpp"
 
 namespace prism3d::train {
 
@@ -37,7 +38,8 @@ struct ImageTrajectory {
 struct TrainSettings {
   int iterations = 0, virtual_views = 0, control_points = 0, sh_degree = 0;
   double pose_lr = 0;
-  std::string traj, densify;
+  math::TrajectoryKind traj = math::TrajectoryKind::kBezier;
+  Densify densify = Densify::kMcmc;
 };
 
 struct Snapshot {

@@ -1,88 +1,75 @@
+// The training options table: one row per TrainConfig field (flag, config.json key, help, checks,
+// live setting). Rows are in config.json order; --help lists those with a flag in the same order.
 #include "core/train/train_config.hpp"
 
+#include <algorithm>
+
 #include "core/common/error.hpp"
+#include "core/io/option_json.hpp"
 
 namespace prism3d::train {
 
-namespace {
-template <class F>
-void field(const io::Json& j, const char* key, F&& assign) {
-  if (const io::Json* v = j.find(key)) {
-    try {
-      assign(*v);
-    } catch (const Error& e) {
-      throw Error(std::string("config key '") + key + "': " + e.what());
-    }
-  }
+const OptionTable<TrainConfig>& train_options() {
+  using C = TrainConfig;
+  static const OptionTable<C> rows = {
+      option("", "scene", &C::scene, "", "scene folder (the SCENE argument)"),
+      option("out", "out", &C::out, "RUN", "run folder (config.json, checkpoint.p3d, point_cloud.ply, metrics.json, ...)"),
+      option("iters", "iterations", &C::iterations, "N", "iterations")
+          .live_set([](C& c, double v, const LiveContext& at) { c.iterations = std::max(at.iteration, static_cast<int>(v)); }),
+      option("downsample", "downsample", &C::downsample, "F", "image downsampling factor"),
+      option("virtual-views", "virtual_views", &C::virtual_views, "N", "sharp renders averaged per blurry image")
+          .live_set([](C& c, double v, const LiveContext&) { c.virtual_views = std::max(1, static_cast<int>(v)); }),
+      option("traj", "traj", &C::traj, "KIND", "exposure trajectory"),
+      option("control-points", "control_points", &C::control_points, "N", "Bezier knots"),
+      option("recentre", "recentre", &C::recentre, "", "pin mid-exposure to the initial pose"),
+      option("densify", "densify", &C::densify, "KIND", "densification strategy"),
+      option("cap-max", "cap_max", &C::cap_max, "N", "MCMC Gaussian cap"),
+      option("min-init-points", "min_init_points", &C::min_init_points, "N",
+             "fill a sparser SfM cloud around its points up to N, 0: off")
+          .at_least(0, "(0: use the SfM cloud as it is)"),
+      option("max-gaussians", "max_gaussians", &C::max_gaussians, "N",
+             "memory ceiling for any densifier, ADC included, 0: none")
+          .at_least(0, "(0: no ceiling)"),
+      option("max-image-mb", "max_image_mb", &C::max_image_mb, "MB",
+             "refuse training images that decode to more than MB, 0: none")
+          .at_least(0, "(0: no limit)"),
+      option("init", "init", &C::init, "METHOD",
+             "where the initial poses and points come from"),
+      option("events", "events", &C::events, "",
+             "PRISM3D-E: initialize from EDI images of events/ (in RUN/edi/), train on the blurry ones"),
+      option("event-loss", "event_loss", &C::event_loss, "",
+             "add the event term (log change between virtual views vs c x events)"),
+      option("event-c", "event_c", &C::event_c, "C", "the event term's threshold, 0: the median EDI estimate")
+          .at_least(0),
+      option("event-weight", "event_weight", &C::event_weight, "W", "the event term's weight").at_least(0),
+      option("", "init_model", &C::init_model, "",
+             "COLMAP model used instead of running init (--events: the one from the EDI images)"),
+      option("sh-degree", "sh_degree", &C::sh_degree, "D", "spherical-harmonics degree, 0..3")
+          .live_set([](C& c, double v, const LiveContext&) { c.sh_degree = std::clamp(static_cast<int>(v), 0, 3); }),
+      option("seed", "seed", &C::seed, "S", "RNG seed"),
+      option("threads", "threads", &C::threads, "N", "rasterizer threads, 0: all cores"),
+      option("checkpoint-every", "checkpoint_every", &C::checkpoint_every, "N", "checkpoint period"),
+      option("eval-every", "eval_every", &C::eval_every, "N",
+             "append deblur/novel PSNR to RUN/eval.csv every N iterations, 0: off"),
+      option("", "publish_every", &C::publish_every, "", "snapshot period in iterations"),
+      option("pose-lr", "pose_lr", &C::pose_lr, "LR", "trajectory Adam lr, decays x0.01")
+          .live_set([](C& c, double v, const LiveContext&) { c.pose_lr = v; }),
+      option("straight-warmup", "straight_warmup", &C::straight_warmup, "F",
+             "keep exposure curves straight for this fraction of the run")
+          .within(0, 1),
+      option("nvs-pose-steps", "nvs_pose_steps", &C::nvs_pose_steps, "N", "test-pose refinement steps at evaluation"),
+      option("bg", "bg", &C::bg, "MODE", "training background"),
+      option("resume", "", &C::resume, "RUN", "continue RUN from its checkpoint (same settings)"),
+  };
+  return rows;
 }
-}  // namespace
 
-io::Json config_to_json(const TrainConfig& c) {
-  io::Json j = io::Json::object();
-  j["scene"] = c.scene;
-  j["out"] = c.out;
-  j["iterations"] = c.iterations;
-  j["downsample"] = c.downsample;
-  j["virtual_views"] = c.virtual_views;
-  j["traj"] = c.traj;
-  j["control_points"] = c.control_points;
-  j["recentre"] = c.recentre;
-  j["densify"] = c.densify;
-  j["cap_max"] = c.cap_max;
-  j["min_init_points"] = c.min_init_points;
-  j["max_gaussians"] = c.max_gaussians;
-  j["max_image_mb"] = c.max_image_mb;
-  j["init"] = c.init;
-  j["events"] = c.events;
-  j["event_loss"] = c.event_loss;
-  j["event_c"] = c.event_c;
-  j["event_weight"] = c.event_weight;
-  j["init_model"] = c.init_model;
-  j["sh_degree"] = c.sh_degree;
-  j["seed"] = static_cast<double>(c.seed);
-  j["threads"] = c.threads;
-  j["checkpoint_every"] = c.checkpoint_every;
-  j["eval_every"] = c.eval_every;
-  j["publish_every"] = c.publish_every;
-  j["pose_lr"] = c.pose_lr;
-  j["straight_warmup"] = c.straight_warmup;
-  j["nvs_pose_steps"] = c.nvs_pose_steps;
-  j["bg"] = c.bg;
-  return j;
-}
+io::Json config_to_json(const TrainConfig& c) { return io::options_to_json(train_options(), c); }
 
 TrainConfig config_from_json(const io::Json& j) {
   TrainConfig c;
   if (!j.is_object()) throw Error("config is not a JSON object");
-  field(j, "scene", [&](const io::Json& v) { c.scene = v.as_string(); });
-  field(j, "out", [&](const io::Json& v) { c.out = v.as_string(); });
-  field(j, "iterations", [&](const io::Json& v) { c.iterations = static_cast<int>(v.as_int()); });
-  field(j, "downsample", [&](const io::Json& v) { c.downsample = static_cast<int>(v.as_int()); });
-  field(j, "virtual_views", [&](const io::Json& v) { c.virtual_views = static_cast<int>(v.as_int()); });
-  field(j, "traj", [&](const io::Json& v) { c.traj = v.as_string(); });
-  field(j, "control_points", [&](const io::Json& v) { c.control_points = static_cast<int>(v.as_int()); });
-  field(j, "recentre", [&](const io::Json& v) { c.recentre = v.as_bool(); });
-  field(j, "densify", [&](const io::Json& v) { c.densify = v.as_string(); });
-  field(j, "cap_max", [&](const io::Json& v) { c.cap_max = static_cast<int>(v.as_int()); });
-  field(j, "min_init_points", [&](const io::Json& v) { c.min_init_points = static_cast<int>(v.as_int()); });
-  field(j, "max_gaussians", [&](const io::Json& v) { c.max_gaussians = static_cast<int>(v.as_int()); });
-  field(j, "max_image_mb", [&](const io::Json& v) { c.max_image_mb = static_cast<int>(v.as_int()); });
-  field(j, "init", [&](const io::Json& v) { c.init = v.as_string(); });
-  field(j, "events", [&](const io::Json& v) { c.events = v.as_bool(); });
-  field(j, "event_loss", [&](const io::Json& v) { c.event_loss = v.as_bool(); });
-  field(j, "event_c", [&](const io::Json& v) { c.event_c = v.as_number(); });
-  field(j, "event_weight", [&](const io::Json& v) { c.event_weight = v.as_number(); });
-  field(j, "init_model", [&](const io::Json& v) { c.init_model = v.as_string(); });
-  field(j, "sh_degree", [&](const io::Json& v) { c.sh_degree = static_cast<int>(v.as_int()); });
-  field(j, "seed", [&](const io::Json& v) { c.seed = static_cast<std::uint64_t>(v.as_int()); });
-  field(j, "threads", [&](const io::Json& v) { c.threads = static_cast<int>(v.as_int()); });
-  field(j, "checkpoint_every", [&](const io::Json& v) { c.checkpoint_every = static_cast<int>(v.as_int()); });
-  field(j, "eval_every", [&](const io::Json& v) { c.eval_every = static_cast<int>(v.as_int()); });
-  field(j, "publish_every", [&](const io::Json& v) { c.publish_every = static_cast<int>(v.as_int()); });
-  field(j, "pose_lr", [&](const io::Json& v) { c.pose_lr = v.as_number(); });
-  field(j, "straight_warmup", [&](const io::Json& v) { c.straight_warmup = v.as_number(); });
-  field(j, "nvs_pose_steps", [&](const io::Json& v) { c.nvs_pose_steps = static_cast<int>(v.as_int()); });
-  field(j, "bg", [&](const io::Json& v) { c.bg = v.as_string(); });
+  io::options_from_json(train_options(), j, c);
   return c;
 }
 

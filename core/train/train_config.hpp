@@ -1,47 +1,67 @@
 #pragma once
-// Every parameter of a training run (written to RUN/config.json; defaults from METHOD.md "Decisions").
+// Every parameter of a training run. Each field is declared here once and described once, by its
+// row in train_options() (train_config.cpp): that row is its command-line flag, its --help line,
+// its config.json key and, for a few, its live setting in the studio (docs/cli.md).
 #include <cstdint>
 #include <string>
 
+#include "core/common/enum_names.hpp"
+#include "core/common/option_table.hpp"
+#include "core/math/trajectory.hpp"
+#include "core/render/rasterizer_factory.hpp"
+#include "core/train/background.hpp"
+
 namespace prism3d::train {
 
+// Densification strategy.
+enum class Densify { kMcmc, kAdc };
+PRISM3D_ENUM_NAMES(Densify, {Densify::kMcmc, "mcmc"}, {Densify::kAdc, "adc"})
+
+// Where the initial poses and points come from: the dense-flow SfM, COLMAP (baseline), a model in
+// SCENE/sparse, or gt/sparse (the oracle baseline, the paper's "*" rows).
+enum class InitSource { kBuiltin, kColmap, kImport, kGtOracle };
+PRISM3D_ENUM_NAMES(InitSource, {InitSource::kBuiltin, "builtin"}, {InitSource::kColmap, "colmap"},
+                   {InitSource::kImport, "import"}, {InitSource::kGtOracle, "gt-oracle"})
+
 struct TrainConfig {
-  std::string scene;              // scene folder
-  std::string out;                // run folder ("" = no outputs, e.g. studio sessions)
+  std::string scene;
+  std::string out;
   int iterations = 7000;
   int downsample = 2;
   int virtual_views = 15;
-  std::string traj = "bezier";    // bezier | spline | linear | static
+  math::TrajectoryKind traj = math::TrajectoryKind::kBezier;
   int control_points = 9;
   bool recentre = false;
-  std::string densify = "mcmc";   // mcmc | adc
+  Densify densify = Densify::kMcmc;
   int cap_max = 250000;
-  int min_init_points = 4000;     // a sparser SfM cloud is filled around its points (0: off)
-  int max_gaussians = 0;          // hard ceiling for any strategy, incl. ADC (0: none)
-  int max_image_mb = 0;           // decoded training images above this are an error (0: none)
-  std::string init = "builtin";   // builtin | colmap | import | gt-oracle
+  int min_init_points = 4000;
+  int max_gaussians = 0;
+  int max_image_mb = 0;
+  InitSource init = InitSource::kBuiltin;
   bool events = false;
   bool event_loss = false;
-  double event_c = 0;             // --event-loss threshold (0: none; the app sets the EDI estimate)
-  double event_weight = 0.1;      // --event-weight
-  std::string init_model;         // COLMAP model dir used instead of running `init` (--events: the
-                                  // model initialized from the EDI images)
+  double event_c = 0;
+  double event_weight = 0.1;
+  std::string init_model;
   int sh_degree = 3;
   std::uint64_t seed = 0;
-  int threads = 0;                // 0 = all cores
+  int threads = 0;
   int checkpoint_every = 1000;
   int eval_every = 0;
-  int publish_every = 10;         // snapshot period in iterations
+  int publish_every = 10;
   // 5e-3, not BAD-Gaussians' 1e-3: their single Adam over all images' knots keeps moving an
   // image's knots with momentum on the iterations that do not visit it (about 7x the step per
   // visit with 20 images); ours steps an image only when it is visited. Measured on the strong-
   // shake room at level 7, 3k its: deblur +2.15 dB over the input at 1e-3, +3.59 dB at 5e-3.
   double pose_lr = 5e-3;
-  double straight_warmup = 0.25;   // fraction of the run with exposure curves kept straight
+  double straight_warmup = 0.25;
   int nvs_pose_steps = 200;
-  std::string bg = "random";      // random | black | white
-  std::string resume;             // run folder to resume from
+  BackgroundMode bg = BackgroundMode::kRandom;
+  std::string resume;
 };
+
+// The rows, in config.json order.
+const OptionTable<TrainConfig>& train_options();
 
 }  // namespace prism3d::train
 

@@ -7,7 +7,7 @@
 
 #include "core/common/error.hpp"
 #include "core/eval/image_metrics.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/train/adc.hpp"
 #include "core/train/blur_model.hpp"
 #include "core/train/event_loss.hpp"
@@ -72,9 +72,7 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
   if (config_.iterations < 0) throw Error("--iters must be >= 0");
   if (config_.virtual_views < 1) throw Error("--virtual-views must be >= 1");
   if (config_.sh_degree < 0 || config_.sh_degree > 3) throw Error("--sh-degree must be 0..3");
-  if (config_.densify != "mcmc" && config_.densify != "adc")
-    throw Error("--densify: unknown strategy '" + config_.densify + "' (mcmc | adc)");
-  bg_mode_ = parse_background_mode(config_.bg);
+  bg_mode_ = config_.bg;
   std::vector<Eigen::Vector3d> centres;
   for (const auto& v : dataset_.views) centres.push_back(v.T_wc_init.block<3, 1>(0, 3));
   scene_scale_ = scene_scale(centres);
@@ -93,7 +91,7 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
 TrainingSession::~TrainingSession() = default;
 
 void TrainingSession::init_fresh() {
-  const bool mcmc = config_.densify == "mcmc";
+  const bool mcmc = config_.densify == Densify::kMcmc;
   InitOptions io;
   io.init_opacity = mcmc ? 0.5f : 0.1f;  // gsplat MCMC preset vs classic 3DGS
   io.init_scale = mcmc ? 0.1f : 1.0f;
@@ -131,7 +129,7 @@ void TrainingSession::init_common() {
     traj_adam_.emplace_back(6, c);
     traj_adam_.back().resize_rows(t->num_params() / 6);
   }
-  if (config_.densify == "mcmc") {
+  if (config_.densify == Densify::kMcmc) {
     McmcOptions o;
     o.cap_max = growth_ceiling();
     // PRISM3D's window (METHOD "Decisions"): refine in (500, T-1000), noise until T-500 for the
@@ -147,7 +145,7 @@ void TrainingSession::init_common() {
     strategy_ = std::make_unique<AdcStrategy>(o);
     reset_screen_stats(screen_stats_, gaussians_.size());
   }
-  rasterizer_ = render::make_cpu_rasterizer(config_.threads);
+  rasterizer_ = render::make_rasterizer(render::Backend::kCpu, config_.threads);
   image_loss_.assign(dataset_.views.size(), 0.0f);
 }
 
@@ -212,8 +210,8 @@ IterationStats TrainingSession::run_iteration() {
   grads_.resize(gaussians_.size());
   grads_.set_zero();
   double total = loss.value;
-  if (config_.densify == "mcmc") total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
-  render::ScreenStats* stats = config_.densify == "adc" ? &screen_stats_ : nullptr;
+  if (config_.densify == Densify::kMcmc) total += add_mcmc_regularisers(gaussians_, kOpacityReg, kScaleReg, grads_).value;
+  render::ScreenStats* stats = config_.densify == Densify::kAdc ? &screen_stats_ : nullptr;
   std::vector<std::vector<float>> event_grads;
   if (!event_targets_.empty()) {  // --event-loss (PRISM3D-E ablation)
     std::vector<const float*> renders;

@@ -21,7 +21,7 @@
 
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/render/gaussians.hpp"
 
 namespace prism3d::reliability {
@@ -105,7 +105,7 @@ inline io::ColmapModel make_tiny_scene(const fs::path& scene, int views = 3, int
   cam.params = {40.0, 40.0, width / 2.0, height / 2.0};
   m.cameras[1] = cam;
   fs::create_directories(scene / "images");
-  auto rast = render::make_cpu_rasterizer(1);
+  auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   for (int v = 0; v < views; ++v) {
     io::Image img;
     img.width = width;

@@ -18,7 +18,7 @@
 #include "ui/render/projection.hpp"
 #include "core/io/atomic_file.hpp"
 #if defined(PRISM3D_HAVE_CPU_RASTERIZER)
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #endif
 
 namespace prism3d::ui::test {
@@ -87,14 +87,14 @@ TEST_P(StudioTest, SplatsMatchCpuRasterizer) {
   const io::Image gl_img = render_gaussians(g, cam, style, true);
   render::RenderOptions opt;
   opt.sh_degree = 3;
-  const auto cpu = render::make_cpu_rasterizer(1);
+  const auto cpu = render::make_rasterizer(render::Backend::kCpu, 1);
   const render::Render r = cpu->forward(g, cam, opt);
   io::Image ref;
   ref.width = r.width;
   ref.height = r.height;
   ref.data = r.color;
   const ImageDiff d = compare(gl_img, ref);
-  std::printf("GL vs make_cpu_rasterizer: mean %.5f p99 %.5f max %.5f\n", d.mean_abs, d.p99, d.max_abs);
+  std::printf("GL vs the CPU rasterizer: mean %.5f p99 %.5f max %.5f\n", d.mean_abs, d.p99, d.max_abs);
   EXPECT_LT(d.mean_abs, 1.0 / 255);
   EXPECT_LT(d.p99, 4.0 / 255);
 }

@@ -22,7 +22,7 @@ namespace {
 void draw_settings(SceneSource& source, const train::Snapshot& snap) {
   if (!source.trainable() || !ImGui::CollapsingHeader("Settings")) return;
   const train::TrainSettings& s = snap.settings;
-  ImGui::Text("%s trajectory, %d knots, %s", s.traj.c_str(), s.control_points, s.densify.c_str());
+  ImGui::Text("%s trajectory, %d knots, %s", to_string(s.traj), s.control_points, to_string(s.densify));
   constexpr ImGuiInputTextFlags kEnter = ImGuiInputTextFlags_EnterReturnsTrue;
   ImGui::SetNextItemWidth(plot_width(110.0f));
   int iterations = s.iterations;

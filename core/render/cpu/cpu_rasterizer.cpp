@@ -38,10 +38,6 @@ CpuRasterizer::CpuRasterizer(int threads, CpuIsa isa)
       avx512_(isa != CpuIsa::kAvx2 && cpu_has_avx512()),
       pool_(std::make_shared<FramePool>()) {}
 
-std::unique_ptr<Rasterizer> make_cpu_rasterizer(int threads) {
-  return std::make_unique<CpuRasterizer>(threads);
-}
-
 namespace {
 
 using cpu::CpuFrame;

@@ -7,10 +7,9 @@
 #include <vector>
 
 #include "core/render/rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 
 namespace prism3d::render {
-
-enum class CpuIsa { kAuto, kAvx2, kAvx512 };
 
 class CpuRasterizer final : public Rasterizer {
  public:
@@ -24,6 +23,8 @@ class CpuRasterizer final : public Rasterizer {
                           const Render& fwd, const RenderGradIn& grad_in, GaussianGrads& grads,
                           ScreenStats* stats = nullptr) override;
 
+  std::string kernels() const override { return avx512_ ? "avx512" : "avx2"; }
+
   int threads() const { return threads_; }
   bool uses_avx512() const { return avx512_; }
 
@@ -36,8 +37,6 @@ class CpuRasterizer final : public Rasterizer {
   std::vector<float> slots_;         // backward scratch
   std::vector<double> tile_bg_;
 };
-
-std::unique_ptr<Rasterizer> make_cpu_rasterizer(int threads);
 
 // Whether this CPU can run the AVX-512 kernels.
 bool cpu_has_avx512();

@@ -64,7 +64,7 @@ TEST(TrainDataset, LoadsImportedModelAndDownsamples) {
   TempScene s;
   for (const char* n : {"b.png", "a.png", "c.png"}) io::write_image(s.dir / "images" / n, gradient(40, 30));
   io::write_colmap_model_text(model_for({"a.png", "b.png"}, 40, 30), s.dir / "sparse" / "0");
-  auto ds = train::load_train_dataset(s.dir, "import", 2);
+  auto ds = train::load_train_dataset(s.dir, train::InitSource::kImport, 2);
   ASSERT_EQ(ds.views.size(), 2u);  // c.png is not registered: not trained on
   EXPECT_EQ(ds.views[0].name, "a.png");
   EXPECT_EQ(ds.camera.width, 20);
@@ -82,10 +82,10 @@ TEST(TrainDataset, ImageMemoryLimitIsAClearError) {
   for (const char* n : {"a.png", "b.png"}) io::write_image(s.dir / "images" / n, gradient(40, 30));
   io::write_colmap_model_text(model_for({"a.png", "b.png"}, 40, 30), s.dir / "sparse" / "0");
   // 2 images x 40x30 x 3 floats = 28800 bytes at downsample 1, 7200 at 2.
-  EXPECT_NO_THROW(train::load_train_dataset(s.dir, "import", 1, {}, 28800));
-  EXPECT_NO_THROW(train::load_train_dataset(s.dir, "import", 2, {}, 7200));
+  EXPECT_NO_THROW(train::load_train_dataset(s.dir, train::InitSource::kImport, 1, {}, 28800));
+  EXPECT_NO_THROW(train::load_train_dataset(s.dir, train::InitSource::kImport, 2, {}, 7200));
   try {
-    train::load_train_dataset(s.dir, "import", 1, {}, 28799);
+    train::load_train_dataset(s.dir, train::InitSource::kImport, 1, {}, 28799);
     FAIL();
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -99,23 +99,23 @@ TEST(TrainDataset, ErrorsNameTheProblem) {
   TempScene s;
   io::write_image(s.dir / "images" / "a.png", gradient(40, 30));
   try {
-    train::load_train_dataset(s.dir, "import", 1);
+    train::load_train_dataset(s.dir, train::InitSource::kImport, 1);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sparse"), std::string::npos) << e.what();
   }
   io::write_colmap_model_text(model_for({"a.png"}, 64, 48), s.dir / "sparse");
   try {
-    train::load_train_dataset(s.dir, "import", 1);
+    train::load_train_dataset(s.dir, train::InitSource::kImport, 1);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("a.png"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("64x48"), std::string::npos) << e.what();
   }
   io::write_colmap_model_text(model_for({"zzz.png"}, 40, 30), s.dir / "sparse");
-  EXPECT_THROW(train::load_train_dataset(s.dir, "import", 1), Error);
-  EXPECT_THROW(train::load_train_dataset(s.dir / "nope", "import", 1), Error);
-  EXPECT_THROW(train::load_train_dataset(s.dir, "magic", 1), Error);
+  EXPECT_THROW(train::load_train_dataset(s.dir, train::InitSource::kImport, 1), Error);
+  EXPECT_THROW(train::load_train_dataset(s.dir / "nope", train::InitSource::kImport, 1), Error);
+  EXPECT_THROW(from_string<train::InitSource>("magic"), Error);  // an unknown --init never reaches the loader
 }
 
 // A SIMPLE_RADIAL model (what COLMAP's mapper estimates) is trained on undistorted images: pixel
@@ -147,7 +147,7 @@ TEST(TrainDataset, DistortedCameraImagesAreUndistorted) {
   m.cameras[1].model = math::CameraModel::kSimpleRadial;
   m.cameras[1].params = {f, cx, cy, k};
   io::write_colmap_model_text(m, s.dir / "sparse" / "0");
-  const auto ds = train::load_train_dataset(s.dir, "import", 1);
+  const auto ds = train::load_train_dataset(s.dir, train::InitSource::kImport, 1);
   ASSERT_EQ(ds.views.size(), 2u);
   EXPECT_DOUBLE_EQ(ds.camera.fx, f);
   EXPECT_DOUBLE_EQ(ds.camera.fy, f);

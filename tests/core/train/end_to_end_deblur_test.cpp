@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/eval/image_metrics.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/train/dataset.hpp"
 #include "core/train/init_gaussians.hpp"
 #include "core/train/training_session.hpp"
@@ -41,7 +41,7 @@ BlurScene make_scene() {
                    static_cast<std::uint8_t>(128 + 125 * U(rng))});
   }
   const render::Gaussians truth = gaussians_from_points(pts, rgb, {0.9f, 0.5f});
-  auto rast = render::make_cpu_rasterizer(1);
+  auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   for (int v = 0; v < kViews; ++v) {
     TrainView tv;
     tv.name = "v" + std::to_string(v) + ".png";
@@ -81,7 +81,7 @@ TEST(EndToEnd, DeblurredMidExposureBeatsTheBlurryInput) {
   c.seed = 2;
   c.cap_max = 1500;
   c.sh_degree = 0;
-  c.bg = "black";  // the truth is rendered over black
+  c.bg = train::BackgroundMode::kBlack;  // the truth is rendered over black
   c.pose_lr = 2e-3;
   TrainingSession session(c, scene.dataset);
   for (int i = 0; i < c.iterations; ++i) session.run_iteration();

@@ -69,9 +69,9 @@ TEST(Background, RandomIsUniformInUnitCubeAndSeeded) {
   }
   EXPECT_EQ(training_background(BackgroundMode::kBlack, a), Eigen::Vector3f::Zero());
   EXPECT_EQ(training_background(BackgroundMode::kWhite, a), Eigen::Vector3f::Ones());
-  EXPECT_EQ(parse_background_mode("random"), BackgroundMode::kRandom);
-  EXPECT_EQ(parse_background_mode("white"), BackgroundMode::kWhite);
-  EXPECT_THROW(parse_background_mode("grey"), prism3d::Error);
+  EXPECT_EQ(from_string<BackgroundMode>("random"), BackgroundMode::kRandom);
+  EXPECT_EQ(from_string<BackgroundMode>("white"), BackgroundMode::kWhite);
+  EXPECT_THROW(from_string<BackgroundMode>("grey"), prism3d::Error);
 }
 
 }  // namespace

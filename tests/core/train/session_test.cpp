@@ -31,8 +31,8 @@ TEST(TrainingSession, LossDecreasesOnABlurryScene) {
 TEST(TrainingSession, MaxGaussiansIsAHardCeiling) {
   const std::size_t n0 = TrainingSession(fixtures::tiny_config(), fixtures::make_tiny_dataset()).gaussians().size();
   ASSERT_GE(n0, 4u);
-  for (const char* densify : {"mcmc", "adc"}) {
-    SCOPED_TRACE(densify);
+  for (Densify densify : {Densify::kMcmc, Densify::kAdc}) {
+    SCOPED_TRACE(to_string(densify));
     auto cfg = fixtures::tiny_config();
     cfg.densify = densify;
     cfg.iterations = 40;
@@ -43,7 +43,7 @@ TEST(TrainingSession, MaxGaussiansIsAHardCeiling) {
       s.run_iteration();
       ASSERT_LE(s.gaussians().size(), n0 / 2) << "iteration " << i;
     }
-    if (std::string(densify) == "mcmc") {
+    if (densify == Densify::kMcmc) {
       EXPECT_GE(s.gaussian_ceiling_iteration(), 1);
     }
   }
@@ -97,18 +97,20 @@ TEST(TrainingSession, EditsDeleteAndCrop) {
 }
 
 TEST(TrainingSession, EveryTrajectoryKindTrains) {
-  for (const char* kind : {"static", "linear", "spline", "bezier"}) {
+  using prism3d::math::TrajectoryKind;
+  for (TrajectoryKind kind :
+       {TrajectoryKind::kStatic, TrajectoryKind::kLinear, TrajectoryKind::kSpline, TrajectoryKind::kBezier}) {
     auto cfg = fixtures::tiny_config();
     cfg.traj = kind;
     TrainingSession s(cfg, fixtures::make_tiny_dataset(2));
     for (int i = 0; i < 4; ++i) s.run_iteration();
-    EXPECT_EQ(s.nan_steps_skipped(), 0) << kind;
+    EXPECT_EQ(s.nan_steps_skipped(), 0) << to_string(kind);
   }
 }
 
 TEST(TrainingSession, AdcAblationTrains) {
   auto cfg = fixtures::tiny_config();
-  cfg.densify = "adc";
+  cfg.densify = Densify::kAdc;
   TrainingSession s(cfg, fixtures::make_tiny_dataset(2));
   for (int i = 0; i < 6; ++i) s.run_iteration();
   EXPECT_EQ(s.nan_steps_skipped(), 0);

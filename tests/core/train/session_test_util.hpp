@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/train/dataset.hpp"
 #include "core/train/init_gaussians.hpp"
 
@@ -26,7 +26,7 @@ inline TrainDataset make_tiny_dataset(int views = 3, int width = 48, int height 
                          static_cast<std::uint8_t>(128 + 120 * U(rng))});
   }
   render::Gaussians truth = gaussians_from_points(ds.points, ds.colors, {0.8f, 0.6f});
-  auto rast = render::make_cpu_rasterizer(1);
+  auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   for (int v = 0; v < views; ++v) {
     TrainView tv;
     tv.name = "v" + std::to_string(v) + ".png";
@@ -57,7 +57,7 @@ inline TrainConfig tiny_config() {
   c.threads = 1;
   c.seed = 3;
   c.cap_max = 400;
-  c.bg = "black";  // the synthetic truth is rendered over black
+  c.bg = BackgroundMode::kBlack;  // the synthetic truth is rendered over black
   return c;
 }
 

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "core/math/trajectory.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/train/adam.hpp"
 #include "core/train/blur_model.hpp"
 #include "core/train/dataset.hpp"
@@ -55,7 +55,7 @@ Fit fit_trajectory(int iterations, int straight_warmup) {
   truth->params() = {-0.06, 0.01, 0, 0, 0, -0.01,  -0.02, 0.03, 0, 0, 0, 0.0,
                      0.03,  0.02, 0, 0, 0, 0.01,   0.07,  -0.01, 0, 0, 0, 0.02};
   const int n = 9;
-  auto rast = render::make_cpu_rasterizer(1);
+  auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   render::RenderOptions opt;
   opt.sh_degree = 0;
   std::vector<render::Camera> true_cams;

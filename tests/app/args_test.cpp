@@ -1,0 +1,52 @@
+#include "app/args.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+using prism3d::app::Args;
+using prism3d::app::UsageError;
+
+TEST(Args, ValuesFlagsAndPositionals) {
+  Args a({"scene", "--iters", "12", "--rate=0.5", "--recentre", "--name", "x"});
+  EXPECT_EQ(a.get_int("iters", 0), 12);
+  EXPECT_EQ(a.get_double("rate", 0), 0.5);
+  EXPECT_TRUE(a.flag("recentre"));
+  EXPECT_FALSE(a.flag("absent"));
+  EXPECT_EQ(a.get_or("name", ""), "x");
+  EXPECT_EQ(a.positional(0, "SCENE"), "scene");
+  EXPECT_NO_THROW(a.finish());
+}
+
+TEST(Args, AFlagBeforeAPositionalGivesItBack) {
+  Args a({"--quiet", "scene"});
+  EXPECT_TRUE(a.flag("quiet"));
+  ASSERT_EQ(a.positionals().size(), 1u);
+  EXPECT_EQ(a.positionals()[0], "scene");
+}
+
+TEST(Args, ListsSkipEmptyItems) {
+  Args a({"--methods", "builtin,,colmap"});
+  EXPECT_EQ(a.get_list("methods", ""), (std::vector<std::string>{"builtin", "colmap"}));
+  EXPECT_EQ(a.get_list("other", "a,b"), (std::vector<std::string>{"a", "b"}));
+}
+
+TEST(Args, BadValuesAndUnknownOptionsAreUsageErrors) {
+  Args a({"--iters", "many", "--rate", "fast", "--typo", "1", "--empty"});
+  EXPECT_THROW(a.get_int("iters", 0), UsageError);
+  EXPECT_THROW(a.get_double("rate", 0), UsageError);
+  EXPECT_THROW(a.get("empty"), UsageError);
+  EXPECT_THROW(a.finish(), UsageError);
+  EXPECT_THROW(Args({}).positional(0, "SCENE"), UsageError);
+}
+
+TEST(Args, Help) {
+  EXPECT_TRUE(Args({"--help"}).wants_help());
+  EXPECT_TRUE(Args({"x", "-h"}).wants_help());
+  EXPECT_FALSE(Args({"x"}).wants_help());
+}
+
+}  // namespace
