@@ -59,6 +59,7 @@ const OptionTable<TrainConfig>& train_options() {
           .within(0, 1),
       option("nvs-pose-steps", "nvs_pose_steps", &C::nvs_pose_steps, "N", "test-pose refinement steps at evaluation"),
       option("bg", "bg", &C::bg, "MODE", "training background"),
+      option("backend", "backend", &C::backend, "NAME", "rasterizer"),
       option("resume", "", &C::resume, "RUN", "continue RUN from its checkpoint (same settings)"),
   };
   return rows;

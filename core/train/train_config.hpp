@@ -57,6 +57,7 @@ struct TrainConfig {
   double straight_warmup = 0.25;
   int nvs_pose_steps = 200;
   BackgroundMode bg = BackgroundMode::kRandom;
+  render::Backend backend = render::Backend::kCpu;
   std::string resume;
 };
 

@@ -145,7 +145,7 @@ void TrainingSession::init_common() {
     strategy_ = std::make_unique<AdcStrategy>(o);
     reset_screen_stats(screen_stats_, gaussians_.size());
   }
-  rasterizer_ = render::make_rasterizer(render::Backend::kCpu, config_.threads);
+  rasterizer_ = render::make_rasterizer(config_.backend, config_.threads);
   image_loss_.assign(dataset_.views.size(), 0.0f);
 }
 

@@ -44,7 +44,7 @@ TEST(CommandTable, HelpListsEveryCommandInOrder) {
 // The command line is read into the struct the table names; the help prints the struct's defaults.
 TEST(TrainOptions, TableDrivesParserHelpAndDefaults) {
   Args a({"--iters", "12", "--densify", "adc", "--traj", "linear", "--recentre", "--seed", "7", "--bg", "white",
-          "--pose-lr", "0.01"});
+          "--backend", "cpu", "--pose-lr", "0.01"});
   const train::TrainConfig c = app::parse_train_options(a);
   EXPECT_NO_THROW(a.finish());
   EXPECT_EQ(c.iterations, 12);
@@ -53,10 +53,12 @@ TEST(TrainOptions, TableDrivesParserHelpAndDefaults) {
   EXPECT_TRUE(c.recentre);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_EQ(c.bg, train::BackgroundMode::kWhite);
+  EXPECT_EQ(c.backend, render::Backend::kCpu);
   EXPECT_EQ(c.pose_lr, 0.01);
   const std::string help = app::train_options_help();
   EXPECT_NE(help.find("--iters N             iterations (7000)\n"), std::string::npos) << help;
   EXPECT_NE(help.find("densification strategy: mcmc | adc (mcmc)"), std::string::npos) << help;
+  EXPECT_NE(help.find("--backend NAME        rasterizer: cpu (cpu)"), std::string::npos) << help;
   train::TrainConfig d;
   d.iterations = 3000;
   EXPECT_NE(app::train_options_help(d).find("iterations (3000)"), std::string::npos);
@@ -76,6 +78,7 @@ TEST(TrainOptions, UnknownChoicesAndBadRangesAreUsageErrors) {
   EXPECT_EQ(message({"--init", "magic"}), "--init: unknown value 'magic' (builtin | colmap | import | gt-oracle)");
   EXPECT_EQ(message({"--traj", "wobbly"}), "--traj: unknown value 'wobbly' (bezier | spline | linear | static)");
   EXPECT_EQ(message({"--bg", "grey"}), "--bg: unknown value 'grey' (random | black | white)");
+  EXPECT_EQ(message({"--backend", "cuda"}), "--backend: unknown value 'cuda' (cpu)");
   EXPECT_EQ(message({"--iters", "many"}), "--iters: expects an integer, got 'many'");
   EXPECT_EQ(message({"--min-init-points", "-1"}), "--min-init-points must be >= 0 (0: use the SfM cloud as it is)");
   EXPECT_EQ(message({"--straight-warmup", "2"}), "--straight-warmup must be in [0, 1]");
@@ -92,7 +95,7 @@ TEST(TrainOptions, SkippedFlagsAreLeftToTheCommand) {
   EXPECT_NO_THROW(a.finish());
 }
 
-// The keys and order of config.json are what they were before the table.
+// The keys and order of config.json are what they were before the table (plus "backend").
 TEST(TrainOptions, ConfigJsonKeysAndRoundTrip) {
   train::TrainConfig c;
   c.scene = "s";
@@ -107,7 +110,7 @@ TEST(TrainOptions, ConfigJsonKeysAndRoundTrip) {
             "scene out iterations downsample virtual_views traj control_points recentre densify cap_max "
             "min_init_points max_gaussians max_image_mb init events event_loss event_c event_weight init_model "
             "sh_degree seed threads checkpoint_every eval_every publish_every pose_lr straight_warmup "
-            "nvs_pose_steps bg ");
+            "nvs_pose_steps bg backend ");
   EXPECT_EQ(j.at("densify").as_string(), "adc");
   EXPECT_EQ(j.at("init").as_string(), "gt-oracle");
   EXPECT_EQ(j.at("traj").as_string(), "bezier");
@@ -120,6 +123,8 @@ TEST(TrainOptions, ConfigJsonKeysAndRoundTrip) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("config key 'iterations'"), std::string::npos) << e.what();
   }
+  // An old config.json (no "backend") still loads.
+  EXPECT_EQ(train::config_from_json(io::parse_json(R"({"iterations": 5})")).backend, render::Backend::kCpu);
 }
 
 }  // namespace
