@@ -26,23 +26,20 @@ int find_image(const train::Snapshot& snap, const std::string& name) {
               " views in this scene)");
 }
 
-ui::RenderMode parse_mode(const std::string& m) {
-  if (m == "colour" || m == "color") return ui::RenderMode::kColor;
-  if (m == "depth") return ui::RenderMode::kDepth;
-  if (m == "alpha") return ui::RenderMode::kAlpha;
-  if (m == "centres" || m == "centers") return ui::RenderMode::kCenters;
-  throw Error("--mode: expected colour, depth, alpha or centres, got '" + m + "'");
-}
+enum class Panel { kViewport, kStudio, kExposure };
+PRISM3D_ENUM_NAMES(Panel, {Panel::kViewport, "viewport"}, {Panel::kStudio, "studio"}, {Panel::kExposure, "exposure"})
 
 int run_screenshot(Args& a) {
   const std::string in = a.positional(0, "RUN, SCENE or PLY");
   const auto out = a.get("out");
-  const Backend backend = parse_backend(a.get_or("backend", "auto"));
-  const std::string panel = a.get_or("panel", "viewport");
-  const auto [w, h] = parse_size(a.get_or("size", panel == "studio" ? "1280x800" : panel == "exposure" ? "1000x280" : "800x600"));
+  const Backend backend = a.get_choice("backend", Backend::kAuto);
+  const Panel panel = a.get_choice("panel", Panel::kViewport);
+  const auto [w, h] = parse_size(a.get_or("size", panel == Panel::kStudio     ? "1280x800"
+                                                  : panel == Panel::kExposure ? "1000x280"
+                                                                              : "800x600"));
   const auto image = a.get("image");
   const double u = a.get_double("u", 0.5);
-  const ui::RenderMode mode = parse_mode(a.get_or("mode", "colour"));
+  const ui::RenderMode mode = a.get_choice("mode", ui::RenderMode::kColor);
   const bool quiet = a.flag("quiet");
   const int live = a.get_int("live-train", 0);
   train::TrainConfig tc;
@@ -52,11 +49,9 @@ int run_screenshot(Args& a) {
   tc.out = "";  // --out is the PNG here: a live capture writes no run folder
   a.finish();
   if (!out) throw UsageError("--out PNG is required");
-  if (panel != "viewport" && panel != "studio" && panel != "exposure")
-    throw UsageError("--panel: expected viewport, studio or exposure");
   if (u < 0 || u > 1) throw Error("--u: expected a value in [0,1]");
   if (live < 0) throw UsageError("--live-train: expected an iteration >= 1");
-  if (live > 0 && panel != "studio") throw UsageError("--live-train needs --panel studio");
+  if (live > 0 && panel != Panel::kStudio) throw UsageError("--live-train needs --panel studio");
 
   auto context = create_offscreen_context(backend);
   context->make_current();
@@ -64,7 +59,7 @@ int run_screenshot(Args& a) {
   // A trainer loads its scene on its own thread: its views are known once it leaves Idle.
   for (int i = 0; i < 12000 && source->trainable() && source->snapshot()->state == train::TrainerState::kIdle; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const int selected = image ? find_image(*source->snapshot(), *image) : (live > 0 || panel == "exposure" ? 0 : -1);
+  const int selected = image ? find_image(*source->snapshot(), *image) : (live > 0 || panel == Panel::kExposure ? 0 : -1);
   const auto t0 = std::chrono::steady_clock::now();
   io::Image img;
   if (live > 0) {
@@ -82,9 +77,9 @@ int run_screenshot(Args& a) {
     std::printf("frame time while training, studio %dx%d: %s\n", w, h, ui::describe(all).c_str());
     std::printf("frame time while training, viewport %dx%d: %s\n", cap.viewport_width, cap.viewport_height,
                 ui::describe(vp).c_str());
-  } else if (panel == "studio") {
+  } else if (panel == Panel::kStudio) {
     img = ui::render_studio_image(source, w, h, 3, selected, float(u));
-  } else if (panel == "exposure") {
+  } else if (panel == Panel::kExposure) {
     img = ui::render_exposure_image(source, w, h, selected, float(u));
   } else {
     img = ui::render_viewport_image(*source, w, h, selected, float(u), mode);
@@ -92,7 +87,7 @@ int run_screenshot(Args& a) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   io::write_image(*out, img);
   if (!quiet)
-    std::printf("wrote %s (%dx%d, %s, %s, %.0f ms)\n", out->c_str(), w, h, panel.c_str(),
+    std::printf("wrote %s (%dx%d, %s, %s, %.0f ms)\n", out->c_str(), w, h, to_string(panel),
                 (context->description() + ": " + current_gl_description()).c_str(), ms);
   return 0;
 }

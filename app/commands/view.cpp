@@ -145,7 +145,7 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
 
 int run_view(Args& a) {
   const std::string in = a.positionals().empty() ? "" : a.positional(0, "SCENE, RUN or PLY");
-  std::string backend_name = a.get_or("backend", "auto");
+  Backend backend = a.get_choice("backend", Backend::kAuto);
   const auto [w, h] = parse_size(a.get_or("size", "1280x800"));
   const int frames = a.get_int("frames", 0);
   const std::string shot = a.get_or("screenshot", "");
@@ -160,7 +160,6 @@ int run_view(Args& a) {
   wo.viewport_budget_ms = a.get_double("viewport-budget", 40.0);
   const train::TrainConfig tc = parse_train_options(a, train::TrainConfig{}, {"backend"});
   a.finish();
-  Backend backend = parse_backend(backend_name);
   if (backend == Backend::kAuto) {
     const char* display = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");

@@ -6,24 +6,6 @@
 
 namespace prism3d::app {
 
-Backend parse_backend(const std::string& name) {
-  if (name == "auto") return Backend::kAuto;
-  if (name == "window") return Backend::kWindow;
-  if (name == "egl") return Backend::kEgl;
-  if (name == "osmesa") return Backend::kOsmesa;
-  throw Error("--backend: unknown backend '" + name + "' (expected window, egl, osmesa or auto)");
-}
-
-const char* to_string(Backend b) {
-  switch (b) {
-    case Backend::kAuto: return "auto";
-    case Backend::kWindow: return "window";
-    case Backend::kEgl: return "egl";
-    case Backend::kOsmesa: return "osmesa";
-  }
-  return "?";
-}
-
 std::string current_gl_description() {
   auto str = [](GLenum e) {
     const auto* s = reinterpret_cast<const char*>(glGetString(e));

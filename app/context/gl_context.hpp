@@ -5,12 +5,14 @@
 #include <memory>
 #include <string>
 
+#include "core/common/enum_names.hpp"
+
 namespace prism3d::app {
 
+// The GL context of view and screenshot (--backend).
 enum class Backend { kAuto, kWindow, kEgl, kOsmesa };
-// "auto" | "window" | "egl" | "osmesa"; throws prism3d::Error naming the flag otherwise.
-Backend parse_backend(const std::string& name);
-const char* to_string(Backend b);
+PRISM3D_ENUM_NAMES(Backend, {Backend::kAuto, "auto"}, {Backend::kWindow, "window"}, {Backend::kEgl, "egl"},
+                   {Backend::kOsmesa, "osmesa"})
 
 class OffscreenContext {
  public:

@@ -17,7 +17,8 @@ struct EnumName {
 };
 
 // An enum takes part by writing PRISM3D_ENUM_NAMES(Enum, {Enum::kA, "a"}, ...) right after it, in
-// its own namespace, so that argument-dependent lookup finds its enum_names and to_string.
+// its own namespace, so that argument-dependent lookup finds its enum_names and to_string. A value
+// listed again later gets an accepted alias ("color" after "colour"); its first name is the one shown.
 template <class E>
 concept NamedEnum = std::is_enum_v<E> && requires(E e) { enum_names(e); };
 
@@ -28,11 +29,12 @@ const char* enum_to_string(E value) {
   return "?";
 }
 
-// "a | b | c", in declaration order.
+// "a | b | c": the first name of every value, in table order.
 template <NamedEnum E>
 std::string enum_choices() {
   std::string out;
-  for (const auto& n : enum_names(E{})) out += (out.empty() ? "" : " | ") + std::string(n.name);
+  for (const auto& n : enum_names(E{}))
+    if (enum_to_string(n.value) == std::string_view(n.name)) out += (out.empty() ? "" : " | ") + std::string(n.name);
   return out;
 }
 

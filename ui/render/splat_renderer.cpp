@@ -15,16 +15,6 @@ float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
 }  // namespace
 
-const char* to_string(RenderMode m) {
-  switch (m) {
-    case RenderMode::kColor: return "colour";
-    case RenderMode::kDepth: return "depth";
-    case RenderMode::kAlpha: return "alpha";
-    case RenderMode::kCenters: return "centres";
-  }
-  return "?";
-}
-
 SplatRenderer::SplatRenderer()
     : splat_("splat.vert", "splat.frag"),
       resolve_("fullscreen.vert", "resolve.frag"),

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/common/enum_names.hpp"
 #include "core/render/camera.hpp"
 #include "core/render/gaussians.hpp"
 #include "ui/gl/framebuffer.hpp"
@@ -14,7 +15,9 @@
 namespace prism3d::ui {
 
 enum class RenderMode { kColor = 0, kDepth = 1, kAlpha = 2, kCenters = 3 };
-const char* to_string(RenderMode m);
+PRISM3D_ENUM_NAMES(RenderMode, {RenderMode::kColor, "colour"}, {RenderMode::kDepth, "depth"},
+                   {RenderMode::kAlpha, "alpha"}, {RenderMode::kCenters, "centres"}, {RenderMode::kColor, "color"},
+                   {RenderMode::kCenters, "centers"})
 
 struct SplatStyle {
   RenderMode mode = RenderMode::kColor;

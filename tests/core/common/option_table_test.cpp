@@ -9,7 +9,7 @@ namespace {
 using namespace prism3d;
 
 enum class Colour { kRed, kGreen };
-PRISM3D_ENUM_NAMES(Colour, {Colour::kRed, "red"}, {Colour::kGreen, "green"})
+PRISM3D_ENUM_NAMES(Colour, {Colour::kRed, "red"}, {Colour::kGreen, "green"}, {Colour::kRed, "rouge"})
 
 struct Demo {
   int count = 3;
@@ -38,6 +38,7 @@ TEST(EnumNames, RoundTripAndOneErrorListingTheChoices) {
   EXPECT_STREQ(to_string(Colour::kRed), "red");
   EXPECT_EQ(from_string<Colour>("green"), Colour::kGreen);
   EXPECT_EQ(enum_choices<Colour>(), "red | green");
+  EXPECT_EQ(from_string<Colour>("rouge"), Colour::kRed) << "an alias is accepted, not shown";
   try {
     from_string<Colour>("blue");
     FAIL() << "no throw";
