@@ -11,10 +11,10 @@
 
 namespace {
 
-// libgomp reads its wait policy once, when it is loaded, and by default spins idle workers:
-// on this 2-core machine under load that spinning took 65 % of a training iteration (perf), and
-// it starves the studio's GUI thread. Unless the user chose a policy, run again with passive
-// waiting (measured: 67 ms vs 367 ms per n=15 iteration with 11 other jobs running).
+// libgomp reads its wait policy once, when it is loaded, and by default spins idle workers, which
+// on a loaded machine slows training several times and starves the studio's GUI thread
+// (docs/benchmarks.md#measurements-behind-the-codes-choices). Unless the user chose a policy,
+// run again with passive waiting.
 void prefer_passive_openmp(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 1);

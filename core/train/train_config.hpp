@@ -49,10 +49,8 @@ struct TrainConfig {
   int checkpoint_every = 1000;
   int eval_every = 0;
   int publish_every = 10;
-  // 5e-3, not BAD-Gaussians' 1e-3: their single Adam over all images' knots keeps moving an
-  // image's knots with momentum on the iterations that do not visit it (about 7x the step per
-  // visit with 20 images); ours steps an image only when it is visited. Measured on the strong-
-  // shake room at level 7, 3k its: deblur +2.15 dB over the input at 1e-3, +3.59 dB at 5e-3.
+  // 5e-3, not BAD-Gaussians' 1e-3: ours steps an image's knots only when it is visited, theirs
+  // with momentum on every iteration (docs/benchmarks.md#measurements-behind-the-codes-choices).
   double pose_lr = 5e-3;
   double straight_warmup = 0.25;
   int nvs_pose_steps = 200;
