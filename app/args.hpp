@@ -67,7 +67,7 @@ void read_options(Args& a, const OptionTable<T>& rows, T& c, std::initializer_li
   for (const auto& o : rows) {
     if (o.flag.empty() || std::find(skip.begin(), skip.end(), o.flag) != skip.end()) continue;
     if (o.is_switch()) {
-      if (a.flag(o.flag)) c.*std::get<bool T::*>(o.field) = true;
+      if (a.flag(o.flag)) std::get<FieldRef<T, bool>>(o.field)(c) = true;
     } else if (auto v = a.get(o.flag)) {
       try {
         parse_option_text(o, c, *v);

@@ -17,6 +17,14 @@
 
 namespace prism3d {
 
+// A member of T (or of a sub-options struct inside T) of type M.
+template <class T, class M>
+struct FieldRef {
+  std::function<M&(T&)> ref;
+  M& operator()(T& c) const { return ref(c); }
+  const M& operator()(const T& c) const { return ref(const_cast<T&>(c)); }
+};
+
 // An enum member, seen through its names (PRISM3D_ENUM_NAMES).
 template <class T>
 struct ChoiceField {
@@ -26,8 +34,8 @@ struct ChoiceField {
 };
 
 template <class T>
-using OptionField =
-    std::variant<bool T::*, int T::*, std::uint64_t T::*, double T::*, std::string T::*, ChoiceField<T>>;
+using OptionField = std::variant<FieldRef<T, bool>, FieldRef<T, int>, FieldRef<T, std::uint64_t>, FieldRef<T, double>,
+                                 FieldRef<T, std::string>, ChoiceField<T>>;
 
 // What a live setting may depend on besides its value: how far the running job is.
 struct LiveContext {
@@ -44,7 +52,7 @@ struct Option {
   std::vector<std::function<std::string(const T&)>> checks;  // each: "" when fine, else what is wrong
   std::function<void(T&, double, const LiveContext&)> live;  // null: not settable while running
 
-  bool is_switch() const { return std::holds_alternative<bool T::*>(field); }
+  bool is_switch() const { return std::holds_alternative<FieldRef<T, bool>>(field); }
   bool is_choice() const { return std::holds_alternative<ChoiceField<T>>(field); }
 
   // "--flag must be >= lo NOTE" for a value below lo.
@@ -75,10 +83,10 @@ struct Option {
     return std::visit(
         [&](const auto& f) -> double {
           using F = std::decay_t<decltype(f)>;
-          if constexpr (std::is_same_v<F, ChoiceField<T>> || std::is_same_v<F, std::string T::*>)
+          if constexpr (std::is_same_v<F, ChoiceField<T>> || std::is_same_v<F, FieldRef<T, std::string>>)
             return 0;
           else
-            return static_cast<double>(c.*f);
+            return static_cast<double>(f(c));
         },
         field);
   }
@@ -92,17 +100,31 @@ struct Option {
 template <class T>
 using OptionTable = std::vector<Option<T>>;
 
+// A row for the member that `ref` returns.
+template <class T, class M>
+Option<T> option_at(std::string flag, std::string key, std::function<M&(T&)> ref, std::string meta, std::string help) {
+  Option<T> o{std::move(flag), std::move(key), std::move(meta), std::move(help), {}, {}, {}};
+  if constexpr (NamedEnum<M>) {
+    o.field = ChoiceField<T>{[ref](const T& c) { return enum_to_string(ref(const_cast<T&>(c))); },
+                             [ref](T& c, std::string_view s) { ref(c) = from_string<M>(s); }, enum_choices<M>()};
+  } else {
+    o.field = FieldRef<T, M>{std::move(ref)};
+  }
+  return o;
+}
+
 // A row for member m: flag and key may be "" (not on the command line / not saved).
 template <class T, class M>
 Option<T> option(std::string flag, std::string key, M T::*m, std::string meta, std::string help) {
-  Option<T> o{std::move(flag), std::move(key), std::move(meta), std::move(help), {}, {}, {}};
-  if constexpr (NamedEnum<M>) {
-    o.field = ChoiceField<T>{[m](const T& c) { return enum_to_string(c.*m); },
-                             [m](T& c, std::string_view s) { c.*m = from_string<M>(s); }, enum_choices<M>()};
-  } else {
-    o.field = m;
-  }
-  return o;
+  return option_at<T, M>(std::move(flag), std::move(key), [m](T& c) -> M& { return c.*m; }, std::move(meta),
+                         std::move(help));
+}
+
+// A row for member m of the sub-options struct `group` (COLMAP-style nested options).
+template <class T, class S, class M>
+Option<T> option(std::string flag, std::string key, S T::*group, M S::*m, std::string meta, std::string help) {
+  return option_at<T, M>(std::move(flag), std::move(key), [group, m](T& c) -> M& { return (c.*group).*m; },
+                         std::move(meta), std::move(help));
 }
 
 // The member as text: what --help shows as the default and what a text row saves.
@@ -113,14 +135,14 @@ std::string option_text(const Option<T>& o, const T& c) {
         using F = std::decay_t<decltype(f)>;
         if constexpr (std::is_same_v<F, ChoiceField<T>>)
           return f.get(c);
-        else if constexpr (std::is_same_v<F, std::string T::*>)
-          return c.*f;
-        else if constexpr (std::is_same_v<F, bool T::*>)
-          return c.*f ? "on" : "off";
-        else if constexpr (std::is_same_v<F, double T::*>)
-          return Option<T>::format_number(c.*f);
+        else if constexpr (std::is_same_v<F, FieldRef<T, std::string>>)
+          return f(c);
+        else if constexpr (std::is_same_v<F, FieldRef<T, bool>>)
+          return f(c) ? "on" : "off";
+        else if constexpr (std::is_same_v<F, FieldRef<T, double>>)
+          return Option<T>::format_number(f(c));
         else
-          return std::to_string(c.*f);
+          return std::to_string(f(c));
       },
       o.field);
 }
@@ -133,33 +155,33 @@ void parse_option_text(const Option<T>& o, T& c, std::string_view text) {
         using F = std::decay_t<decltype(f)>;
         if constexpr (std::is_same_v<F, ChoiceField<T>>) {
           f.set(c, text);
-        } else if constexpr (std::is_same_v<F, std::string T::*>) {
-          c.*f = std::string(text);
-        } else if constexpr (std::is_same_v<F, bool T::*>) {
+        } else if constexpr (std::is_same_v<F, FieldRef<T, std::string>>) {
+          f(c) = std::string(text);
+        } else if constexpr (std::is_same_v<F, FieldRef<T, bool>>) {
           if (text == "1" || text == "true" || text == "on" || text == "yes")
-            c.*f = true;
+            f(c) = true;
           else if (text == "0" || text == "false" || text == "off" || text == "no")
-            c.*f = false;
+            f(c) = false;
           else
             throw Error("expects on or off, got '" + std::string(text) + "'");
-        } else if constexpr (std::is_same_v<F, double T::*>) {
+        } else if constexpr (std::is_same_v<F, FieldRef<T, double>>) {
           try {
             size_t used = 0;
             const std::string s(text);
             const double v = std::stod(s, &used);
             if (used != s.size()) throw Error("trailing characters");
-            c.*f = v;
+            f(c) = v;
           } catch (const std::exception&) {
             throw Error("expects a number, got '" + std::string(text) + "'");
           }
         } else {
           // int, and uint64 seeds, which the command line reads as an integer and wraps as before.
-          using V = std::conditional_t<std::is_same_v<F, int T::*>, int, std::int64_t>;
+          using V = std::conditional_t<std::is_same_v<F, FieldRef<T, int>>, int, std::int64_t>;
           V v = 0;
           auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
           if (ec != std::errc() || p != text.data() + text.size())
             throw Error("expects an integer, got '" + std::string(text) + "'");
-          c.*f = static_cast<std::remove_reference_t<decltype(c.*f)>>(v);
+          f(c) = static_cast<std::remove_reference_t<decltype(f(c))>>(v);
         }
       },
       o.field);

@@ -21,10 +21,10 @@ Json options_to_json(const OptionTable<T>& rows, const T& c) {
           using F = std::decay_t<decltype(f)>;
           if constexpr (std::is_same_v<F, ChoiceField<T>>)
             return Json(f.get(c));
-          else if constexpr (std::is_same_v<F, std::uint64_t T::*>)
-            return Json(static_cast<double>(c.*f));
+          else if constexpr (std::is_same_v<F, FieldRef<T, std::uint64_t>>)
+            return Json(static_cast<double>(f(c)));
           else
-            return Json(c.*f);
+            return Json(f(c));
         },
         o.field);
   }
@@ -45,16 +45,16 @@ void options_from_json(const OptionTable<T>& rows, const Json& j, T& c) {
             using F = std::decay_t<decltype(f)>;
             if constexpr (std::is_same_v<F, ChoiceField<T>>)
               f.set(c, v->as_string());
-            else if constexpr (std::is_same_v<F, bool T::*>)
-              c.*f = v->as_bool();
-            else if constexpr (std::is_same_v<F, int T::*>)
-              c.*f = static_cast<int>(v->as_int());
-            else if constexpr (std::is_same_v<F, std::uint64_t T::*>)
-              c.*f = static_cast<std::uint64_t>(v->as_int());
-            else if constexpr (std::is_same_v<F, double T::*>)
-              c.*f = v->as_number();
+            else if constexpr (std::is_same_v<F, FieldRef<T, bool>>)
+              f(c) = v->as_bool();
+            else if constexpr (std::is_same_v<F, FieldRef<T, int>>)
+              f(c) = static_cast<int>(v->as_int());
+            else if constexpr (std::is_same_v<F, FieldRef<T, std::uint64_t>>)
+              f(c) = static_cast<std::uint64_t>(v->as_int());
+            else if constexpr (std::is_same_v<F, FieldRef<T, double>>)
+              f(c) = v->as_number();
             else
-              c.*f = v->as_string();
+              f(c) = v->as_string();
           },
           o.field);
     } catch (const Error& e) {

@@ -11,7 +11,13 @@ using namespace prism3d;
 enum class Colour { kRed, kGreen };
 PRISM3D_ENUM_NAMES(Colour, {Colour::kRed, "red"}, {Colour::kGreen, "green"}, {Colour::kRed, "rouge"})
 
+struct Inner {
+  double weight = 3;
+  Colour tint = Colour::kRed;
+};
+
 struct Demo {
+  Inner inner;
   int count = 3;
   double rate = 5e-3;
   bool loud = false;
@@ -30,6 +36,8 @@ const OptionTable<Demo>& demo_options() {
       option("colour", "colour", &Demo::colour, "C", "paint").live_set([](Demo& d, double v, const LiveContext&) {
         d.colour = v > 0 ? Colour::kRed : Colour::kGreen;
       }),
+      option("weight", "", &Demo::inner, &Inner::weight, "W", "nested weight").at_least(0),
+      option("tint", "", &Demo::inner, &Inner::tint, "C", "nested tint"),
   };
   return rows;
 }
@@ -72,6 +80,20 @@ TEST(OptionTable, ParsesTextAndNamesWhatWasExpected) {
   EXPECT_THROW(parse_option_text(rows[0], d, "12x"), Error);
   EXPECT_THROW(parse_option_text(rows[1], d, "fast"), Error);
   EXPECT_THROW(parse_option_text(rows[5], d, "blue"), Error);
+}
+
+TEST(OptionTable, RowsReachIntoSubOptionStructs) {
+  Demo d;
+  const auto& rows = demo_options();
+  parse_option_text(rows[6], d, "0.5");
+  parse_option_text(rows[7], d, "green");
+  EXPECT_EQ(d.inner.weight, 0.5);
+  EXPECT_EQ(d.inner.tint, Colour::kGreen);
+  const std::string help = options_help(rows, Demo{});
+  EXPECT_NE(help.find("--weight W            nested weight (3)\n"), std::string::npos) << help;
+  EXPECT_NE(help.find("--tint C              nested tint: red | green (red)\n"), std::string::npos) << help;
+  d.inner.weight = -1;
+  EXPECT_THROW(check_options(rows, d), Error);
 }
 
 TEST(OptionTable, ChecksNameTheFlag) {
