@@ -12,22 +12,26 @@ const std::vector<Command>& commands() {
     std::vector<Command> c;
     c.push_back({"bench", "benchmarks (raster, train, init, tracks); one JSON line per configuration", bench_usage(),
                  bench_command});
-    c.push_back({"demo", "synthesise a blurred scene, train PRISM3D on it, report the gain", demo_usage(), demo_command});
+    c.push_back(
+        {"demo", "synthesise a blurred scene, train PRISM3D on it, report the gain", demo_usage(), demo_command});
     c.push_back({"edi", "event-based deblurring of every image (pseudo-sharp images, EDI)", edi_usage(), edi_command});
     c.push_back({"eval", "recompute metrics.json of a run against the scene's gt/", eval_usage(), eval_command});
     c.push_back({"info", "JSON summary of a scene, COLMAP model, PLY, events file or run", info_usage(), info_command});
     c.push_back({"init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model", init_usage(),
                  init_command});
-    c.push_back({"render", "render a run or 3DGS PLY at the poses of a COLMAP model", render_usage(), render_command});
+    c.push_back(
+        {"render", "render a run or 3DGS PLY at the poses of a COLMAP model", render_usage(), render_command});
 #if PRISM3D_WITH_GUI
     c.push_back({"screenshot", "headless (EGL/OSMesa) picture of the studio or its viewport", screenshot_usage(),
                  screenshot_command});
 #endif
-    c.push_back({"synth", "benchmark scene generator: blur levels, events, ground truth", synth_usage(), synth_command});
+    c.push_back(
+        {"synth", "benchmark scene generator: blur levels, events, ground truth", synth_usage(), synth_command});
     c.push_back({"train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)", train_usage(),
                  train_command});
 #if PRISM3D_WITH_GUI
-    c.push_back({"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY", view_usage(), view_command});
+    c.push_back(
+        {"view", "the studio (GUI): a scene folder, a finished run or any 3DGS PLY", view_usage(), view_command});
 #endif
     std::sort(c.begin(), c.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
     return c;

@@ -150,7 +150,8 @@ void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
 void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   CheckpointArchive a = read_checkpoint(path);
   auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
-  if (a.get_bytes("traj_kind") != to_string(config_.traj) || a.get_bytes("densify") != to_string(config_.densify))
+  if (a.get_bytes("traj_kind") != to_string(config_.traj) ||
+      a.get_bytes("densify") != to_string(config_.densify))
     fail("was written with --traj " + a.get_bytes("traj_kind") + " --densify " + a.get_bytes("densify") +
          "; resume with the same settings");
   const auto& state = a.get_i64("state");

@@ -13,9 +13,12 @@ const OptionTable<TrainConfig>& train_options() {
   using C = TrainConfig;
   static const OptionTable<C> rows = {
       option("", "scene", &C::scene, "", "scene folder (the SCENE argument)"),
-      option("out", "out", &C::out, "RUN", "run folder (config.json, checkpoint.p3d, point_cloud.ply, metrics.json, ...)"),
+      option("out", "out", &C::out, "RUN",
+             "run folder (config.json, checkpoint.p3d, point_cloud.ply, metrics.json, ...)"),
       option("iters", "iterations", &C::iterations, "N", "iterations")
-          .live_set([](C& c, double v, const LiveContext& at) { c.iterations = std::max(at.iteration, static_cast<int>(v)); }),
+          .live_set([](C& c, double v, const LiveContext& at) {
+            c.iterations = std::max(at.iteration, static_cast<int>(v));  // never below what has run
+          }),
       option("downsample", "downsample", &C::downsample, "F", "image downsampling factor"),
       option("virtual-views", "virtual_views", &C::virtual_views, "N", "sharp renders averaged per blurry image")
           .live_set([](C& c, double v, const LiveContext&) { c.virtual_views = std::max(1, static_cast<int>(v)); }),
