@@ -59,7 +59,8 @@ class Args {
   bool parsed_ = false;
 };
 
-// Reads every row of an option table that has a flag into c (a switch can only turn its member on),
+// Reads every row of an option table that has a flag into c (a switch can only turn its member on, or
+// off when negated),
 // except the flags in `skip` (ones the command itself owns), then runs the rows' checks. Bad values
 // are UsageErrors naming the flag.
 template <class T>
@@ -67,7 +68,7 @@ void read_options(Args& a, const OptionTable<T>& rows, T& c, std::initializer_li
   for (const auto& o : rows) {
     if (o.flag.empty() || std::find(skip.begin(), skip.end(), o.flag) != skip.end()) continue;
     if (o.is_switch()) {
-      if (a.flag(o.flag)) std::get<FieldRef<T, bool>>(o.field)(c) = true;
+      if (a.flag(o.flag)) std::get<FieldRef<T, bool>>(o.field)(c) = !o.negated;
     } else if (auto v = a.get(o.flag)) {
       try {
         parse_option_text(o, c, *v);

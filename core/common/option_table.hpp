@@ -51,6 +51,7 @@ struct Option {
   OptionField<T> field;
   std::vector<std::function<std::string(const T&)>> checks;  // each: "" when fine, else what is wrong
   std::function<void(T&, double, const LiveContext&)> live;  // null: not settable while running
+  bool negated = false;  // a switch whose flag turns its member off (--no-features)
 
   bool is_switch() const { return std::holds_alternative<FieldRef<T, bool>>(field); }
   bool is_choice() const { return std::holds_alternative<ChoiceField<T>>(field); }
@@ -71,6 +72,10 @@ struct Option {
       if (v >= lo && v <= hi) return std::string();
       return "must be in [" + format_number(lo) + ", " + format_number(hi) + "]";
     });
+    return std::move(*this);
+  }
+  Option negate() && {
+    negated = true;
     return std::move(*this);
   }
   Option live_set(std::function<void(T&, double, const LiveContext&)> setter) && {

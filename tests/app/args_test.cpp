@@ -43,6 +43,32 @@ TEST(Args, BadValuesAndUnknownOptionsAreUsageErrors) {
   EXPECT_THROW(Args({}).positional(0, "SCENE"), UsageError);
 }
 
+struct Flow {
+  int grid = 10;
+  bool features = true;
+};
+struct Init {
+  Flow flow;
+  bool quiet = false;
+};
+
+// A table with a nested member and a negated switch, read from the command line.
+TEST(ReadOptions, NestedRowsAndNegatedSwitches) {
+  const prism3d::OptionTable<Init> rows = {
+      prism3d::option("grid", "", &Init::flow, &Flow::grid, "PX", "query grid spacing").at_least(1),
+      prism3d::option("no-features", "", &Init::flow, &Flow::features, "", "flow tracks only").negate(),
+      prism3d::option("quiet", "", &Init::quiet, "", "no progress lines"),
+  };
+  Init o;
+  Args a({"--grid", "4", "--no-features"});
+  prism3d::app::read_options(a, rows, o);
+  EXPECT_EQ(o.flow.grid, 4);
+  EXPECT_FALSE(o.flow.features);
+  EXPECT_FALSE(o.quiet);
+  Args bad({"--grid", "0"});
+  EXPECT_THROW(prism3d::app::read_options(bad, rows, o), UsageError);
+}
+
 TEST(Args, Help) {
   EXPECT_TRUE(Args({"--help"}).wants_help());
   EXPECT_TRUE(Args({"x", "-h"}).wants_help());
