@@ -142,7 +142,7 @@ int bench_train(Args& a) {
   const std::string scene = a.positional(1, "SCENE");
   train::TrainConfig base;
   base.scene = scene;
-  base.init = a.get_or("init", "gt-oracle");
+  base.init = a.get_choice("init", train::InitSource::kGtOracle);
   base.threads = a.get_int("threads", 0);
   const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"));
   const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"));

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/init_options.hpp"
 #include "core/common/error.hpp"
 #include "core/common/log.hpp"
@@ -59,19 +59,24 @@ int run_init(app::Args& a) {
 
 }  // namespace
 
-PRISM3D_COMMAND("init", "robust initialization (poses, intrinsics, sparse points) -> COLMAP model",
-                 "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
-                 "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
-                 "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
-                 "           colmap    COLMAP 3.8 CLI on CPU (feature_extractor, matcher, mapper)\n"
-                 "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
-                 "                     intrinsics rescaled to the image size\n"
-                 "  --model DIR        import: the model folder\n"
-                 "builtin and colmap options (defaults in parentheses):\n"
-                 + app::init_options_help() +
-                 "events (PRISM3D-E):\n"
-                 "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
-                 "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
-                 + app::edi_options_help() +
-                 "common: --text (write text instead of binary) --quiet --verbose",
-                 run_init);
+namespace prism3d::app {
+
+int init_command(Args& a) { return run_init(a); }
+std::string init_usage() {
+  return "usage: prism3d init SCENE --out SPARSE [--method builtin|colmap|import] [options]\n"
+         "  Writes a COLMAP binary model (cameras/images/points3D.bin) to SPARSE (created).\n"
+         "  --method builtin   dense-flow SfM that tolerates heavy blur (default)\n"
+         "           colmap    COLMAP 3.8 CLI on CPU (feature_extractor, matcher, mapper)\n"
+         "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
+         "                     intrinsics rescaled to the image size\n"
+         "  --model DIR        import: the model folder\n"
+         "builtin and colmap options (defaults in parentheses):\n"
+         + app::init_options_help() +
+         "events (PRISM3D-E):\n"
+         "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
+         "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
+         + app::edi_options_help() +
+         "common: --text (write text instead of binary) --quiet --verbose";
+}
+
+}  // namespace prism3d::app

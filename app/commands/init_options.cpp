@@ -210,11 +210,7 @@ std::string init_options_help(bool with_threads) {
 
 void add_edi_options(Args& a, InitOptions& options) {
   events::EdiOptions& o = options.events.edi;
-  const std::string method = a.get_or("edi-method", "exact");
-  if (method == "binned")
-    o.method = events::EdiMethod::kBinned;
-  else if (method != "exact")
-    throw UsageError("--edi-method: expected exact or binned, got '" + method + "'");
+  o.method = a.get_choice("edi-method", o.method);
   o.bins = a.get_int("edi-bins", o.bins);
   if (o.bins < 1) throw UsageError("--edi-bins must be >= 1");
   const std::string c = a.get_or("edi-c", "auto");

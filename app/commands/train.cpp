@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "app/command.hpp"
+#include "app/commands/commands.hpp"
 #include "app/commands/init_options.hpp"
 #include "app/commands/train_options.hpp"
 #include "core/io/colmap_model.hpp"
@@ -28,7 +28,7 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
   if (!quiet)
     std::fprintf(stderr, "train: %zu images, %zu initial Gaussians, %d iterations, %d virtual views (%s, %s)\n",
                  snap->trajectories.size(), snap->gaussians ? snap->gaussians->size() : size_t{0},
-                 cfg.iterations, cfg.virtual_views, cfg.traj.c_str(), cfg.densify.c_str());
+                 cfg.iterations, cfg.virtual_views, to_string(cfg.traj), to_string(cfg.densify));
   trainer.start();
   Progress bar("train", cfg.iterations, quiet);
   bool ceiling_said = false;
@@ -81,11 +81,13 @@ int train_main(Args& a) {
   return run_training(cfg, quiet);
 }
 
-PRISM3D_COMMAND("train", "optimise Gaussians + exposure trajectories on a blurry scene (headless)",
-                 "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help() +
-                     "init builtin|colmap options (defaults in parentheses; --threads sets the SfM's too):\n" +
-                     init_options_help(false),
-                 train_main);
-
 }  // namespace
+
+int train_command(Args& a) { return train_main(a); }
+std::string train_usage() {
+  return "usage: prism3d train SCENE --out RUN [options]\n" + train_options_help() + "\n" + edi_options_help() +
+         "init builtin|colmap options (defaults in parentheses; --threads sets the SfM's too):\n" +
+         init_options_help(false);
+}
+
 }  // namespace prism3d::app

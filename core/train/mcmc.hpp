@@ -51,7 +51,7 @@ class McmcStrategy final : public Strategy {
 
   // gsplat's MCMC preset: opacity 0.5, scale 0.1 of the neighbour distance.
   InitOptions initial_gaussians() const override { return {0.5f, 0.1f}; }
-  // The opacity and scale terms of 3DGS-MCMC (docs/method.md#regularisers).
+  // The opacity and scale terms of 3DGS-MCMC (docs/method.md#losses).
   double add_regularisers(const render::Gaussians& g, render::GaussianGrads& grads) override;
   StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
                           const StrategyContext& ctx) override;

@@ -7,7 +7,7 @@
 
 #include "core/common/error.hpp"
 #include "core/eval/image_metrics.hpp"
-#include "core/render/cpu/cpu_rasterizer.hpp"
+#include "core/render/rasterizer_factory.hpp"
 #include "core/train/blur_model.hpp"
 #include "core/train/event_loss.hpp"
 #include "core/train/init_gaussians.hpp"
@@ -82,7 +82,7 @@ TrainingSession::TrainingSession(TrainConfig config, TrainDataset dataset)
   if (config_.iterations < 0) throw Error("--iters must be >= 0");
   if (config_.virtual_views < 1) throw Error("--virtual-views must be >= 1");
   if (config_.sh_degree < 0 || config_.sh_degree > 3) throw Error("--sh-degree must be 0..3");
-  bg_mode_ = parse_background_mode(config_.bg);
+  bg_mode_ = config_.bg;
   std::vector<Eigen::Vector3d> centres;
   for (const auto& v : dataset_.views) centres.push_back(v.T_wc_init.block<3, 1>(0, 3));
   scene_scale_ = scene_scale(centres);
@@ -139,7 +139,7 @@ void TrainingSession::init_common() {
     traj_adam_.back().resize_rows(t->num_params() / 6);
   }
   strategy_->reset_state(gaussians_.size());
-  rasterizer_ = render::make_cpu_rasterizer(config_.threads);
+  rasterizer_ = render::make_rasterizer(config_.backend, config_.threads);
   image_loss_.assign(dataset_.views.size(), 0.0f);
 }
 
