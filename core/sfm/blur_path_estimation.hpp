@@ -3,7 +3,7 @@
 //
 // Per view, a cubic path in time (linear, quadratic, cubic terms: 6 parameters) is fitted to the
 // cross-relation a * k_b = warped b * k_a of its view-graph pairs, normalised by the gradient
-// energy of the two sides. Two things make it work (docs/results.md, issue 6, session 12):
+// energy of the two sides. Two things make it work (docs/benchmarks.md#the-builtin-sfms-rules):
 // - the normalisation: the plain residual falls when both kernels grow, because longer kernels
 //   smooth the pair's misalignment away, and a plain fit runs off to paths twice the true length;
 // - the alignment: each pair is aligned by the flow between the two images already blurred

@@ -6,7 +6,7 @@
 // kernel. Blurring each view with the other's kernel gives both the same kernel (convolution
 // commutes), and the flow between them matches the kernels' centroids: the exposure-mean poses.
 // With the true kernels this cuts the builtin SfM's error by up to a third at levels 7-11
-// (docs/results.md, issue 6, session 12); blur_path_estimation.hpp estimates them from the images.
+// (docs/benchmarks.md#the-builtin-sfms-rules); blur_path_estimation.hpp estimates them from the images.
 #include <opencv2/core.hpp>
 #include <vector>
 

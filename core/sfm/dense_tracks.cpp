@@ -66,7 +66,7 @@ std::vector<cv::Point2f> query_points(const cv::Mat& grey, const TrackingOptions
 // A view whose best pair is far less consistent than the typical view's best is unrelated to
 // the others (noise, another scene): at a low working resolution DIS still finds 20-30 %
 // chance-consistent pixels there, enough for PnP to "register" it at a neighbour's pose.
-// Real views under the heaviest blur stay above 0.6 x the median (docs/results.md, issue 6).
+// Real views under the heaviest blur stay above 0.6 x the median (docs/benchmarks.md#the-builtin-sfms-rules).
 std::vector<bool> unrelated_views(const std::vector<PairReport>& pairs, int n, double ratio) {
   std::vector<double> best(n, 0.0);
   for (const auto& p : pairs) {

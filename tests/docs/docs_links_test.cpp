@@ -102,7 +102,7 @@ TEST(DocsLinks, SlugsAreGitHubs) {
   EXPECT_EQ(github_slug("Blur model"), "blur-model");
   EXPECT_EQ(github_slug("SE(3) maths"), "se3-maths");
   EXPECT_EQ(github_slug("Measurements behind the code's choices"), "measurements-behind-the-codes-choices");
-  EXPECT_EQ(github_slug("Training loop profile (issue 23)"), "training-loop-profile-issue-23");
+  EXPECT_EQ(github_slug("Training loop profile (2 threads)"), "training-loop-profile-2-threads");
   EXPECT_EQ(github_slug("PRISM3D-E"), "prism3d-e");
 }
 
@@ -113,7 +113,7 @@ TEST(DocsLinks, AnchorsComeFromHeadingsOutsideCode) {
   EXPECT_FALSE(a.count("no-such-section"));
   // A '#' comment inside a fenced shell block is not a heading.
   const std::set<std::string> b = anchors_of(kRoot / "docs" / "benchmarks.md");
-  EXPECT_TRUE(b.count("training-loop-profile-issue-23"));
+  EXPECT_TRUE(b.count("training-loop-profile"));
   EXPECT_FALSE(b.count("another-seed-for-the-heavy-blur-pass"));
 }
 
@@ -142,10 +142,6 @@ TEST(DocsLinks, EveryCitedDocAndAnchorExists) {
   // docs/<name>.md[#<anchor>] anywhere, and relative [text](<name>.md#<anchor>) links inside docs/*.md.
   static const std::regex kCited(R"(docs/([A-Za-z0-9_./-]+\.md)(#[A-Za-z0-9_-]+)?)");
   static const std::regex kRelative(R"(\]\(([A-Za-z0-9_./-]+\.md)(#[A-Za-z0-9_-]+)?\))");
-  // Files moved by this change whose citations the SfM work (core/sfm/, the init help text)
-  // replaces in its own branch; remove an entry once nothing cites it.
-  const std::map<std::string, std::vector<std::string>> pending = {
-      {"results.md", {"core/sfm/", "app/commands/init.cpp"}}};
   std::map<fs::path, std::set<std::string>> anchor_cache;
   std::vector<std::string> broken;
   std::size_t checked = 0;
@@ -158,9 +154,6 @@ TEST(DocsLinks, EveryCitedDocAndAnchorExists) {
         ++checked;
         const std::string where = rel + ":" + std::to_string(i + 1) + ": ";
         if (!fs::is_regular_file(target)) {
-          if (auto p = pending.find(name); p != pending.end())
-            for (const auto& prefix : p->second)
-              if (rel.rfind(prefix, 0) == 0) return;
           broken.push_back(where + "no file " + fs::relative(target, kRoot).generic_string());
           return;
         }
