@@ -1,5 +1,7 @@
 #include "app/args.hpp"
 
+#include <limits>
+
 #include <charconv>
 #include <sstream>
 
@@ -96,6 +98,27 @@ const std::string& Args::positional(size_t i, const std::string& what) {
 void Args::finish() const {
   for (const auto& [name, value] : options_)
     if (!read_.count(name)) throw UsageError("unknown option --" + name);
+}
+
+std::vector<int> parse_int_list(const std::string& option, const std::string& text, int min_value, bool suffixes) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      std::size_t used = 0;
+      long long v = std::stoll(item, &used);
+      if (suffixes && used + 1 == item.size() && (item.back() == 'k' || item.back() == 'M'))
+        v *= item.back() == 'k' ? 1000 : 1000000, ++used;
+      if (used != item.size() || v < min_value || v > std::numeric_limits<int>::max())
+        throw std::invalid_argument("bad");
+      out.push_back(static_cast<int>(v));
+    } catch (const std::exception&) {
+      throw UsageError("--" + option + ": expected comma-separated integers >= " + std::to_string(min_value) +
+                       (suffixes ? " (k and M suffixes allowed)" : "") + ", got '" + text + "'");
+    }
+  }
+  if (out.empty()) throw UsageError("--" + option + ": expected a comma-separated list, got '" + text + "'");
+  return out;
 }
 
 }  // namespace prism3d::app

@@ -59,6 +59,11 @@ class Args {
   bool parsed_ = false;
 };
 
+// "a,b,c" as integers >= min_value ("5k" and "1M" allowed when suffixes); a bad item is a UsageError
+// naming --option and the text.
+std::vector<int> parse_int_list(const std::string& option, const std::string& text, int min_value,
+                                bool suffixes = false);
+
 // Reads every row of an option table that has a flag into c (a switch can only turn its member on, or
 // off when negated),
 // except the flags in `skip` (ones the command itself owns), then runs the rows' checks. Bad values

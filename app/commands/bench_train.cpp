@@ -23,25 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<int> parse_int_list(const std::string& opt, const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  for (std::string tok; std::getline(ss, tok, ',');) {
-    try {
-      size_t used = 0;
-      double v = std::stod(tok, &used);  // "5000", "5k", "1M"
-      if (used + 1 == tok.size() && (tok.back() == 'k' || tok.back() == 'M'))
-        v *= tok.back() == 'k' ? 1e3 : 1e6, ++used;
-      if (used != tok.size() || !(v > 0)) throw std::invalid_argument("bad");
-      out.push_back(static_cast<int>(v));
-    } catch (const std::exception&) {
-      throw UsageError("--" + opt + " expects comma-separated positive numbers, got '" + s + "'");
-    }
-  }
-  if (out.empty()) throw UsageError("--" + opt + " is empty");
-  return out;
-}
-
 // `count` Gaussians that look like `src` (a trained model): a uniform subset when fewer, else
 // every row plus copies of rows drawn by opacity, each copy moved by one of its own scales.
 render::Gaussians resample(const render::Gaussians& src, std::size_t count, std::uint64_t seed) {
@@ -114,10 +95,12 @@ RasterTime raster_seconds(train::TrainingSession& s, int image, int reps) {
   grads.resize(s.gaussians().size());
   std::vector<double> t;
   double pairs = 0;
+  std::vector<render::Render> views;  // kept between repetitions, as the trainer keeps its own
+  std::vector<float> d;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    auto views = s.rasterizer().forward_batch(s.gaussians(), cams, opt);
-    std::vector<float> d(views.front().color.size(), 1e-6f);
+    s.rasterizer().forward_batch_into(s.gaussians(), cams, opt, views);
+    d.assign(views.front().color.size(), 1e-6f);
     render::RenderGradIn in;
     in.d_color = d.data();
     for (std::size_t k = 0; k < cams.size(); ++k) s.rasterizer().backward(s.gaussians(), cams[k], opt, views[k], in, grads);
@@ -144,10 +127,10 @@ int bench_train(Args& a) {
   base.scene = scene;
   base.init = a.get_choice("init", train::InitSource::kGtOracle);
   base.threads = a.get_int("threads", 0);
-  const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"));
-  const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"));
+  const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"), 1);
+  const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"), 1);
   const auto from = a.get("gaussians");  // a trained model: point_cloud.ply or checkpoint.p3d
-  const std::vector<int> counts = from ? parse_int_list("counts", a.get_or("counts", "5000,50000,200000"))
+  const std::vector<int> counts = from ? parse_int_list("counts", a.get_or("counts", "5000,50000,200000"), 1, true)
                                        : std::vector<int>{};
   const int iters = a.get_int("iters", 20);
   const int warmup = a.get_int("warmup", 3);

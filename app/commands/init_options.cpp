@@ -30,23 +30,6 @@ struct InitFlag {
   std::function<void(Args&, InitOptions&)> read;
 };
 
-std::vector<int> parse_offsets(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      const int v = std::stoi(item, &used);
-      if (v <= 0 || used != item.size()) throw std::invalid_argument("non-positive");
-      out.push_back(v);
-    } catch (const std::exception&) {
-      throw UsageError("--offsets: expected positive integers separated by commas, got '" + s + "'");
-    }
-  }
-  return out;
-}
-
 // A choice's parser throws prism3d::Error naming the flag; on the command line it is a usage error.
 template <typename F>
 auto as_usage(F&& parse) {
@@ -71,7 +54,7 @@ const std::vector<InitFlag>& init_flags() {
          return s;
        },
        [](Args& a, InitOptions& o) {
-         if (auto v = a.get("offsets")) o.view_graph.sequence_offsets = parse_offsets(*v);
+         if (auto v = a.get("offsets")) o.view_graph.sequence_offsets = parse_int_list("offsets", *v, 1);
        }},
       {"max-side", "PX", "working resolution (longest side)", "flow.max_side",
        [](const InitOptions& o) { return number(o.flow.max_side); },

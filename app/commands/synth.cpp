@@ -8,23 +8,6 @@
 
 namespace {
 
-std::vector<int> parse_levels(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      const int v = std::stoi(item, &used);
-      if (used != item.size()) throw std::invalid_argument("trailing");
-      out.push_back(v);
-    } catch (const std::exception&) {
-      throw prism3d::app::UsageError("option --levels expects comma-separated integers, got '" + s + "'");
-    }
-  }
-  return out;
-}
-
 void parse_size(const std::string& s, int& w, int& h) {
   const auto x = s.find('x');
   try {
@@ -68,7 +51,7 @@ int synth_command(Args& a) {
   o.mesh = a.get_or("mesh", "");
   o.views = a.get_int("views", o.views);
   o.subframes = a.get_int("subframes", o.subframes);
-  if (auto l = a.get("levels")) o.levels = parse_levels(*l);
+  if (auto l = a.get("levels")) o.levels = prism3d::app::parse_int_list("levels", *l, 1);
   o.test_views = a.get_int("test-views", o.test_views);
   o.seed = static_cast<std::uint64_t>(a.get_int("seed", 0));
   if (auto s = a.get("size")) parse_size(*s, o.width, o.height);

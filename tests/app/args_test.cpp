@@ -76,3 +76,19 @@ TEST(Args, Help) {
 }
 
 }  // namespace
+
+TEST(ParseIntList, ListsBoundsAndSuffixes) {
+  using prism3d::app::parse_int_list;
+  EXPECT_EQ(parse_int_list("levels", "1,3,11", 1), (std::vector<int>{1, 3, 11}));
+  EXPECT_EQ(parse_int_list("counts", "5k,50000,1M", 1, true), (std::vector<int>{5000, 50000, 1000000}));
+  EXPECT_THROW(parse_int_list("counts", "5k", 1), prism3d::app::UsageError);  // no suffixes asked for
+  EXPECT_THROW(parse_int_list("levels", "1,0", 1), prism3d::app::UsageError);
+  EXPECT_THROW(parse_int_list("levels", "1,x", 1), prism3d::app::UsageError);
+  EXPECT_THROW(parse_int_list("levels", "", 1), prism3d::app::UsageError);
+  try {
+    parse_int_list("offsets", "2,-1", 1);
+    FAIL();
+  } catch (const prism3d::app::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--offsets"), std::string::npos);
+  }
+}
