@@ -73,7 +73,7 @@ int run_screenshot(Args& a) {
     img = cap.image;
     const ui::FrameStats all = ui::summarize_frame_times(cap.frame_ms);
     const ui::FrameStats vp = ui::summarize_frame_times(cap.viewport_ms);
-    std::printf("captured at iteration %d (%s), %zu Gaussians\n", cap.iteration, ui::state_name(cap.state), cap.gaussians);
+    std::printf("captured at iteration %d (%s), %zu Gaussians\n", cap.iteration, train::to_string(cap.state), cap.gaussians);
     std::printf("frame time while training, studio %dx%d: %s\n", w, h, ui::describe(all).c_str());
     std::printf("frame time while training, viewport %dx%d: %s\n", cap.viewport_width, cap.viewport_height,
                 ui::describe(vp).c_str());

@@ -48,11 +48,11 @@ class StateLog {
     for (auto v : st.selected) selected += v;
     char line[192];
     std::snprintf(line, sizeof line, "state %s iteration %d image %d u %.3f playing %d selected %zu",
-                  ui::state_name(snap.state), snap.iteration, st.selected_image, st.u, int(st.playing), selected);
+                  train::to_string(snap.state), snap.iteration, st.selected_image, st.u, int(st.playing), selected);
     // The iteration alone changes every few frames while training: log it only with a change
     // of something else, so the file stays small.
     char key[128];
-    std::snprintf(key, sizeof key, "%s %d %.3f %d %zu", ui::state_name(snap.state), st.selected_image, st.u,
+    std::snprintf(key, sizeof key, "%s %d %.3f %d %zu", train::to_string(snap.state), st.selected_image, st.u,
                   int(st.playing), selected);
     if (key != last_) {
       last_ = key;

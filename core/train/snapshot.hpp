@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/enum_names.hpp"
 #include "core/render/camera.hpp"
 #include "core/render/gaussians.hpp"
 #include "core/train/train_config.hpp"
@@ -14,7 +15,10 @@
 namespace prism3d::train {
 
 enum class TrainerState { kIdle, kReady, kRunning, kPaused, kStopping, kCompleted, kError };
-const char* to_string(TrainerState s);
+PRISM3D_ENUM_NAMES(TrainerState, {TrainerState::kIdle, "idle"}, {TrainerState::kReady, "ready"},
+                   {TrainerState::kRunning, "running"}, {TrainerState::kPaused, "paused"},
+                   {TrainerState::kStopping, "stopping"}, {TrainerState::kCompleted, "completed"},
+                   {TrainerState::kError, "error"})
 
 struct LossPoint {
   int iteration = 0;

@@ -13,19 +13,6 @@
 
 namespace prism3d::train {
 
-const char* to_string(TrainerState s) {
-  switch (s) {
-    case TrainerState::kIdle: return "Idle";
-    case TrainerState::kReady: return "Ready";
-    case TrainerState::kRunning: return "Running";
-    case TrainerState::kPaused: return "Paused";
-    case TrainerState::kStopping: return "Stopping";
-    case TrainerState::kCompleted: return "Completed";
-    case TrainerState::kError: return "Error";
-  }
-  return "?";
-}
-
 namespace {
 struct CmdStart {};
 struct CmdPause {};

@@ -41,7 +41,7 @@ void draw_settings(SceneSource& source, const train::Snapshot& snap) {
 }  // namespace
 
 void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state) {
-  ImGui::Text("state: %s", source.trainable() ? state_name(snap.state) : "static scene (no trainer)");
+  ImGui::Text("state: %s", source.trainable() ? train::to_string(snap.state) : "static scene (no trainer)");
   if (snap.state == train::TrainerState::kError) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", snap.error_message.c_str());
   if (source.trainable()) {
     const bool paused = snap.state == train::TrainerState::kPaused;

@@ -13,7 +13,6 @@
 
 namespace prism3d::ui {
 
-const char* state_name(train::TrainerState s);
 
 class SceneSource {
  public:

@@ -16,18 +16,6 @@
 namespace prism3d::ui {
 namespace fs = std::filesystem;
 
-const char* state_name(train::TrainerState s) {
-  switch (s) {
-    case train::TrainerState::kIdle: return "idle";
-    case train::TrainerState::kReady: return "ready";
-    case train::TrainerState::kRunning: return "running";
-    case train::TrainerState::kPaused: return "paused";
-    case train::TrainerState::kStopping: return "stopping";
-    case train::TrainerState::kCompleted: return "completed";
-    case train::TrainerState::kError: return "error";
-  }
-  return "?";
-}
 
 namespace {
 
