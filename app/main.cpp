@@ -26,8 +26,7 @@ void prefer_passive_openmp(char** argv) {
 int main(int argc, char** argv) {
   using namespace prism3d::app;
   prefer_passive_openmp(argv);
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
-      std::string(argv[1]) == "help") {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
     // `prism3d help --markdown`: docs/cli.md.
     const bool markdown = argc == 3 && std::string(argv[1]) == "help" && std::string(argv[2]) == "--markdown";
     std::fputs((markdown ? commands_markdown() : commands_help()).c_str(), stdout);

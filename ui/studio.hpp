@@ -44,7 +44,7 @@ io::Image render_exposure_image(std::shared_ptr<SceneSource> source, int width, 
 
 // Headless picture of the viewport alone (splats + overlays) from the default view, or through
 // image `selected_image` at exposure time u when it is >= 0.
-io::Image render_viewport_image(SceneSource& source, int width, int height, int selected_image = -1,
-                                float u = 0.5f, RenderMode mode = RenderMode::kColor);
+io::Image render_viewport_image(SceneSource& source, int width, int height, int selected_image = -1, float u = 0.5f,
+                                RenderMode mode = RenderMode::kColor);
 
 }  // namespace prism3d::ui

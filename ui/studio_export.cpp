@@ -63,7 +63,8 @@ int export_deblurred(const train::Snapshot& snap, const CropBox& crop, const fs:
   int n = 0;
   for (const auto& tr : snap.trajectories) {
     const render::Camera cam = camera_from_pose(pose_at(tr, 0.5), snap.intrinsics);
-    io::write_image(dir / fs::path(tr.name).filename().replace_extension(".png"), render_sharp_view(g, snap.sh_degree, cam));
+    io::write_image(dir / fs::path(tr.name).filename().replace_extension(".png"),
+                    render_sharp_view(g, snap.sh_degree, cam));
     ++n;
   }
   return n;

@@ -13,7 +13,8 @@
 namespace prism3d::ui {
 
 LiveCapture render_studio_live(std::shared_ptr<SceneSource> source, const LiveCaptureOptions& o) {
-  if (!source->trainable()) throw Error("live capture: " + source->label() + " is not a scene folder a trainer can train on");
+  if (!source->trainable())
+    throw Error("live capture: " + source->label() + " is not a scene folder a trainer can train on");
   const auto first = source->snapshot();
   if (first->state == train::TrainerState::kError)
     throw Error("live capture: trainer failed on " + source->label() + ": " + first->error_message);
@@ -38,8 +39,7 @@ LiveCapture render_studio_live(std::shared_ptr<SceneSource> source, const LiveCa
     const float dt = std::max(1e-4f, std::chrono::duration<float>(now - last).count());
     last = now;
     const auto snap = source->snapshot();
-    if (snap->state == train::TrainerState::kError)
-      throw Error("live capture: trainer failed: " + snap->error_message);
+    if (snap->state == train::TrainerState::kError) throw Error("live capture: trainer failed: " + snap->error_message);
     const bool done = snap->state == train::TrainerState::kCompleted;
     if (settle < 0 && (snap->iteration >= o.until_iteration || done)) {
       settle = 2;

@@ -16,7 +16,7 @@ struct LiveCaptureOptions {
   int until_iteration = 200;  // capture the first frame whose snapshot is at or past this
   int selected_image = 0;
   float u = 0.5f;
-  double timeout_s = 900;     // give up (throw) when training has not got there by then
+  double timeout_s = 900;  // give up (throw) when training has not got there by then
 };
 
 struct LiveCapture {

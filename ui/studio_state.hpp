@@ -31,9 +31,9 @@ struct StudioState {
   SplatStyle style;
   bool show_splats = true, show_points = true, show_frusta = true, show_paths = true;
 
-  CropBox crop;                    // non-destructive: hides in the viewport, applied on export
-  std::vector<CropBox> crop_undo;  // previous boxes (Undo restores the last)
-  float select_max_opacity = 0.0f;  // select Gaussians with opacity below ...
+  CropBox crop;                         // non-destructive: hides in the viewport, applied on export
+  std::vector<CropBox> crop_undo;       // previous boxes (Undo restores the last)
+  float select_max_opacity = 0.0f;      // select Gaussians with opacity below ...
   float select_min_log10_scale = 3.0f;  // ... or largest scale above 10^x
   std::vector<std::uint8_t> selected;   // [N] 1 = selected (for the current gaussians_version)
   bool hide_selected = true;

@@ -39,9 +39,12 @@ int parse_count(const std::string& s) {
   char* end = nullptr;
   double v = std::strtod(s.c_str(), &end);
   std::string suf(end);
-  if (suf == "k" || suf == "K") v *= 1e3;
-  else if (suf == "m" || suf == "M") v *= 1e6;
-  else if (!suf.empty() || v <= 0) throw UsageError("bad Gaussian count '" + s + "'");
+  if (suf == "k" || suf == "K")
+    v *= 1e3;
+  else if (suf == "m" || suf == "M")
+    v *= 1e6;
+  else if (!suf.empty() || v <= 0)
+    throw UsageError("bad Gaussian count '" + s + "'");
   return int(v);
 }
 
@@ -52,13 +55,15 @@ Gaussians room_scene(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.f, 1.f);
   struct Wall {
-    int axis;      // fixed coordinate
+    int axis;  // fixed coordinate
     float value;
     float lo[3], hi[3];
   };
   const float x0 = -1.6f, x1 = 1.6f, y0 = -1.1f, y1 = 1.1f, z0 = 0.3f, z1 = 4.0f;
-  const Wall walls[] = {{1, y1, {x0, 0, z0}, {x1, 0, z1}}, {1, y0, {x0, 0, z0}, {x1, 0, z1}},
-                        {0, x0, {0, y0, z0}, {0, y1, z1}}, {0, x1, {0, y0, z0}, {0, y1, z1}},
+  const Wall walls[] = {{1, y1, {x0, 0, z0}, {x1, 0, z1}},
+                        {1, y0, {x0, 0, z0}, {x1, 0, z1}},
+                        {0, x0, {0, y0, z0}, {0, y1, z1}},
+                        {0, x1, {0, y0, z0}, {0, y1, z1}},
                         {2, z1, {x0, y0, 0}, {x1, y1, 0}}};
   std::vector<float> area;
   float total = 0;
@@ -84,8 +89,7 @@ Gaussians room_scene(int n, unsigned seed) {
     g.quats[4 * i] += 0.5f;
     g.opacity_logits[i] = 1.0f * (u(rng) - 0.5f);  // sigmoid: 0.38..0.62
     const float checker = (int(std::floor(p[0] * 3) + std::floor(p[1] * 3) + std::floor(p[2] * 3)) & 1) ? 0.8f : 0.2f;
-    for (int k = 0; k < 3; ++k)
-      g.sh0[3 * i + k] = (checker * (0.6f + 0.4f * u(rng)) - 0.5f) / 0.28209479f;
+    for (int k = 0; k < 3; ++k) g.sh0[3 * i + k] = (checker * (0.6f + 0.4f * u(rng)) - 0.5f) / 0.28209479f;
     for (int k = 0; k < render::kShRestCoeffs * 3; ++k)
       g.sh_rest[render::kShRestCoeffs * 3 * i + k] = 0.1f * (u(rng) - 0.5f);
   }
@@ -106,9 +110,7 @@ double median(std::vector<double> v) {
 }
 
 // On a shared machine the minimum is the steadier figure for comparing two builds.
-double minimum(const std::vector<double>& v) {
-  return v.empty() ? 0 : *std::min_element(v.begin(), v.end());
-}
+double minimum(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
 
 double cpu_ms_now() {
   timespec ts{};
@@ -172,9 +174,7 @@ int bench_raster(Args& a) {
           double tf = 0, tb = 0;
           const double tc = cpu_time_ms([&] {
             tf = time_ms([&] { out = rast.forward(g, cam, opt); });
-            tb = time_ms([&] {
-              rast.backward(g, cam, opt, out, {d_color.data(), d_alpha.data(), nullptr}, grads);
-            });
+            tb = time_ms([&] { rast.backward(g, cam, opt, out, {d_color.data(), d_alpha.data(), nullptr}, grads); });
           });
           if (r < 2) continue;  // warm-up
           fwd.push_back(tf), bwd_only.push_back(tb), fwd_bwd.push_back(tf + tb);
@@ -201,9 +201,9 @@ int bench_raster(Args& a) {
             "\"forward_min_ms\":%.2f,\"forward_backward_min_ms\":%.2f,\"forward_backward_cpu_min_ms\":%.2f,"
             "\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
             "\"peak_rss_mb\":%.1f}\n",
-            w, h, n, threads, rast.kernels().c_str(), degree, runs, median(fwd),
-            median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd),
-            minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
+            w, h, n, threads, rast.kernels().c_str(), degree, runs, median(fwd), median(bwd_only), median(fwd_bwd),
+            median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd), minimum(cpu_fwd_bwd), batch_views, median(batch),
+            ru.ru_maxrss / 1024.0);
         std::fflush(stdout);
       }
     }
@@ -273,7 +273,8 @@ std::string bench_usage() {
          "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
          "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
          "  started at the GT poses (what the tracks alone make of the right answer).\n"
-         "init options (bench init, bench tracks; defaults in parentheses):\n" + init_options_help();
+         "init options (bench init, bench tracks; defaults in parentheses):\n" +
+         init_options_help();
 }
 
 }  // namespace prism3d::app

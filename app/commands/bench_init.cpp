@@ -31,8 +31,8 @@ struct Row {
   size_t points = 0;
   double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, rot_aligned = NAN;
   double seconds = 0, focal = 0;
-  int working_side = 0;  // builtin: longest side of the working images (px)
-  double presmooth = 0;  // builtin: low-pass sigma of the model kept (working px)
+  int working_side = 0;     // builtin: longest side of the working images (px)
+  double presmooth = 0;     // builtin: low-pass sigma of the model kept (working px)
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
   bool blur_paths = false;  // builtin: blur-equalised flow
   int feature_tracks = 0;   // builtin: SIFT tracks added
@@ -47,8 +47,8 @@ using NamedPoses = std::vector<std::pair<std::string, Eigen::Matrix4d>>;  // cam
 struct GtPoses {
   std::map<std::string, Eigen::Matrix4d> mid;            // gt/sparse: the mid-exposure poses
   std::map<std::string, Eigen::Matrix4d> exposure_mean;  // eval::mean_pose of gt/subframes.txt
-  double radius = 0;  // of all GT training cameras, so a model that drops images is not judged
-                      // on a smaller scene
+  double radius = 0;       // of all GT training cameras, so a model that drops images is not judged
+                           // on a smaller scene
   double floor_rel = NAN;  // exposure-mean poses against the mid-exposure ones
 };
 
@@ -107,7 +107,8 @@ void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt,
     const Eigen::Matrix3d rel_gt = m.ref[i].topLeftCorner<3, 3>().transpose() * m.ref[0].topLeftCorner<3, 3>();
     std::fprintf(stderr, "  relative rotation to %s: est %.2f gt %.2f deg, error %.3f\n", m.names[0].c_str(),
                  eval::rotation_error_deg(rel_est, Eigen::Matrix3d::Identity()),
-                 eval::rotation_error_deg(rel_gt, Eigen::Matrix3d::Identity()), eval::rotation_error_deg(rel_est, rel_gt));
+                 eval::rotation_error_deg(rel_gt, Eigen::Matrix3d::Identity()),
+                 eval::rotation_error_deg(rel_est, rel_gt));
     std::fprintf(stderr, "  %s: centre error %.4f (radius %.3f), rotation error %.3f deg\n", m.names[i].c_str(),
                  (T.topRightCorner<3, 1>() - m.ref[i].topRightCorner<3, 1>()).norm(), gt.radius,
                  eval::rotation_error_deg(T.topLeftCorner<3, 3>(), m.ref[i].topLeftCorner<3, 3>()));
@@ -140,14 +141,14 @@ void print_json(const Row& r) {
       "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
       "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,"
       "\"focal_px\":%s,"
-      "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"blur_paths\":%s,\"feature_tracks\":%d,\"seconds\":%s%s}\n",
+      "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"blur_paths\":%s,\"feature_tracks\":%d,"
+      "\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
       json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
       json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.rot_aligned).c_str(),
-      json_number(r.ape_mean_rel).c_str(),
-      json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(), r.working_side,
-      json_number(r.presmooth).c_str(),
-      r.fine_refit ? "true" : "false", r.blur_paths ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
+      json_number(r.ape_mean_rel).c_str(), json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(),
+      r.working_side, json_number(r.presmooth).c_str(), r.fine_refit ? "true" : "false",
+      r.blur_paths ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
       r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
@@ -189,8 +190,8 @@ int bench_init(Args& a) {
     if (gt_paths || !paths_rel.empty()) {
       std::vector<std::string> names;
       for (const auto& p : sfm::scene_image_paths(scene)) names.push_back(p.filename().string());
-      blur_paths = gt_paths ? gt_blur_paths(scene, gt_model, names)
-                            : sfm::read_blur_paths(fs::path(scene) / paths_rel, names);
+      blur_paths =
+          gt_paths ? gt_blur_paths(scene, gt_model, names) : sfm::read_blur_paths(fs::path(scene) / paths_rel, names);
     }
     for (const std::string& method : methods) {
       Row row;

@@ -68,8 +68,8 @@ sfm::BuiltinTracks model_tracks(const fs::path& dir, const std::vector<std::stri
       sfm::SfmObservation ob;
       ob.image = index_of.at(el.image_id);
       // A model made at another resolution: its pixels scale to the images' (COLMAP's corner origin).
-      ob.xy = im.xys.at(el.point2d_idx).cwiseProduct(
-          Eigen::Vector2d(double(t.width) / cam.width, double(t.height) / cam.height));
+      ob.xy = im.xys.at(el.point2d_idx)
+                  .cwiseProduct(Eigen::Vector2d(double(t.width) / cam.width, double(t.height) / cam.height));
       track.obs.push_back(ob);
     }
     std::sort(track.obs.begin(), track.obs.end(), [](const auto& a, const auto& b) { return a.image < b.image; });
@@ -93,8 +93,8 @@ sfm::BuiltinTracks tracks_of(const std::string& source, const std::vector<io::Im
 }
 
 Row measure(const std::string& scene, const std::string& source, const std::vector<io::Image>& images,
-            const std::vector<std::string>& names,
-            const std::vector<Eigen::Matrix4d>& gt, const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
+            const std::vector<std::string>& names, const std::vector<Eigen::Matrix4d>& gt,
+            const math::CameraIntrinsics& cam, const sfm::InitOptions& o) {
   Row row;
   row.scene = fs::path(scene).filename().string();
   row.flow = source;

@@ -103,7 +103,8 @@ RasterTime raster_seconds(train::TrainingSession& s, int image, int reps) {
     d.assign(views.front().color.size(), 1e-6f);
     render::RenderGradIn in;
     in.d_color = d.data();
-    for (std::size_t k = 0; k < cams.size(); ++k) s.rasterizer().backward(s.gaussians(), cams[k], opt, views[k], in, grads);
+    for (std::size_t k = 0; k < cams.size(); ++k)
+      s.rasterizer().backward(s.gaussians(), cams[k], opt, views[k], in, grads);
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     if (r == 0)
       if (const auto* f = dynamic_cast<const render::cpu::CpuFrame*>(views.front().state.get()))
@@ -130,8 +131,8 @@ int bench_train(Args& a) {
   const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"), 1);
   const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"), 1);
   const auto from = a.get("gaussians");  // a trained model: point_cloud.ply or checkpoint.p3d
-  const std::vector<int> counts = from ? parse_int_list("counts", a.get_or("counts", "5000,50000,200000"), 1, true)
-                                       : std::vector<int>{};
+  const std::vector<int> counts =
+      from ? parse_int_list("counts", a.get_or("counts", "5000,50000,200000"), 1, true) : std::vector<int>{};
   const int iters = a.get_int("iters", 20);
   const int warmup = a.get_int("warmup", 3);
   const int at = a.get_int("at-iteration", 3000);

@@ -28,8 +28,8 @@ void print_metrics(const fs::path& run) {
   const io::Json* cfg = m.find("config");
   std::printf("\nPRISM3D demo results (%s, init %s)\n", run.string().c_str(),
               cfg ? cfg->string_or("init", "?").c_str() : "?");
-  std::printf("  deblurring  : PSNR %.2f dB (blurry input %.2f dB), SSIM %.3f (input %.3f)\n",
-              num("deblur", "psnr"), num("deblur", "input_psnr"), num("deblur", "ssim"), num("deblur", "input_ssim"));
+  std::printf("  deblurring  : PSNR %.2f dB (blurry input %.2f dB), SSIM %.3f (input %.3f)\n", num("deblur", "psnr"),
+              num("deblur", "input_psnr"), num("deblur", "ssim"), num("deblur", "input_ssim"));
   std::printf("  novel views : PSNR %.2f dB, after test-pose refinement %.2f dB\n", num("novel", "psnr"),
               num("novel", "psnr_pose_refined"));
   std::printf("  poses       : relative APE %.4f, rotation error %.3f deg\n", num("poses", "ape_rmse_rel"),
@@ -78,7 +78,9 @@ int demo_main(Args& a) {
   add_training_init_options(a, tc, quiet);
   a.finish();
 
-  if (!quiet) std::fprintf(stderr, "demo: synthesising a blurred '%s' scene into %s\n", so.preset.c_str(), so.out.string().c_str());
+  if (!quiet)
+    std::fprintf(stderr, "demo: synthesising a blurred '%s' scene into %s\n", so.preset.c_str(),
+                 so.out.string().c_str());
   auto reports = synth::generate(so);
   if (reports.empty() || reports[0].folders.empty()) throw Error("demo: synth produced no scene");
   tc.scene = reports[0].folders[0].string();

@@ -80,8 +80,8 @@ int edi_main(Args& a) {
     std::fprintf(stderr, "edi: %zu images -> %s", result.images.size(), out_dir.string().c_str());
     if (rep.n_c) std::fprintf(stderr, ", mean c %.3f (median %.3f)", rep.mean_c, rep.median_c);
     if (rep.n_gt)
-      std::fprintf(stderr, ", PSNR %.2f dB (input %.2f), SSIM %.4f (input %.4f)", rep.mean_psnr,
-                   rep.mean_input_psnr, rep.mean_ssim, rep.mean_input_ssim);
+      std::fprintf(stderr, ", PSNR %.2f dB (input %.2f), SSIM %.4f (input %.4f)", rep.mean_psnr, rep.mean_input_psnr,
+                   rep.mean_ssim, rep.mean_input_ssim);
     std::fprintf(stderr, "\n");
   }
   return 0;

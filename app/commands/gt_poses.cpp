@@ -62,7 +62,8 @@ std::vector<sfm::BlurPath> gt_blur_paths(const std::filesystem::path& scene, con
       Eigen::Vector2d c = Eigen::Vector2d::Zero();
       for (const auto& v : uv) c += v;
       c /= double(m);
-      for (size_t j = 0; j < m; ++j) dx[j].push_back(float(uv[j].x() - c.x())), dy[j].push_back(float(uv[j].y() - c.y()));
+      for (size_t j = 0; j < m; ++j)
+        dx[j].push_back(float(uv[j].x() - c.x())), dy[j].push_back(float(uv[j].y() - c.y()));
     }
     if (dx[0].empty()) throw Error(scene.string() + ": no GT point in view " + name);
     auto median = [](std::vector<float>& v) {

@@ -51,9 +51,8 @@ int run_init(app::Args& a) {
       "\"mean_reprojection_error_px\": %.4f, \"focal_px\": %.2f, \"working_side_px\": %d, \"presmooth_px\": %.2f, "
       "\"fine_refit\": %s, \"feature_tracks\": %d, \"seconds\": %.2f, \"out\": \"%s\"}\n",
       scene.string().c_str(), r.stats.method.c_str(), r.stats.registered_images, r.stats.total_images, r.stats.points,
-      r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px,
-      r.stats.presmooth_px, r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds,
-      out->c_str());
+      r.stats.mean_reprojection_error_px, r.stats.focal_px, r.stats.working_side_px, r.stats.presmooth_px,
+      r.stats.fine_refit ? "true" : "false", r.stats.feature_tracks, r.stats.seconds, out->c_str());
   return r.stats.registered_images >= 2 ? 0 : 1;
 }
 
@@ -70,13 +69,12 @@ std::string init_usage() {
          "           import    a VGGSfM/COLMAP model (--model DIR, else SCENE/sparse[/0]),\n"
          "                     intrinsics rescaled to the image size\n"
          "  --model DIR        import: the model folder\n"
-         "builtin and colmap options (defaults in parentheses):\n"
-         + app::init_options_help() +
+         "builtin and colmap options (defaults in parentheses):\n" +
+         app::init_options_help() +
          "events (PRISM3D-E):\n"
          "  --events            initialize from EDI pseudo-sharp images of events/ (written to\n"
-         "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n"
-         + app::edi_options_help() +
-         "common: --text (write text instead of binary) --quiet --verbose";
+         "                      --edi-dir, default SPARSE/edi) instead of the blurry images\n" +
+         app::edi_options_help() + "common: --text (write text instead of binary) --quiet --verbose";
 }
 
 }  // namespace prism3d::app

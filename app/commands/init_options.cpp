@@ -133,8 +133,7 @@ const std::vector<InitFlag>& init_flags() {
          if (auto v = a.get("colmap")) o.colmap.binary = *v;
        }},
       {"sequential-matcher", "", "COLMAP's sequential_matcher instead of exhaustive_matcher",
-       "colmap.sequential_matcher",
-       nullptr,
+       "colmap.sequential_matcher", nullptr,
        [](Args& a, InitOptions& o) {
          o.colmap.sequential_matcher = a.flag("sequential-matcher") || o.colmap.sequential_matcher;
        }},
@@ -206,7 +205,8 @@ void add_edi_options(Args& a, InitOptions& options) {
 std::string edi_options_help() {
   const events::EdiOptions d;
   return "  --edi-method exact|binned  EDI from raw events (default) or from --edi-bins bins (" +
-         std::to_string(d.bins) + ")\n"
+         std::to_string(d.bins) +
+         ")\n"
          "  --edi-c auto|scene|C   contrast threshold: estimated per image (default), the scene median of\n"
          "                         the estimates, or fixed\n";
 }

@@ -59,7 +59,8 @@ int run_screenshot(Args& a) {
   // A trainer loads its scene on its own thread: its views are known once it leaves Idle.
   for (int i = 0; i < 12000 && source->trainable() && source->snapshot()->state == train::TrainerState::kIdle; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const int selected = image ? find_image(*source->snapshot(), *image) : (live > 0 || panel == Panel::kExposure ? 0 : -1);
+  const int selected =
+      image ? find_image(*source->snapshot(), *image) : (live > 0 || panel == Panel::kExposure ? 0 : -1);
   const auto t0 = std::chrono::steady_clock::now();
   io::Image img;
   if (live > 0) {
@@ -73,7 +74,8 @@ int run_screenshot(Args& a) {
     img = cap.image;
     const ui::FrameStats all = ui::summarize_frame_times(cap.frame_ms);
     const ui::FrameStats vp = ui::summarize_frame_times(cap.viewport_ms);
-    std::printf("captured at iteration %d (%s), %zu Gaussians\n", cap.iteration, train::to_string(cap.state), cap.gaussians);
+    std::printf("captured at iteration %d (%s), %zu Gaussians\n", cap.iteration, train::to_string(cap.state),
+                cap.gaussians);
     std::printf("frame time while training, studio %dx%d: %s\n", w, h, ui::describe(all).c_str());
     std::printf("frame time while training, viewport %dx%d: %s\n", cap.viewport_width, cap.viewport_height,
                 ui::describe(vp).c_str());

@@ -70,9 +70,8 @@ int synth_command(Args& a) {
   if (!quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "synth %s\n", line.c_str()); };
   const auto reports = prism3d::synth::generate(o);
   for (const auto& r : reports)
-    std::printf("%s: %zu level folders in %s, %.1f MB, %.1f s, %d renders, %zu events\n",
-                r.name.c_str(), r.folders.size(), o.out.string().c_str(), r.bytes / 1e6,
-                r.seconds, r.renders, r.events);
+    std::printf("%s: %zu level folders in %s, %.1f MB, %.1f s, %d renders, %zu events\n", r.name.c_str(),
+                r.folders.size(), o.out.string().c_str(), r.bytes / 1e6, r.seconds, r.renders, r.events);
   return 0;
 }
 

@@ -27,8 +27,8 @@ int run_training(const train::TrainConfig& cfg, bool quiet) {
   if (snap->state == train::TrainerState::kError) throw Error(snap->error_message);
   if (!quiet)
     std::fprintf(stderr, "train: %zu images, %zu initial Gaussians, %d iterations, %d virtual views (%s, %s)\n",
-                 snap->trajectories.size(), snap->gaussians ? snap->gaussians->size() : size_t{0},
-                 cfg.iterations, cfg.virtual_views, to_string(cfg.traj), to_string(cfg.densify));
+                 snap->trajectories.size(), snap->gaussians ? snap->gaussians->size() : size_t{0}, cfg.iterations,
+                 cfg.virtual_views, to_string(cfg.traj), to_string(cfg.densify));
   trainer.start();
   Progress bar("train", cfg.iterations, quiet);
   bool ceiling_said = false;

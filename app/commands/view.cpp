@@ -168,8 +168,9 @@ int run_view(Args& a) {
     if ((display && *display) || (wayland && *wayland)) {
       backend = Backend::kWindow;
     } else {
-      std::fprintf(stderr, "view: no display (DISPLAY unset); rendering headless frames instead "
-                           "(use `prism3d screenshot ... --panel studio` for a picture)\n");
+      std::fprintf(stderr,
+                   "view: no display (DISPLAY unset); rendering headless frames instead "
+                   "(use `prism3d screenshot ... --panel studio` for a picture)\n");
     }
   }
   if (backend == Backend::kWindow) return run_window(in, tc, wo);

@@ -25,8 +25,7 @@ std::unique_ptr<OffscreenContext> create_offscreen_context(Backend backend) {
         try {
           return create_osmesa_context();
         } catch (const Error& osmesa_error) {
-          throw Error(std::string("no offscreen OpenGL context: ") + egl_error.what() + "; " +
-                      osmesa_error.what());
+          throw Error(std::string("no offscreen OpenGL context: ") + egl_error.what() + "; " + osmesa_error.what());
         }
       }
     }

@@ -21,8 +21,8 @@ std::shared_ptr<ui::SceneSource> open_scene_source(const std::string& path, cons
 std::pair<int, int> parse_size(const std::string& text) {
   int w = 0, h = 0;
   char x = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 || h < 16 ||
-      w > 16384 || h > 16384)
+  if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 16384 ||
+      h > 16384)
     throw Error("--size: expected WxH with 16 <= W,H <= 16384, got '" + text + "'");
   return {w, h};
 }

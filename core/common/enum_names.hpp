@@ -20,7 +20,9 @@ struct EnumName {
 // its own namespace, so that argument-dependent lookup finds its enum_names and to_string. A value
 // listed again later gets an accepted alias ("color" after "colour"); its first name is the one shown.
 template <class E>
-concept NamedEnum = std::is_enum_v<E> && requires(E e) { enum_names(e); };
+concept NamedEnum = std::is_enum_v<E> && requires(E e) {
+  enum_names(e);
+};
 
 template <NamedEnum E>
 const char* enum_to_string(E value) {
@@ -48,6 +50,6 @@ E from_string(std::string_view text) {
 
 }  // namespace prism3d
 
-#define PRISM3D_ENUM_NAMES(E, ...)                                                      \
+#define PRISM3D_ENUM_NAMES(E, ...)                                                              \
   constexpr auto enum_names(E) { return std::to_array<::prism3d::EnumName<E>>({__VA_ARGS__}); } \
   inline const char* to_string(E value) { return ::prism3d::enum_to_string(value); }

@@ -51,7 +51,7 @@ struct Option {
   OptionField<T> field;
   std::vector<std::function<std::string(const T&)>> checks;  // each: "" when fine, else what is wrong
   std::function<void(T&, double, const LiveContext&)> live;  // null: not settable while running
-  bool negated = false;  // a switch whose flag turns its member off (--no-features)
+  bool negated = false;                                      // a switch whose flag turns its member off (--no-features)
 
   bool is_switch() const { return std::holds_alternative<FieldRef<T, bool>>(field); }
   bool is_choice() const { return std::holds_alternative<ChoiceField<T>>(field); }
@@ -121,15 +121,16 @@ Option<T> option_at(std::string flag, std::string key, std::function<M&(T&)> ref
 // A row for member m: flag and key may be "" (not on the command line / not saved).
 template <class T, class M>
 Option<T> option(std::string flag, std::string key, M T::*m, std::string meta, std::string help) {
-  return option_at<T, M>(std::move(flag), std::move(key), [m](T& c) -> M& { return c.*m; }, std::move(meta),
-                         std::move(help));
+  return option_at<T, M>(
+      std::move(flag), std::move(key), [m](T& c) -> M& { return c.*m; }, std::move(meta), std::move(help));
 }
 
 // A row for member m of the sub-options struct `group` (COLMAP-style nested options).
 template <class T, class S, class M>
 Option<T> option(std::string flag, std::string key, S T::*group, M S::*m, std::string meta, std::string help) {
-  return option_at<T, M>(std::move(flag), std::move(key), [group, m](T& c) -> M& { return (c.*group).*m; },
-                         std::move(meta), std::move(help));
+  return option_at<T, M>(
+      std::move(flag), std::move(key), [group, m](T& c) -> M& { return (c.*group).*m; }, std::move(meta),
+      std::move(help));
 }
 
 // The member as text: what --help shows as the default and what a text row saves.

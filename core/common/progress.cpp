@@ -8,8 +8,12 @@
 namespace prism3d {
 
 Progress::Progress(std::string label, long total, bool quiet, std::FILE* out)
-    : label_(std::move(label)), total_(std::max(1L, total)), quiet_(quiet),
-      tty_(isatty(fileno(out)) != 0), out_(out), start_(std::chrono::steady_clock::now()),
+    : label_(std::move(label)),
+      total_(std::max(1L, total)),
+      quiet_(quiet),
+      tty_(isatty(fileno(out)) != 0),
+      out_(out),
+      start_(std::chrono::steady_clock::now()),
       last_draw_(start_ - std::chrono::hours(1)) {}
 
 Progress::~Progress() {
@@ -61,14 +65,13 @@ void Progress::draw(bool final_line) {
     int filled = static_cast<int>(frac * kWidth);
     std::string bar(filled, '#');
     bar.resize(kWidth, '-');
-    std::fprintf(out_, "\r%s [%s] %ld/%ld %.1f/s elapsed %s eta %s %s\033[K", label_.c_str(),
-                 bar.c_str(), done_, total_, rate, format_duration(el).c_str(),
-                 format_duration(final_line ? 0 : eta).c_str(), extra_.c_str());
+    std::fprintf(out_, "\r%s [%s] %ld/%ld %.1f/s elapsed %s eta %s %s\033[K", label_.c_str(), bar.c_str(), done_,
+                 total_, rate, format_duration(el).c_str(), format_duration(final_line ? 0 : eta).c_str(),
+                 extra_.c_str());
     if (final_line) std::fputc('\n', out_);
   } else {
-    std::fprintf(out_, "%s %ld/%ld (%.0f%%) %.1f/s elapsed %s eta %s %s\n", label_.c_str(), done_,
-                 total_, frac * 100, rate, format_duration(el).c_str(),
-                 format_duration(final_line ? 0 : eta).c_str(), extra_.c_str());
+    std::fprintf(out_, "%s %ld/%ld (%.0f%%) %.1f/s elapsed %s eta %s %s\n", label_.c_str(), done_, total_, frac * 100,
+                 rate, format_duration(el).c_str(), format_duration(final_line ? 0 : eta).c_str(), extra_.c_str());
   }
   std::fflush(out_);
 }

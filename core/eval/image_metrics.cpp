@@ -35,8 +35,7 @@ std::vector<double> gaussian_taps() {
 
 // Separable Gaussian blur of a planar (H x W) image with zero padding; "same" size output.
 // For kValid the caller only reads the interior, where padding plays no part.
-std::vector<double> blur(const std::vector<double>& img, int width, int height,
-                         const std::vector<double>& w) {
+std::vector<double> blur(const std::vector<double>& img, int width, int height, const std::vector<double>& w) {
   std::vector<double> tmp(img.size(), 0.0), out(img.size(), 0.0);
   for (int r = 0; r < height; ++r)
     for (int c = 0; c < width; ++c) {
@@ -78,8 +77,7 @@ double psnr(int width, int height, const float* a, const float* b, int channels)
   return 10.0 * std::log10(1.0 / mse);
 }
 
-double ssim(int width, int height, const float* a, const float* b, int channels,
-            SsimBorder border) {
+double ssim(int width, int height, const float* a, const float* b, int channels, SsimBorder border) {
   check_size(width, height, channels);
   if (border == SsimBorder::kValid && (width < kWindow || height < kWindow))
     throw std::invalid_argument("ssim (valid): the image must be at least 11x11 pixels");
@@ -111,8 +109,8 @@ double ssim(int width, int height, const float* a, const float* b, int channels,
         const double vx = exx[p] - mx[p] * mx[p];
         const double vy = eyy[p] - my[p] * my[p];
         const double cxy = exy[p] - mx[p] * my[p];
-        total += ((2 * mx[p] * my[p] + kC1) * (2 * cxy + kC2)) /
-                 ((mx[p] * mx[p] + my[p] * my[p] + kC1) * (vx + vy + kC2));
+        total +=
+            ((2 * mx[p] * my[p] + kC1) * (2 * cxy + kC2)) / ((mx[p] * mx[p] + my[p] * my[p] + kC1) * (vx + vy + kC2));
       }
   }
   const double count = double(r1 - r0) * double(c1 - c0) * channels;

@@ -90,7 +90,8 @@ void check_sizes(std::size_t a, std::size_t b, const std::string& what) {
                 " ground-truth " + what);
 }
 
-std::vector<Eigen::Matrix4d> flatten(const std::vector<std::vector<Eigen::Matrix4d>>& sub, const std::vector<bool>& rev) {
+std::vector<Eigen::Matrix4d> flatten(const std::vector<std::vector<Eigen::Matrix4d>>& sub,
+                                     const std::vector<bool>& rev) {
   std::vector<Eigen::Matrix4d> out;
   for (std::size_t i = 0; i < sub.size(); ++i) {
     if (rev[i])

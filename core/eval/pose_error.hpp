@@ -30,9 +30,9 @@ struct ApeResult {
   // centres fix the rotation poorly on a nearly straight path, and wrong centres turn every camera
   // with them (docs/benchmarks.md#measurements-behind-the-codes-choices).
   ErrorStats rotation_aligned_deg;
-  Similarity3 alignment;    // est → gt
-  double gt_radius = 0;     // scene_radius of the GT centres
-  double relative_rmse = 0; // translation.rmse / gt_radius (NaN when the radius is 0)
+  Similarity3 alignment;     // est → gt
+  double gt_radius = 0;      // scene_radius of the GT centres
+  double relative_rmse = 0;  // translation.rmse / gt_radius (NaN when the radius is 0)
 };
 
 // est and gt are camera-to-world poses, index-matched. Throws prism3d::Error on size mismatch.

@@ -20,8 +20,8 @@ void check_window(double t_start, double t_end) {
 void check_bounds(const io::EventStream& events, std::size_t i, int width, int height) {
   if (events.x[i] >= width || events.y[i] >= height)
     throw Error("event " + std::to_string(i) + " at (" + std::to_string(events.x[i]) + ", " +
-                std::to_string(events.y[i]) + "): outside the " + std::to_string(width) + "x" +
-                std::to_string(height) + " image");
+                std::to_string(events.y[i]) + "): outside the " + std::to_string(width) + "x" + std::to_string(height) +
+                " image");
 }
 
 int bin_of(double t, double t_start, double t_end, int bins) {
@@ -39,8 +39,7 @@ EventRange slice_events(const io::EventStream& events, double t_start, double t_
   return {static_cast<std::size_t>(first - events.t.begin()), static_cast<std::size_t>(last - events.t.begin())};
 }
 
-PixelEvents gather_pixel_events(const io::EventStream& events, double t_start, double t_end, int width,
-                                int height) {
+PixelEvents gather_pixel_events(const io::EventStream& events, double t_start, double t_end, int width, int height) {
   if (width <= 0 || height <= 0) throw Error("gather_pixel_events: empty image size");
   PixelEvents out;
   out.width = width;
@@ -69,8 +68,7 @@ PixelEvents gather_pixel_events(const io::EventStream& events, double t_start, d
   return out;
 }
 
-EventBins bin_events(const io::EventStream& events, double t_start, double t_end, int bins, int width,
-                     int height) {
+EventBins bin_events(const io::EventStream& events, double t_start, double t_end, int bins, int width, int height) {
   if (bins < 1) throw Error("bin_events: need at least 1 bin, got " + std::to_string(bins));
   if (width <= 0 || height <= 0) throw Error("bin_events: empty image size");
   EventBins out;
@@ -85,8 +83,7 @@ EventBins bin_events(const io::EventStream& events, double t_start, double t_end
   for (std::size_t i = r.begin; i < r.end; ++i) {
     check_bounds(events, i, width, height);
     const int b = bin_of(events.t[i], t_start, t_end, bins);
-    out.counts[(static_cast<std::size_t>(b) * height + events.y[i]) * width + events.x[i]] +=
-        events.p[i] > 0 ? 1 : -1;
+    out.counts[(static_cast<std::size_t>(b) * height + events.y[i]) * width + events.x[i]] += events.p[i] > 0 ? 1 : -1;
   }
   return out;
 }

@@ -31,8 +31,7 @@ struct PixelEvents {
   std::size_t count() const { return t.size(); }
 };
 // Throws prism3d::Error naming the event index when an event lies outside width x height.
-PixelEvents gather_pixel_events(const io::EventStream& events, double t_start, double t_end, int width,
-                                int height);
+PixelEvents gather_pixel_events(const io::EventStream& events, double t_start, double t_end, int width, int height);
 
 // Signed counts (+1 ON, -1 OFF) per bin and pixel over [t_start, t_end] split into `bins` equal
 // bins: bin = floor((t - t_start) / ((t_end - t_start) / bins)), the closing edge in the last bin.
@@ -49,8 +48,7 @@ struct EventBins {
   }
 };
 // Throws prism3d::Error for bins < 1 or an event outside width x height (naming its index).
-EventBins bin_events(const io::EventStream& events, double t_start, double t_end, int bins, int width,
-                     int height);
+EventBins bin_events(const io::EventStream& events, double t_start, double t_end, int bins, int width, int height);
 // The same from already gathered events (no bounds to check).
 EventBins bin_events(const PixelEvents& events, int bins);
 

@@ -170,10 +170,8 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
   return r;
 }
 
-SearchResult golden_section_minimise(const std::function<double(double)>& f, double lo, double hi,
-                                     int evaluations) {
-  if (!(hi > lo) || evaluations < 2)
-    throw Error("golden_section_minimise: need lo < hi and >= 2 evaluations");
+SearchResult golden_section_minimise(const std::function<double(double)>& f, double lo, double hi, int evaluations) {
+  if (!(hi > lo) || evaluations < 2) throw Error("golden_section_minimise: need lo < hi and >= 2 evaluations");
   const double inv_phi = (std::sqrt(5.0) - 1.0) / 2.0;
   SearchResult best;
   best.value = std::numeric_limits<double>::infinity();

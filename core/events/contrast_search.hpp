@@ -63,8 +63,8 @@ class ContrastEnergy {
  public:
   // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation, the
   // far_event_weights for kFarGradient.
-  ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask,
-                 double tv_weight, ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
+  ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask, double tv_weight,
+                 ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
   ContrastEnergyTerms evaluate(const std::vector<float>& latent_grey) const;
   const std::vector<std::uint8_t>& event_edges() const { return event_edges_; }
 
@@ -78,13 +78,12 @@ class ContrastEnergy {
 };
 
 struct SearchResult {
-  double x = 0;        // best evaluated point
-  double value = 0;    // f(x)
+  double x = 0;      // best evaluated point
+  double value = 0;  // f(x)
   int evaluations = 0;
 };
 // Golden-section search for a minimum of f on [lo, hi] with `evaluations` calls of f (>= 2); the
 // best point seen is returned (the energy is not convex, so the last bracket need not hold it).
-SearchResult golden_section_minimise(const std::function<double(double)>& f, double lo, double hi,
-                                     int evaluations);
+SearchResult golden_section_minimise(const std::function<double(double)>& f, double lo, double hi, int evaluations);
 
 }  // namespace prism3d::events

@@ -24,8 +24,8 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 
-double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start,
-                                   double t_end, double c) {
+double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start, double t_end,
+                                   double c) {
   const double duration = t_end - t_start;
   if (!(duration > 0)) return 1.0;
   const double t_ref = 0.5 * (t_start + t_end);
@@ -69,8 +69,8 @@ std::vector<double> edi_denominators_exact(const PixelEvents& events, double c) 
   for (std::size_t pix = 0; pix < n_pix; ++pix) {
     const std::uint32_t b = events.offsets[pix], e = events.offsets[pix + 1];
     if (b == e) continue;
-    d[pix] = edi_pixel_denominator_exact(events.t.data() + b, events.p.data() + b, e - b, events.t_start,
-                                         events.t_end, c);
+    d[pix] =
+        edi_pixel_denominator_exact(events.t.data() + b, events.p.data() + b, e - b, events.t_start, events.t_end, c);
   }
   return d;
 }
@@ -153,8 +153,9 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     const bool ncc = kind == ContrastEnergyKind::kEventCorrelation;
     const double decay = ncc ? options.event_decay_fraction * T : options.event_decay_s;
     return ContrastEnergy(w, h,
-                          kind == ContrastEnergyKind::kFarGradient ? far_event_weights(pe, t_ref, options.near_fraction * T)
-                                                                   : event_image(pe, t_ref, decay, ncc),
+                          kind == ContrastEnergyKind::kFarGradient
+                              ? far_event_weights(pe, t_ref, options.near_fraction * T)
+                              : event_image(pe, t_ref, decay, ncc),
                           mask, options.tv_weight, kind);
   };
   auto phi_of = [&](const ContrastEnergy& energy) {
@@ -195,14 +196,14 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
 
 EdiResult deblur_scene_with_events(const std::filesystem::path& scene, const EdiOptions& options) {
   const io::SceneFolder s = io::load_scene(scene);
-  if (!s.events) throw Error((scene / "events").string() + ": scene has no events (expected events/events.h5 or events.txt)");
+  if (!s.events)
+    throw Error((scene / "events").string() + ": scene has no events (expected events/events.h5 or events.txt)");
   if (s.events->exposures_file.empty())
     throw Error((scene / "events" / "exposures.txt").string() + ": missing (EDI needs each image's exposure window)");
   std::map<std::string, io::Exposure> by_name;
   for (const auto& e : s.events->exposures) by_name[e.name] = e;
   for (const auto& name : s.image_names)
-    if (!by_name.count(name))
-      throw Error(s.events->exposures_file.string() + ": no exposure for image '" + name + "'");
+    if (!by_name.count(name)) throw Error(s.events->exposures_file.string() + ": no exposure for image '" + name + "'");
 
   const io::EventStream stream = io::read_events(s.events->events_file);
   if (stream.width > 0 && (stream.width != s.width || stream.height != s.height))

@@ -33,28 +33,28 @@ PRISM3D_ENUM_NAMES(EdiMethod, {EdiMethod::kExact, "exact"}, {EdiMethod::kBinned,
 
 struct EdiOptions {
   EdiMethod method = EdiMethod::kExact;
-  int bins = 13;                 // kBinned only
-  std::optional<double> c;       // fixed contrast threshold; empty: estimated per image (see contrast_search.hpp)
-  double c_min = 0.1;            // search interval of the estimate
+  int bins = 13;            // kBinned only
+  std::optional<double> c;  // fixed contrast threshold; empty: estimated per image (see contrast_search.hpp)
+  double c_min = 0.1;       // search interval of the estimate
   double c_max = 0.5;
   // Scenes only, with c empty: estimate per image, then deblur every image with the median of the
   // estimates (one sensor has one threshold; the per-image estimates scatter with the content).
   bool share_c = false;
-  int search_evaluations = 15;   // golden-section evaluations of the energy
+  int search_evaluations = 15;                                   // golden-section evaluations of the energy
   ContrastEnergyKind energy = ContrastEnergyKind::kFarGradient;  // see contrast_search.hpp
-  double tv_weight = 0.15;       // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
-  double event_decay_s = 1.0;    // kEdgeAgreement: temporal decay of the event image M
+  double tv_weight = 0.15;              // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
+  double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
-  double near_fraction = 1.0 / 6;  // kFarGradient: "near t_ref" is within this fraction of T
-  bool srgb = true;              // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
-  double saturation = 0.99;      // encoded grey >= this: pixel kept as is, ignored by the energy
+  double near_fraction = 1.0 / 6;       // kFarGradient: "near t_ref" is within this fraction of T
+  bool srgb = true;                     // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
+  double saturation = 0.99;             // encoded grey >= this: pixel kept as is, ignored by the energy
   // Called after each image of a scene (done counts from 1).
   std::function<void(int done, int total, const std::string& name)> progress;
 };
 
 // Per-pixel denominators D(c). Exact: from one pixel's time-sorted events inside [t_start, t_end].
-double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start,
-                                   double t_end, double c);
+double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start, double t_end,
+                                   double c);
 // Binned: E at the bins+1 boundaries b_k (E(b_k) = sum_{i<k} e_i relative to the value at the
 // centre; odd bin counts use the mean of the two boundaries around it) and
 // D = mean_k exp(c * E(b_k)). `stride` is the distance between consecutive bins in `counts`.
@@ -78,23 +78,23 @@ inline io::Image image_to_srgb(const io::Image& linear) { return io::to_srgb(lin
 std::vector<float> luminance(const io::Image& linear);
 
 struct EdiImageResult {
-  io::Image image;          // same encoding as the input
-  double c = 0;             // threshold used (estimated or fixed)
-  double energy = 0;        // the search's energy at c (computed also for a fixed c)
+  io::Image image;    // same encoding as the input
+  double c = 0;       // threshold used (estimated or fixed)
+  double energy = 0;  // the search's energy at c (computed also for a fixed c)
   // The energy the estimate came from: options.energy, or kEventCorrelation when the far-gradient
   // search ended at the bottom of the range.
   ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
-  std::size_t events = 0;   // events inside the exposure
+  std::size_t events = 0;  // events inside the exposure
 };
 // One blurry image (encoded as options.srgb says) with the scene's event stream and its exposure.
 // A zero-length exposure returns the image itself. Throws prism3d::Error when events lie outside
 // the image.
-EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& events,
-                            const io::Exposure& exposure, const EdiOptions& options);
+EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& events, const io::Exposure& exposure,
+                            const EdiOptions& options);
 
 struct EdiImage {
-  std::string name;         // file name in images/
-  io::Image image;          // pseudo-sharp, same encoding as images/
+  std::string name;  // file name in images/
+  io::Image image;   // pseudo-sharp, same encoding as images/
   double c = 0;
   double energy = 0;
   ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;

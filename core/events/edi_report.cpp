@@ -30,9 +30,9 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
     e["name"] = img.name;
     e["c"] = img.c;
     e["energy"] = img.energy;
-    e["energy_kind"] = img.energy_kind == ContrastEnergyKind::kFarGradient     ? "far"
+    e["energy_kind"] = img.energy_kind == ContrastEnergyKind::kFarGradient        ? "far"
                        : img.energy_kind == ContrastEnergyKind::kEventCorrelation ? "ncc"
-                                                                                          : "edges";
+                                                                                  : "edges";
     e["events"] = static_cast<double>(img.events);
     e["exposure_s"] = img.exposure_s;
     if (std::isfinite(img.c)) cs.push_back(img.c);

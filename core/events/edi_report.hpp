@@ -10,7 +10,7 @@ namespace prism3d::events {
 struct EdiReport {
   double mean_c = 0, median_c = 0;  // over the finite per-image thresholds (0 when none)
   int n_c = 0;
-  int n_gt = 0;                     // images compared with gt/sharp
+  int n_gt = 0;  // images compared with gt/sharp
   double mean_psnr = 0, mean_ssim = 0, mean_input_psnr = 0, mean_input_ssim = 0;
 };
 

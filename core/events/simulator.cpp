@@ -45,9 +45,7 @@ std::vector<float> log_lum(const io::Image& im, double eps, bool decode) {
 
 }  // namespace
 
-std::vector<float> log_luminance(const io::Image& srgb, double log_eps) {
-  return log_lum(srgb, log_eps, true);
-}
+std::vector<float> log_luminance(const io::Image& srgb, double log_eps) { return log_lum(srgb, log_eps, true); }
 std::vector<float> log_luminance_linear(const io::Image& linear_rgb, double log_eps) {
   return log_lum(linear_rgb, log_eps, false);
 }
@@ -72,18 +70,16 @@ double quantile_abs_difference(const std::vector<float>& a, const std::vector<fl
 EventSimulator::EventSimulator(int width, int height, const EsimConfig& config, std::uint64_t seed)
     : width_(width), height_(height), config_(config), seed_(seed) {
   if (width <= 0 || height <= 0 || width > 65535 || height > 65535)
-    throw Error("event simulator: sensor size must be in 1..65535, got " + std::to_string(width) +
-                "x" + std::to_string(height));
-  if (config.c_pos <= 0 || config.c_neg <= 0)
-    throw Error("event simulator: contrast thresholds must be positive");
+    throw Error("event simulator: sensor size must be in 1..65535, got " + std::to_string(width) + "x" +
+                std::to_string(height));
+  if (config.c_pos <= 0 || config.c_neg <= 0) throw Error("event simulator: contrast thresholds must be positive");
   const size_t n = static_cast<size_t>(width) * height;
   c_pos_.resize(n);
   c_neg_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const std::uint64_t k = splitmix64(seed_ ^ 0x5EED5EED5EEDull) + 2 * i;
     c_pos_[i] = std::max(config.min_threshold, config.c_pos + config.sigma_mismatch * hashed_normal(k));
-    c_neg_[i] =
-        std::max(config.min_threshold, config.c_neg + config.sigma_mismatch * hashed_normal(k + 1));
+    c_neg_[i] = std::max(config.min_threshold, config.c_neg + config.sigma_mismatch * hashed_normal(k + 1));
   }
   next_pos_.resize(n);
   next_neg_.resize(n);
@@ -106,8 +102,8 @@ double EventSimulator::draw_threshold(std::size_t pixel, bool positive) {
 
 void EventSimulator::reset(const std::vector<float>& log_frame, double t) {
   if (log_frame.size() != ref_.size())
-    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) +
-                " pixels, expected " + std::to_string(ref_.size()));
+    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) + " pixels, expected " +
+                std::to_string(ref_.size()));
   if (started_ && t < last_time_)
     throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
   last_frame_ = log_frame;
@@ -122,10 +118,9 @@ void EventSimulator::add_frame(const std::vector<float>& log_frame, double t) {
     return;
   }
   if (log_frame.size() != ref_.size())
-    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) +
-                " pixels, expected " + std::to_string(ref_.size()));
-  if (t < last_time_)
-    throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
+    throw Error("event simulator: frame has " + std::to_string(log_frame.size()) + " pixels, expected " +
+                std::to_string(ref_.size()));
+  if (t < last_time_) throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
   const double t0 = last_time_, dt = t - t0;
   struct Ev {
     double t;

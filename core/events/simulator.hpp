@@ -60,11 +60,11 @@ class EventSimulator {
   bool started_ = false;
   double last_time_ = 0;
   std::vector<float> last_frame_;
-  std::vector<double> ref_;            // current reference level per pixel
-  std::vector<double> c_pos_, c_neg_;  // per-pixel thresholds (after mismatch)
+  std::vector<double> ref_;                  // current reference level per pixel
+  std::vector<double> c_pos_, c_neg_;        // per-pixel thresholds (after mismatch)
   std::vector<double> next_pos_, next_neg_;  // threshold the next ON / OFF crossing will use
-  std::vector<double> last_event_t_;   // -inf when the pixel has not fired yet
-  std::vector<std::uint32_t> draws_;   // per-pixel noise counter
+  std::vector<double> last_event_t_;         // -inf when the pixel has not fired yet
+  std::vector<std::uint32_t> draws_;         // per-pixel noise counter
   // Output buffer (unsorted within the current frame interval; sorted when appended).
   std::vector<double> t_;
   std::vector<std::uint16_t> x_, y_;

@@ -99,8 +99,7 @@ void write_file_atomic(const fs::path& path, const std::function<void(std::ostre
   write_file_atomic(path, out.view());
 }
 
-void write_file_atomic_via(const fs::path& path,
-                           const std::function<void(const fs::path& temp)>& writer) {
+void write_file_atomic_via(const fs::path& path, const std::function<void(const fs::path& temp)>& writer) {
   const fs::path temp = prepare_temp_path(path);
   try {
     writer(temp);

@@ -11,8 +11,7 @@ namespace prism3d::io {
 
 // Throws prism3d::Error naming the path on any failure; the target is then left untouched.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
-void write_file_atomic(const std::filesystem::path& path,
-                       const std::function<void(std::ostream&)>& writer);
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer);
 // For libraries that must write the file themselves (HDF5): `writer` receives the temporary path
 // in the target's directory; the file is then fsync'ed and renamed over `path`.
 void write_file_atomic_via(const std::filesystem::path& path,

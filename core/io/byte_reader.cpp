@@ -13,8 +13,7 @@ namespace prism3d::io {
 std::string read_file_bytes(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Error(path.string() + ": file not found");
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(path.string() + ": expected a file, found a directory");
+  if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": expected a file, found a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open for reading");
   in.seekg(0, std::ios::end);

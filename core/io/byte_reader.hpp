@@ -52,8 +52,8 @@ class ByteReader {
 
   void require(size_t n, std::string_view what) const {
     if (remaining() < n)
-      fail("truncated file: expected " + std::string(what) + " (" + std::to_string(n) +
-           " bytes), only " + std::to_string(remaining()) + " left");
+      fail("truncated file: expected " + std::string(what) + " (" + std::to_string(n) + " bytes), only " +
+           std::to_string(remaining()) + " left");
   }
 
   // Host is little-endian (x86-64 / arm64), as are the formats read here.
@@ -82,13 +82,11 @@ class ByteReader {
   }
   // A count read from the file must fit in what is left, at min_bytes_each per item: checked
   // before anything is allocated for it.
-  void check_count(std::uint64_t count, size_t min_bytes_each, size_t count_offset,
-                   std::string_view what) const {
+  void check_count(std::uint64_t count, size_t min_bytes_each, size_t count_offset, std::string_view what) const {
     if (min_bytes_each > 0 && count > remaining() / min_bytes_each)
-      fail_at(count_offset, "count of " + std::string(what) + " = " + std::to_string(count) +
-                                " needs at least " + std::to_string(min_bytes_each) +
-                                " bytes each, but only " + std::to_string(remaining()) +
-                                " bytes are left");
+      fail_at(count_offset, "count of " + std::string(what) + " = " + std::to_string(count) + " needs at least " +
+                                std::to_string(min_bytes_each) + " bytes each, but only " +
+                                std::to_string(remaining()) + " bytes are left");
   }
 
  private:

@@ -41,12 +41,11 @@ void read_cameras(const fs::path& path, ColmapModel& m) {
     cam.params.resize(info->num_params);
     for (auto& p : cam.params) p = r.read_finite_double("camera parameter");
     detail::check_camera_params(cam, fail);
-    if (!m.cameras.emplace(cam.camera_id, cam).second)
-      fail("duplicate camera_id " + std::to_string(cam.camera_id));
+    if (!m.cameras.emplace(cam.camera_id, cam).second) fail("duplicate camera_id " + std::to_string(cam.camera_id));
   }
   if (!r.at_end())
-    r.fail("expected end of file after " + std::to_string(n) + " cameras, found " +
-           std::to_string(r.remaining()) + " more bytes");
+    r.fail("expected end of file after " + std::to_string(n) + " cameras, found " + std::to_string(r.remaining()) +
+           " more bytes");
 }
 
 void read_images(const fs::path& path, ColmapModel& m) {
@@ -82,8 +81,8 @@ void read_images(const fs::path& path, ColmapModel& m) {
     if (!m.images.emplace(id, std::move(im)).second) fail("duplicate image_id " + std::to_string(id));
   }
   if (!r.at_end())
-    r.fail("expected end of file after " + std::to_string(n) + " images, found " +
-           std::to_string(r.remaining()) + " more bytes");
+    r.fail("expected end of file after " + std::to_string(n) + " images, found " + std::to_string(r.remaining()) +
+           " more bytes");
 }
 
 void read_points(const fs::path& path, ColmapModel& m) {
@@ -110,12 +109,11 @@ void read_points(const fs::path& path, ColmapModel& m) {
       detail::check_track_element(el, p.point3d_id, m, [&](const std::string& w) { r.fail_at(el_at, w); });
     }
     const auto id = p.point3d_id;
-    if (!m.points.emplace(id, std::move(p)).second)
-      r.fail_at(at, "duplicate point3D_id " + std::to_string(id));
+    if (!m.points.emplace(id, std::move(p)).second) r.fail_at(at, "duplicate point3D_id " + std::to_string(id));
   }
   if (!r.at_end())
-    r.fail("expected end of file after " + std::to_string(n) + " points3D, found " +
-           std::to_string(r.remaining()) + " more bytes");
+    r.fail("expected end of file after " + std::to_string(n) + " points3D, found " + std::to_string(r.remaining()) +
+           " more bytes");
 }
 
 template <class T>

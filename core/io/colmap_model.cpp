@@ -17,8 +17,7 @@ void require_files(const fs::path& dir, const char* ext) {
     const fs::path p = dir / (std::string(base) + ext);
     std::error_code ec;
     if (!fs::is_regular_file(p, ec))
-      throw Error(p.string() + ": file not found (a COLMAP model needs cameras, images and points3D" +
-                  ext + ")");
+      throw Error(p.string() + ": file not found (a COLMAP model needs cameras, images and points3D" + ext + ")");
   }
 }
 }  // namespace

@@ -27,8 +27,7 @@ void read_cameras(const fs::path& path, ColmapModel& m) {
     cam.height = parse_token<std::uint64_t>(r, tok[3], "HEIGHT");
     for (size_t k = 4; k < tok.size(); ++k) cam.params.push_back(parse_token<double>(r, tok[k], "camera parameter"));
     detail::check_camera_params(cam, fail);
-    if (!m.cameras.emplace(cam.camera_id, cam).second)
-      r.fail("duplicate camera_id " + std::to_string(cam.camera_id));
+    if (!m.cameras.emplace(cam.camera_id, cam).second) r.fail("duplicate camera_id " + std::to_string(cam.camera_id));
   }
 }
 
@@ -81,8 +80,8 @@ void read_points(const fs::path& path, ColmapModel& m) {
   while (r.next_data_line(line)) {
     const auto tok = split_ws(line);
     if (tok.size() < 8 || (tok.size() - 8) % 2 != 0)
-      r.fail("expected 'POINT3D_ID X Y Z R G B ERROR (IMAGE_ID POINT2D_IDX)...', got " +
-             std::to_string(tok.size()) + " fields");
+      r.fail("expected 'POINT3D_ID X Y Z R G B ERROR (IMAGE_ID POINT2D_IDX)...', got " + std::to_string(tok.size()) +
+             " fields");
     ColmapPoint3D p;
     p.point3d_id = parse_token<std::uint64_t>(r, tok[0], "POINT3D_ID");
     for (int k = 0; k < 3; ++k) p.xyz[k] = parse_token<double>(r, tok[1 + k], "coordinate");
@@ -138,12 +137,13 @@ void write_colmap_model_text(const ColmapModel& model, const fs::path& dir) {
   ims << "# Image list with two lines of data per image:\n"
       << "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
       << "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
-      << "# Number of images: " << model.images.size() << ", mean observations per image: "
-      << (model.images.empty() ? 0.0 : double(n_obs) / model.images.size()) << "\n";
+      << "# Number of images: " << model.images.size()
+      << ", mean observations per image: " << (model.images.empty() ? 0.0 : double(n_obs) / model.images.size())
+      << "\n";
   for (const auto& [id, im] : model.images) {
     if (im.name.empty() || im.name.find_first_of(" \t\r\n") != std::string::npos)
-      throw Error(dir.string() + ": cannot write image " + std::to_string(id) + " to text: name '" +
-                  im.name + "' is empty or contains whitespace");
+      throw Error(dir.string() + ": cannot write image " + std::to_string(id) + " to text: name '" + im.name +
+                  "' is empty or contains whitespace");
     if (im.xys.size() != im.point3d_ids.size())
       throw Error(dir.string() + ": cannot write image " + std::to_string(id) +
                   ": xys and point3d_ids differ in length");
@@ -163,11 +163,11 @@ void write_colmap_model_text(const ColmapModel& model, const fs::path& dir) {
   std::ostringstream pts;
   pts << "# 3D point list with one line of data per point:\n"
       << "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-      << "# Number of points: " << model.points.size() << ", mean track length: "
-      << (model.points.empty() ? 0.0 : double(n_track) / model.points.size()) << "\n";
+      << "# Number of points: " << model.points.size()
+      << ", mean track length: " << (model.points.empty() ? 0.0 : double(n_track) / model.points.size()) << "\n";
   for (const auto& [id, p] : model.points) {
-    pts << id << ' ' << d(p.xyz.x()) << ' ' << d(p.xyz.y()) << ' ' << d(p.xyz.z()) << ' ' << int(p.rgb[0])
-        << ' ' << int(p.rgb[1]) << ' ' << int(p.rgb[2]) << ' ' << d(p.error);
+    pts << id << ' ' << d(p.xyz.x()) << ' ' << d(p.xyz.y()) << ' ' << d(p.xyz.z()) << ' ' << int(p.rgb[0]) << ' '
+        << int(p.rgb[1]) << ' ' << int(p.rgb[2]) << ' ' << d(p.error);
     for (const auto& el : p.track) pts << ' ' << el.image_id << ' ' << el.point2d_idx;
     pts << '\n';
   }

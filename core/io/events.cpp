@@ -67,7 +67,8 @@ EventStream read_events_txt(const fs::path& path) {
     const auto p = parse_token<int>(r, tok[3], "polarity p");
     const size_t idx = ev.t.size();
     if (x > 65535 || y > 65535) r.fail("event " + std::to_string(idx) + ": coordinates exceed 65535");
-    if (p != 0 && p != 1 && p != -1) r.fail("event " + std::to_string(idx) + ": expected polarity 0/1 or -1/+1, got " + std::to_string(p));
+    if (p != 0 && p != 1 && p != -1)
+      r.fail("event " + std::to_string(idx) + ": expected polarity 0/1 or -1/+1, got " + std::to_string(p));
     if (idx > 0 && t < ev.t.back())
       r.fail("event " + std::to_string(idx) + ": time " + format_double(t) + " is before the previous event's " +
              format_double(ev.t.back()) + " (events must be time-sorted)");
@@ -93,7 +94,8 @@ void validate_events(const EventStream& ev, const std::string& source) {
       throw Error(source + ": event " + std::to_string(i) + ": time " + format_double(ev.t[i]) +
                   " is before the previous event's " + format_double(ev.t[i - 1]) + " (events must be time-sorted)");
     if (ev.p[i] != 1 && ev.p[i] != -1)
-      throw Error(source + ": event " + std::to_string(i) + ": polarity " + std::to_string(ev.p[i]) + " (expected +1 or -1)");
+      throw Error(source + ": event " + std::to_string(i) + ": polarity " + std::to_string(ev.p[i]) +
+                  " (expected +1 or -1)");
     if (ev.width > 0 && ev.x[i] >= ev.width)
       throw Error(source + ": event " + std::to_string(i) + ": x = " + std::to_string(ev.x[i]) +
                   " is outside the sensor width " + std::to_string(ev.width));
@@ -140,7 +142,8 @@ std::vector<Exposure> read_exposures(const fs::path& path) {
     e.t_start = parse_token<double>(r, tok[1], "t_start (seconds)");
     e.t_end = parse_token<double>(r, tok[2], "t_end (seconds)");
     if (e.t_end < e.t_start)
-      r.fail("exposure of '" + e.name + "': t_end " + format_double(e.t_end) + " < t_start " + format_double(e.t_start));
+      r.fail("exposure of '" + e.name + "': t_end " + format_double(e.t_end) + " < t_start " +
+             format_double(e.t_start));
     for (const auto& o : out)
       if (o.name == e.name) r.fail("duplicate exposure for '" + e.name + "'");
     out.push_back(std::move(e));

@@ -10,12 +10,12 @@
 namespace prism3d::io {
 
 struct EventStream {
-  int width = 0;   // sensor size; 0 when unknown (then taken from the images)
+  int width = 0;  // sensor size; 0 when unknown (then taken from the images)
   int height = 0;
-  std::vector<double> t;          // seconds, non-decreasing
+  std::vector<double> t;  // seconds, non-decreasing
   std::vector<std::uint16_t> x;
   std::vector<std::uint16_t> y;
-  std::vector<std::int8_t> p;     // +1 / -1
+  std::vector<std::int8_t> p;  // +1 / -1
   std::size_t size() const { return t.size(); }
 };
 

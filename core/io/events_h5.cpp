@@ -100,8 +100,7 @@ std::optional<std::int64_t> read_scalar_i64(hid_t loc, const char* name, const s
   const DatasetInfo info = inspect(ds.get(), where, true);
   if (info.n != 1) throw Error(where + ": expected a single value");
   std::int64_t v = 0;
-  if (H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-    throw Error(where + ": read failed");
+  if (H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0) throw Error(where + ": read failed");
   return v;
 }
 
@@ -111,7 +110,8 @@ int read_int_attr(hid_t obj, const char* name, const std::string& where) {
   std::int64_t v = 0;
   if (!a.ok() || H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0)
     throw Error(where + ": cannot read attribute '" + name + "' as an integer");
-  if (v < 0 || v > 65536) throw Error(where + ": attribute '" + std::string(name) + "' = " + std::to_string(v) + " is not a sensor size");
+  if (v < 0 || v > 65536)
+    throw Error(where + ": attribute '" + std::string(name) + "' = " + std::to_string(v) + " is not a sensor size");
   return static_cast<int>(v);
 }
 
@@ -156,10 +156,13 @@ EventStream read_events_h5(const fs::path& path) {
   const size_t n = t_us.size();
   if (ev.x.size() != n || ev.y.size() != n || p.size() != n)
     throw Error(file + ": events/t, x, y and p differ in length (" + std::to_string(n) + ", " +
-                std::to_string(ev.x.size()) + ", " + std::to_string(ev.y.size()) + ", " + std::to_string(p.size()) + ")");
+                std::to_string(ev.x.size()) + ", " + std::to_string(ev.y.size()) + ", " + std::to_string(p.size()) +
+                ")");
   std::int64_t offset = 0;
-  if (auto o = read_scalar_i64(f.get(), "t_offset", file + ": dataset t_offset")) offset = *o;
-  else if (auto o2 = read_scalar_i64(g.get(), "t_offset", file + ": dataset events/t_offset")) offset = *o2;
+  if (auto o = read_scalar_i64(f.get(), "t_offset", file + ": dataset t_offset"))
+    offset = *o;
+  else if (auto o2 = read_scalar_i64(g.get(), "t_offset", file + ": dataset events/t_offset"))
+    offset = *o2;
 
   ev.t.resize(n);
   ev.p.resize(n);
@@ -170,9 +173,13 @@ EventStream read_events_h5(const fs::path& path) {
       throw Error(file + ": event " + std::to_string(i) + ": time " + std::to_string(t_us[i]) + " + t_offset " +
                   std::to_string(offset) + " overflows int64 microseconds");
     ev.t[i] = static_cast<double>(us) / 1e6;
-    if (p[i] == 1) ev.p[i] = 1;
-    else if (p[i] == 0 || p[i] == -1) ev.p[i] = -1;
-    else throw Error(file + ": event " + std::to_string(i) + ": polarity " + std::to_string(p[i]) + " (expected 0/1 or -1/+1)");
+    if (p[i] == 1)
+      ev.p[i] = 1;
+    else if (p[i] == 0 || p[i] == -1)
+      ev.p[i] = -1;
+    else
+      throw Error(file + ": event " + std::to_string(i) + ": polarity " + std::to_string(p[i]) +
+                  " (expected 0/1 or -1/+1)");
   }
   validate_events(ev, file);
   return ev;

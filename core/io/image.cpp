@@ -124,7 +124,8 @@ ImageSize read_image_size(const fs::path& path) {
       unsigned char mk[4];
       const auto at = static_cast<long long>(in.tellg());
       if (!in.read(reinterpret_cast<char*>(mk), 4)) break;
-      if (mk[0] != 0xFF) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": expected a JPEG marker");
+      if (mk[0] != 0xFF)
+        throw Error(path.string() + ": byte offset " + std::to_string(at) + ": expected a JPEG marker");
       const unsigned marker = mk[1];
       const unsigned len = be16(mk + 2);
       if (marker == 0xFF) {  // fill byte
@@ -136,7 +137,8 @@ ImageSize read_image_size(const fs::path& path) {
         unsigned char f[5];
         if (!in.read(reinterpret_cast<char*>(f), 5)) break;
         const unsigned hh = be16(f + 1), w = be16(f + 3);
-        if (w == 0 || hh == 0) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG size");
+        if (w == 0 || hh == 0)
+          throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG size");
         return {int(w), int(hh)};
       }
       if (len < 2) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG segment length");
@@ -155,8 +157,7 @@ void write_image(const fs::path& path, const Image& image, int bits) {
   if (!png && !jpeg) throw Error(path.string() + ": cannot write image: expected a .png, .jpg or .jpeg name");
   if (bits != 8 && bits != 16) throw Error(path.string() + ": cannot write image: bits must be 8 or 16");
   if (bits == 16 && !png) throw Error(path.string() + ": cannot write image: 16 bits need PNG");
-  if (image.width <= 0 || image.height <= 0 ||
-      image.data.size() != static_cast<size_t>(image.width) * image.height * 3)
+  if (image.width <= 0 || image.height <= 0 || image.data.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw Error(path.string() + ": cannot write image: size does not match its data");
   const cv::Mat rgb(image.height, image.width, CV_32FC3, const_cast<float*>(image.data.data()));
   cv::Mat clamped;

@@ -11,9 +11,7 @@ struct Image {
   std::vector<float> data;  // [H][W][3]
 
   float* pixel(int x, int y) { return data.data() + (static_cast<size_t>(y) * width + x) * 3; }
-  const float* pixel(int x, int y) const {
-    return data.data() + (static_cast<size_t>(y) * width + x) * 3;
-  }
+  const float* pixel(int x, int y) const { return data.data() + (static_cast<size_t>(y) * width + x) * 3; }
 };
 
 // Throws prism3d::Error naming the file when it is missing, unreadable or corrupt.

@@ -29,18 +29,40 @@ const char* type_name(Json::Type t) {
 }
 }  // namespace
 
-bool Json::as_bool() const { if (type_ != Type::kBool) type_error(Type::kBool, type_); return bool_; }
-double Json::as_number() const { if (type_ != Type::kNumber) type_error(Type::kNumber, type_); return num_; }
+bool Json::as_bool() const {
+  if (type_ != Type::kBool) type_error(Type::kBool, type_);
+  return bool_;
+}
+double Json::as_number() const {
+  if (type_ != Type::kNumber) type_error(Type::kNumber, type_);
+  return num_;
+}
 std::int64_t Json::as_int() const {
   const double v = as_number();
-  if (v != std::floor(v) || std::abs(v) > 9007199254740992.0) throw Error("JSON: expected an integer, got " + format_double(v));
+  if (v != std::floor(v) || std::abs(v) > 9007199254740992.0)
+    throw Error("JSON: expected an integer, got " + format_double(v));
   return static_cast<std::int64_t>(v);
 }
-const std::string& Json::as_string() const { if (type_ != Type::kString) type_error(Type::kString, type_); return str_; }
-const Json::Array& Json::as_array() const { if (type_ != Type::kArray) type_error(Type::kArray, type_); return arr_; }
-Json::Array& Json::as_array() { if (type_ != Type::kArray) type_error(Type::kArray, type_); return arr_; }
-const Json::Object& Json::as_object() const { if (type_ != Type::kObject) type_error(Type::kObject, type_); return obj_; }
-Json::Object& Json::as_object() { if (type_ != Type::kObject) type_error(Type::kObject, type_); return obj_; }
+const std::string& Json::as_string() const {
+  if (type_ != Type::kString) type_error(Type::kString, type_);
+  return str_;
+}
+const Json::Array& Json::as_array() const {
+  if (type_ != Type::kArray) type_error(Type::kArray, type_);
+  return arr_;
+}
+Json::Array& Json::as_array() {
+  if (type_ != Type::kArray) type_error(Type::kArray, type_);
+  return arr_;
+}
+const Json::Object& Json::as_object() const {
+  if (type_ != Type::kObject) type_error(Type::kObject, type_);
+  return obj_;
+}
+Json::Object& Json::as_object() {
+  if (type_ != Type::kObject) type_error(Type::kObject, type_);
+  return obj_;
+}
 
 const Json* Json::find(std::string_view key) const {
   if (type_ != Type::kObject) return nullptr;
@@ -108,8 +130,10 @@ class Parser {
   [[noreturn]] void fail(const std::string& what) const {
     size_t line = 1, col = 1;
     for (size_t k = 0; k < i_ && k < s_.size(); ++k) {
-      if (s_[k] == '\n') ++line, col = 1;
-      else ++col;
+      if (s_[k] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
     }
     throw Error(src_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what);
   }
@@ -117,7 +141,10 @@ class Parser {
     while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
   }
   bool eat(char c) {
-    if (i_ < s_.size() && s_[i_] == c) { ++i_; return true; }
+    if (i_ < s_.size() && s_[i_] == c) {
+      ++i_;
+      return true;
+    }
     return false;
   }
   void literal(std::string_view word) {
@@ -132,9 +159,18 @@ class Parser {
     if (c == '{') return object(depth);
     if (c == '[') return array(depth);
     if (c == '"') return Json(string());
-    if (c == 't') { literal("true"); return Json(true); }
-    if (c == 'f') { literal("false"); return Json(false); }
-    if (c == 'n') { literal("null"); return Json(); }
+    if (c == 't') {
+      literal("true");
+      return Json(true);
+    }
+    if (c == 'f') {
+      literal("false");
+      return Json(false);
+    }
+    if (c == 'n') {
+      literal("null");
+      return Json();
+    }
     if (c == '-' || (c >= '0' && c <= '9')) return number();
     fail(std::string("unexpected character '") + c + "': expected a value");
   }
@@ -182,18 +218,33 @@ class Parser {
     for (int k = 0; k < 4; ++k) {
       const char c = s_[i_++];
       v <<= 4;
-      if (c >= '0' && c <= '9') v |= c - '0';
-      else if (c >= 'a' && c <= 'f') v |= c - 'a' + 10;
-      else if (c >= 'A' && c <= 'F') v |= c - 'A' + 10;
-      else fail("bad hex digit in \\u escape");
+      if (c >= '0' && c <= '9')
+        v |= c - '0';
+      else if (c >= 'a' && c <= 'f')
+        v |= c - 'a' + 10;
+      else if (c >= 'A' && c <= 'F')
+        v |= c - 'A' + 10;
+      else
+        fail("bad hex digit in \\u escape");
     }
     return v;
   }
   static void put_utf8(std::string& out, unsigned cp) {
-    if (cp < 0x80) out += char(cp);
-    else if (cp < 0x800) { out += char(0xC0 | (cp >> 6)); out += char(0x80 | (cp & 0x3F)); }
-    else if (cp < 0x10000) { out += char(0xE0 | (cp >> 12)); out += char(0x80 | ((cp >> 6) & 0x3F)); out += char(0x80 | (cp & 0x3F)); }
-    else { out += char(0xF0 | (cp >> 18)); out += char(0x80 | ((cp >> 12) & 0x3F)); out += char(0x80 | ((cp >> 6) & 0x3F)); out += char(0x80 | (cp & 0x3F)); }
+    if (cp < 0x80)
+      out += char(cp);
+    else if (cp < 0x800) {
+      out += char(0xC0 | (cp >> 6));
+      out += char(0x80 | (cp & 0x3F));
+    } else if (cp < 0x10000) {
+      out += char(0xE0 | (cp >> 12));
+      out += char(0x80 | ((cp >> 6) & 0x3F));
+      out += char(0x80 | (cp & 0x3F));
+    } else {
+      out += char(0xF0 | (cp >> 18));
+      out += char(0x80 | ((cp >> 12) & 0x3F));
+      out += char(0x80 | ((cp >> 6) & 0x3F));
+      out += char(0x80 | (cp & 0x3F));
+    }
   }
 
   std::string string() {
@@ -203,8 +254,14 @@ class Parser {
       if (i_ >= s_.size()) fail("unterminated string");
       const char c = s_[i_++];
       if (c == '"') return out;
-      if (static_cast<unsigned char>(c) < 0x20) { --i_; fail("control character in a string (must be escaped)"); }
-      if (c != '\\') { out += c; continue; }
+      if (static_cast<unsigned char>(c) < 0x20) {
+        --i_;
+        fail("control character in a string (must be escaped)");
+      }
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
       if (i_ >= s_.size()) fail("unterminated escape");
       const char e = s_[i_++];
       switch (e) {
@@ -244,19 +301,27 @@ class Parser {
       fail("invalid number: expected a digit");
     }
     if (eat('.')) {
-      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_]))) fail("invalid number: expected a digit after '.'");
+      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_])))
+        fail("invalid number: expected a digit after '.'");
       while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
     }
     if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
       ++i_;
       if (!eat('+')) eat('-');
-      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_]))) fail("invalid number: expected an exponent");
+      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_])))
+        fail("invalid number: expected an exponent");
       while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
     }
     double v = 0;
     auto r = std::from_chars(s_.data() + b, s_.data() + i_, v);
-    if (r.ec == std::errc::result_out_of_range || !std::isfinite(v)) { i_ = b; fail("number out of range"); }
-    if (r.ec != std::errc() || r.ptr != s_.data() + i_) { i_ = b; fail("invalid number"); }
+    if (r.ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+      i_ = b;
+      fail("number out of range");
+    }
+    if (r.ec != std::errc() || r.ptr != s_.data() + i_) {
+      i_ = b;
+      fail("invalid number");
+    }
     return Json(v);
   }
 
@@ -300,17 +365,24 @@ void dump_value(std::string& out, const Json& v, int indent, int level) {
     case Json::Type::kBool: out += v.as_bool() ? "true" : "false"; break;
     case Json::Type::kNumber: {
       const double d = v.as_number();
-      if (!std::isfinite(d)) out += "null";
-      else if (d == std::floor(d) && std::abs(d) < 9007199254740992.0) out += std::to_string(static_cast<std::int64_t>(d));
-      else out += format_double(d);
+      if (!std::isfinite(d))
+        out += "null";
+      else if (d == std::floor(d) && std::abs(d) < 9007199254740992.0)
+        out += std::to_string(static_cast<std::int64_t>(d));
+      else
+        out += format_double(d);
       break;
     }
     case Json::Type::kString: dump_string(out, v.as_string()); break;
     case Json::Type::kArray: {
       const auto& a = v.as_array();
-      if (a.empty()) { out += "[]"; break; }
+      if (a.empty()) {
+        out += "[]";
+        break;
+      }
       // Short arrays of scalars (vectors, boxes) stay on one line.
-      const bool flat = a.size() <= 16 && std::all_of(a.begin(), a.end(), [](const Json& e) { return !e.is_array() && !e.is_object(); });
+      const bool flat = a.size() <= 16 &&
+                        std::all_of(a.begin(), a.end(), [](const Json& e) { return !e.is_array() && !e.is_object(); });
       if (flat && indent >= 0) {
         out += '[';
         for (size_t k = 0; k < a.size(); ++k) {
@@ -332,7 +404,10 @@ void dump_value(std::string& out, const Json& v, int indent, int level) {
     }
     case Json::Type::kObject: {
       const auto& o = v.as_object();
-      if (o.empty()) { out += "{}"; break; }
+      if (o.empty()) {
+        out += "{}";
+        break;
+      }
       out += '{';
       for (size_t k = 0; k < o.size(); ++k) {
         if (k) out += indent < 0 ? ", " : ",";

@@ -27,16 +27,17 @@ LlffPoses read_llff_poses(const fs::path& scene_dir, const std::vector<std::stri
   const size_t n = pb.shape[0];
   if (cols == 14 && !have_k) throw Error(file + ": 14 columns need hwf_cxcy.npy next to it, which is missing");
   if (n != image_names.size())
-    throw Error(file + ": " + std::to_string(n) + " poses but images/ holds " + std::to_string(image_names.size()) + " images");
+    throw Error(file + ": " + std::to_string(n) + " poses but images/ holds " + std::to_string(image_names.size()) +
+                " images");
   for (size_t i = 0; i < pb.data.size(); ++i)
-    if (!std::isfinite(pb.data[i]))
-      throw Error(file + ": row " + std::to_string(i / cols) + ": non-finite value");
+    if (!std::isfinite(pb.data[i])) throw Error(file + ": row " + std::to_string(i / cols) + ": non-finite value");
   if (width <= 0 || height <= 0) throw Error(file + ": image size unknown");
 
   double fx = 0, fy = 0, cx = 0, cy = 0;
   if (have_k) {
     const NpyArray k = read_npy(k_path);
-    if (k.size() != 6) throw Error(k_path.string() + ": expected 6 values (h, w, fx, fy, cx, cy), got " + std::to_string(k.size()));
+    if (k.size() != 6)
+      throw Error(k_path.string() + ": expected 6 values (h, w, fx, fy, cx, cy), got " + std::to_string(k.size()));
     for (double v : k.data)
       if (!std::isfinite(v)) throw Error(k_path.string() + ": non-finite value");
     if (k.data[0] <= 0 || k.data[1] <= 0) throw Error(k_path.string() + ": expected positive h and w");
@@ -72,8 +73,8 @@ LlffPoses read_llff_poses(const fs::path& scene_dir, const std::vector<std::stri
     r_cv.col(2) = -r_llff.col(2);
     const double ortho = (r_cv.transpose() * r_cv - Eigen::Matrix3d::Identity()).norm();
     if (ortho > 1e-3 || r_cv.determinant() < 0)
-      throw Error(file + ": row " + std::to_string(i) + ": the 3x3 part is not a rotation (|RᵀR − I| = " +
-                  std::to_string(ortho) + ")");
+      throw Error(file + ": row " + std::to_string(i) +
+                  ": the 3x3 part is not a rotation (|RᵀR − I| = " + std::to_string(ortho) + ")");
     // Re-orthonormalise (float32 exports carry ~1e-7 error) before the quaternion.
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(r_cv, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix3d r_c2w = svd.matrixU() * svd.matrixV().transpose();
@@ -98,7 +99,8 @@ void write_llff_poses(const fs::path& scene_dir, const ColmapModel& model, const
   if (cam_it == model.cameras.end() || cam_it->second.params.empty())
     throw Error(path.string() + ": cannot write LLFF poses: the model has no camera 1");
   const auto& cam = cam_it->second;
-  if (bounds.size() != image_names.size()) throw Error(path.string() + ": cannot write LLFF poses: bounds size mismatch");
+  if (bounds.size() != image_names.size())
+    throw Error(path.string() + ": cannot write LLFF poses: bounds size mismatch");
   std::vector<double> data;
   for (size_t i = 0; i < image_names.size(); ++i) {
     const ColmapImage* im = find_image_by_name(model, image_names[i]);

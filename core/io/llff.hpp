@@ -12,7 +12,7 @@
 namespace prism3d::io {
 
 struct LlffPoses {
-  ColmapModel model;                             // one PINHOLE camera (id 1), images 1..N, no points
+  ColmapModel model;                              // one PINHOLE camera (id 1), images 1..N, no points
   std::vector<std::pair<double, double>> bounds;  // near, far per image
 };
 

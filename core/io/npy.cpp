@@ -25,9 +25,12 @@ std::string dict_value(const std::string& h, const std::string& key, const std::
   size_t j = i;
   for (; j < h.size(); ++j) {
     const char c = h[j];
-    if (c == '(' || c == '[') ++depth;
-    else if (c == ')' || c == ']') --depth;
-    else if ((c == ',' || c == '}') && depth == 0) break;
+    if (c == '(' || c == '[')
+      ++depth;
+    else if (c == ')' || c == ']')
+      --depth;
+    else if ((c == ',' || c == '}') && depth == 0)
+      break;
   }
   return std::string(trim(std::string_view(h).substr(i, j - i)));
 }
@@ -45,9 +48,12 @@ NpyArray read_npy(const fs::path& path) {
   const auto major = r.read<std::uint8_t>("major version");
   r.read<std::uint8_t>("minor version");
   size_t header_len = 0;
-  if (major == 1) header_len = r.read<std::uint16_t>("header length");
-  else if (major == 2 || major == 3) header_len = r.read<std::uint32_t>("header length");
-  else r.fail_at(6, "unsupported npy version " + std::to_string(major) + " (expected 1, 2 or 3)");
+  if (major == 1)
+    header_len = r.read<std::uint16_t>("header length");
+  else if (major == 2 || major == 3)
+    header_len = r.read<std::uint32_t>("header length");
+  else
+    r.fail_at(6, "unsupported npy version " + std::to_string(major) + " (expected 1, 2 or 3)");
   r.require(header_len, "npy header");
   const size_t data_at = r.offset() + header_len;
   const std::string header = bytes.substr(r.offset(), header_len);
@@ -84,8 +90,10 @@ NpyArray read_npy(const fs::path& path) {
   if (descr.size() < 3) throw Error(file + ": npy dtype '" + descr + "' not supported");
   const char order = descr[0], kind = descr[1];
   std::size_t size = 0;
-  if (!parse_number(std::string_view(descr).substr(2), size)) throw Error(file + ": npy dtype '" + descr + "' not supported");
-  if (order == '>' && size > 1) throw Error(file + ": npy dtype '" + descr + "' is big-endian (expected little-endian)");
+  if (!parse_number(std::string_view(descr).substr(2), size))
+    throw Error(file + ": npy dtype '" + descr + "' not supported");
+  if (order == '>' && size > 1)
+    throw Error(file + ": npy dtype '" + descr + "' is big-endian (expected little-endian)");
   const bool ok = (kind == 'f' && (size == 4 || size == 8)) ||
                   ((kind == 'i' || kind == 'u') && (size == 1 || size == 2 || size == 4 || size == 8));
   if (!ok) throw Error(file + ": npy dtype '" + descr + "' not supported (expected float32/64 or integers)");
@@ -99,18 +107,54 @@ NpyArray read_npy(const fs::path& path) {
   for (size_t i = 0; i < count; ++i, p += size) {
     double v = 0;
     if (kind == 'f') {
-      if (size == 4) { float f; std::memcpy(&f, p, 4); v = f; }
-      else std::memcpy(&v, p, 8);
+      if (size == 4) {
+        float f;
+        std::memcpy(&f, p, 4);
+        v = f;
+      } else
+        std::memcpy(&v, p, 8);
     } else if (kind == 'i') {
-      if (size == 1) { std::int8_t x; std::memcpy(&x, p, 1); v = x; }
-      if (size == 2) { std::int16_t x; std::memcpy(&x, p, 2); v = x; }
-      if (size == 4) { std::int32_t x; std::memcpy(&x, p, 4); v = x; }
-      if (size == 8) { std::int64_t x; std::memcpy(&x, p, 8); v = double(x); }
+      if (size == 1) {
+        std::int8_t x;
+        std::memcpy(&x, p, 1);
+        v = x;
+      }
+      if (size == 2) {
+        std::int16_t x;
+        std::memcpy(&x, p, 2);
+        v = x;
+      }
+      if (size == 4) {
+        std::int32_t x;
+        std::memcpy(&x, p, 4);
+        v = x;
+      }
+      if (size == 8) {
+        std::int64_t x;
+        std::memcpy(&x, p, 8);
+        v = double(x);
+      }
     } else {
-      if (size == 1) { std::uint8_t x; std::memcpy(&x, p, 1); v = x; }
-      if (size == 2) { std::uint16_t x; std::memcpy(&x, p, 2); v = x; }
-      if (size == 4) { std::uint32_t x; std::memcpy(&x, p, 4); v = x; }
-      if (size == 8) { std::uint64_t x; std::memcpy(&x, p, 8); v = double(x); }
+      if (size == 1) {
+        std::uint8_t x;
+        std::memcpy(&x, p, 1);
+        v = x;
+      }
+      if (size == 2) {
+        std::uint16_t x;
+        std::memcpy(&x, p, 2);
+        v = x;
+      }
+      if (size == 4) {
+        std::uint32_t x;
+        std::memcpy(&x, p, 4);
+        v = x;
+      }
+      if (size == 8) {
+        std::uint64_t x;
+        std::memcpy(&x, p, 8);
+        v = double(x);
+      }
     }
     a.data[i] = v;
   }

@@ -21,9 +21,9 @@ struct TypeInfo {
   size_t size;
 };
 constexpr TypeInfo kTypes[] = {
-    {{"char", "int8"}, PlyType::kI8, 1},     {{"uchar", "uint8"}, PlyType::kU8, 1},
-    {{"short", "int16"}, PlyType::kI16, 2},  {{"ushort", "uint16"}, PlyType::kU16, 2},
-    {{"int", "int32"}, PlyType::kI32, 4},    {{"uint", "uint32"}, PlyType::kU32, 4},
+    {{"char", "int8"}, PlyType::kI8, 1},      {{"uchar", "uint8"}, PlyType::kU8, 1},
+    {{"short", "int16"}, PlyType::kI16, 2},   {{"ushort", "uint16"}, PlyType::kU16, 2},
+    {{"int", "int32"}, PlyType::kI32, 4},     {{"uint", "uint32"}, PlyType::kU32, 4},
     {{"float", "float32"}, PlyType::kF32, 4}, {{"double", "float64"}, PlyType::kF64, 8},
 };
 
@@ -52,8 +52,8 @@ struct Element {
 enum Slot : int { kX = 0, kDc = 3, kOpacity = 6, kScale = 7, kRot = 10, kRest = 14, kNumSlots = 14 + 45 };
 
 int slot_of(const std::string& n) {
-  static const char* fixed[] = {"x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity",
-                                "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"};
+  static const char* fixed[] = {"x",       "y",       "z",       "f_dc_0", "f_dc_1", "f_dc_2", "opacity",
+                                "scale_0", "scale_1", "scale_2", "rot_0",  "rot_1",  "rot_2",  "rot_3"};
   for (int i = 0; i < 14; ++i)
     if (n == fixed[i]) return i;
   if (n.rfind("f_rest_", 0) == 0) {
@@ -66,14 +66,46 @@ int slot_of(const std::string& n) {
 
 double decode(const char* p, PlyType t) {
   switch (t) {
-    case PlyType::kI8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-    case PlyType::kU8: { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case PlyType::kI16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case PlyType::kU16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case PlyType::kI32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case PlyType::kU32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case PlyType::kF32: { float v; std::memcpy(&v, p, 4); return v; }
-    case PlyType::kF64: { double v; std::memcpy(&v, p, 8); return v; }
+    case PlyType::kI8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case PlyType::kU8: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case PlyType::kI16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case PlyType::kU16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case PlyType::kI32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PlyType::kU32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PlyType::kF32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PlyType::kF64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
   }
   return 0;
 }
@@ -104,9 +136,12 @@ PlyGaussians read_gaussian_ply(const fs::path& path) {
     if (tok[0] == "comment" || tok[0] == "obj_info") continue;
     if (tok[0] == "format") {
       if (tok.size() < 2) hr.fail("expected 'format binary_little_endian|ascii 1.0'");
-      if (tok[1] == "binary_little_endian") binary = true;
-      else if (tok[1] == "ascii") binary = false;
-      else hr.fail("unsupported PLY format '" + std::string(tok[1]) + "' (expected binary_little_endian or ascii)");
+      if (tok[1] == "binary_little_endian")
+        binary = true;
+      else if (tok[1] == "ascii")
+        binary = false;
+      else
+        hr.fail("unsupported PLY format '" + std::string(tok[1]) + "' (expected binary_little_endian or ascii)");
       have_format = true;
     } else if (tok[0] == "element") {
       if (tok.size() != 3) hr.fail("expected 'element NAME COUNT'");
@@ -154,8 +189,8 @@ PlyGaussians read_gaussian_ply(const fs::path& path) {
   }
   for (int s = 0; s < kRest; ++s)
     if (!seen[s]) {
-      static const char* names[] = {"x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity",
-                                    "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"};
+      static const char* names[] = {"x",       "y",       "z",       "f_dc_0", "f_dc_1", "f_dc_2", "opacity",
+                                    "scale_0", "scale_1", "scale_2", "rot_0",  "rot_1",  "rot_2",  "rot_3"};
       throw Error(file + ": missing vertex property '" + names[s] + "' (not a 3DGS PLY?)");
     }
   int degree = -1;
@@ -222,10 +257,11 @@ PlyGaussians read_gaussian_ply(const fs::path& path) {
         throw Error(file + ": unexpected end of file: expected " + std::to_string(n) + " vertices, got " +
                     std::to_string(i));
       const auto tok = split_ws(l);
-      const std::string where = file + ":" + std::to_string(header_lines + r.line_number()) + ": vertex " +
-                                std::to_string(i);
+      const std::string where =
+          file + ":" + std::to_string(header_lines + r.line_number()) + ": vertex " + std::to_string(i);
       if (tok.size() != v.props.size())
-        throw Error(where + ": expected " + std::to_string(v.props.size()) + " values, got " + std::to_string(tok.size()));
+        throw Error(where + ": expected " + std::to_string(v.props.size()) + " values, got " +
+                    std::to_string(tok.size()));
       for (size_t k = 0; k < tok.size(); ++k) {
         if (v.props[k].target < 0) continue;
         double d = 0;
@@ -245,13 +281,14 @@ PlyGaussians read_gaussian_ply(const fs::path& path) {
 
 void write_gaussian_ply(const fs::path& path, const render::Gaussians& g) {
   const size_t n = g.size();
-  if (g.means.size() != n * 3 || g.quats.size() != n * 4 || g.log_scales.size() != n * 3 ||
-      g.sh0.size() != n * 3 || g.sh_rest.size() != n * render::kShRestCoeffs * 3)
+  if (g.means.size() != n * 3 || g.quats.size() != n * 4 || g.log_scales.size() != n * 3 || g.sh0.size() != n * 3 ||
+      g.sh_rest.size() != n * render::kShRestCoeffs * 3)
     throw Error(path.string() + ": cannot write PLY: Gaussian arrays have inconsistent sizes");
   std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n";
   std::vector<std::string> names = {"x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2"};
   for (int k = 0; k < 45; ++k) names.push_back("f_rest_" + std::to_string(k));
-  for (const char* s : {"opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"}) names.push_back(s);
+  for (const char* s : {"opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"})
+    names.push_back(s);
   for (const auto& s : names) header += "property float " + s + "\n";
   header += "end_header\n";
   constexpr size_t kFloats = 62;

@@ -58,9 +58,8 @@ std::vector<fs::path> list_images(const fs::path& dir) {
     if (n.empty() || n[0] == '.') continue;
     if (e.is_regular_file() && is_image_file(e.path())) out.push_back(e.path());
   }
-  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
-    return a.filename().string() < b.filename().string();
-  });
+  std::sort(out.begin(), out.end(),
+            [](const fs::path& a, const fs::path& b) { return a.filename().string() < b.filename().string(); });
   return out;
 }
 
@@ -73,7 +72,8 @@ std::map<std::string, std::vector<SubframePose>> read_subframes(const fs::path& 
   std::string_view line;
   while (r.next_data_line(line)) {
     const auto tok = split_ws(line);
-    if (tok.size() != 9) r.fail("expected 'NAME u tx ty tz qx qy qz qw', got " + std::to_string(tok.size()) + " fields");
+    if (tok.size() != 9)
+      r.fail("expected 'NAME u tx ty tz qx qy qz qw', got " + std::to_string(tok.size()) + " fields");
     SubframePose s;
     s.u = parse_token<double>(r, tok[1], "u");
     if (s.u < 0 || s.u > 1) r.fail("expected u in [0,1], got " + std::string(tok[1]));
@@ -123,7 +123,8 @@ SceneFolder load_scene(const fs::path& root_in) {
     for (const auto& [id, im] : s.model->images) {
       const std::string base = fs::path(im.name).filename().string();
       if (!names.count(im.name) && !names.count(base))
-        throw Error(md.string() + ": image " + std::to_string(id) + " '" + im.name + "' is not in " + images_dir.string());
+        throw Error(md.string() + ": image " + std::to_string(id) + " '" + im.name + "' is not in " +
+                    images_dir.string());
     }
   }
   if (have_llff || hold > 0 || is_dir(root / "images_test")) {
@@ -154,7 +155,8 @@ SceneFolder load_scene(const fs::path& root_in) {
       ev.exposures = read_exposures(ev.exposures_file);
       for (const auto& e : ev.exposures)
         if (!names.count(e.name))
-          throw Error(ev.exposures_file.string() + ": exposure for '" + e.name + "', which is not in " + images_dir.string());
+          throw Error(ev.exposures_file.string() + ": exposure for '" + e.name + "', which is not in " +
+                      images_dir.string());
     }
     s.events = std::move(ev);
   }

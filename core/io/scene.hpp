@@ -30,11 +30,11 @@ struct SceneEvents {
 };
 
 struct SceneGroundTruth {
-  std::filesystem::path sharp_dir;        // gt/sharp, empty when absent
-  std::filesystem::path model_dir;        // gt/sparse, empty when absent
+  std::filesystem::path sharp_dir;                             // gt/sharp, empty when absent
+  std::filesystem::path model_dir;                             // gt/sparse, empty when absent
   std::map<std::string, std::vector<SubframePose>> subframes;  // gt/subframes.txt, by image name
-  std::vector<std::filesystem::path> test_images;               // gt/test/images, name order
-  std::filesystem::path test_model_dir;   // gt/test/sparse, empty when absent
+  std::vector<std::filesystem::path> test_images;              // gt/test/images, name order
+  std::filesystem::path test_model_dir;                        // gt/test/sparse, empty when absent
 };
 
 struct SceneMeta {
@@ -47,9 +47,9 @@ struct SceneMeta {
 };
 
 struct LlffExtras {
-  int hold = 0;                                        // from a file named hold=N, 0 when absent
-  std::vector<std::filesystem::path> test_images;      // images_test/, name order
-  std::vector<std::pair<double, double>> bounds;       // near/far per image when poses_bounds.npy was used
+  int hold = 0;                                    // from a file named hold=N, 0 when absent
+  std::vector<std::filesystem::path> test_images;  // images_test/, name order
+  std::vector<std::pair<double, double>> bounds;   // near/far per image when poses_bounds.npy was used
 };
 
 struct SceneFolder {
@@ -59,12 +59,12 @@ struct SceneFolder {
   int width = 0;                              // common size of all images
   int height = 0;
   ModelSource model_source = ModelSource::kNone;
-  std::filesystem::path model_dir;            // COLMAP model dir when model_source == kColmap
-  std::optional<ColmapModel> model;           // loaded model (COLMAP or converted LLFF)
+  std::filesystem::path model_dir;   // COLMAP model dir when model_source == kColmap
+  std::optional<ColmapModel> model;  // loaded model (COLMAP or converted LLFF)
   std::optional<SceneEvents> events;
   std::optional<SceneGroundTruth> gt;
   std::optional<SceneMeta> meta;
-  std::optional<LlffExtras> llff;             // present when poses_bounds.npy or hold=N exist
+  std::optional<LlffExtras> llff;  // present when poses_bounds.npy or hold=N exist
 };
 
 // Validates: images/ exists and holds readable PNG/JPEG images of one size; the model's image

@@ -38,7 +38,8 @@ TumFile read_tum(const std::filesystem::path& path) {
     double v[8];
     for (double& x : v)
       if (!(ss >> x) || !std::isfinite(x))
-        throw Error(path.string() + ":" + std::to_string(no) + ": expected `t tx ty tz qx qy qz qw` (8 finite numbers)");
+        throw Error(path.string() + ":" + std::to_string(no) +
+                    ": expected `t tx ty tz qx qy qz qw` (8 finite numbers)");
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw Error(path.string() + ":" + std::to_string(no) + ": the quaternion is not unit length (norm " +

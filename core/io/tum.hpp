@@ -16,7 +16,7 @@ struct TumPose {
 };
 
 struct TumFile {
-  std::vector<TumPose> poses;               // in file order
+  std::vector<TumPose> poses;                // in file order
   std::map<int, std::string> section_names;  // `# K NAME` comments
 };
 

@@ -39,7 +39,8 @@ void validate_intrinsics(const CameraIntrinsics& cam) {
     if (!std::isfinite(p)) throw Error(where + ": parameters must be finite");
   const int num_focals = has_single_focal(cam.model) ? 1 : 2;
   for (int i = 0; i < num_focals; ++i)
-    if (!(cam.params[i] > 0)) throw Error(where + ": focal length must be positive, got " + std::to_string(cam.params[i]));
+    if (!(cam.params[i] > 0))
+      throw Error(where + ": focal length must be positive, got " + std::to_string(cam.params[i]));
 }
 
 Eigen::Vector2d project(const CameraIntrinsics& cam, const Eigen::Vector3d& p_cam) {
@@ -54,7 +55,8 @@ Eigen::Vector2d project_normalized(const CameraIntrinsics& cam, const Eigen::Vec
 namespace {
 
 // Newton on f(x) = target with a central-difference Jacobian (f is smooth and close to identity).
-template <class F> Eigen::Vector2d solve_newton(F f, const Eigen::Vector2d& target) {
+template <class F>
+Eigen::Vector2d solve_newton(F f, const Eigen::Vector2d& target) {
   constexpr int kMaxIterations = 100;
   Eigen::Vector2d x = target;
   for (int it = 0; it < kMaxIterations; ++it) {
@@ -98,8 +100,8 @@ Eigen::Vector3d unproject(const CameraIntrinsics& cam, const Eigen::Vector2d& pi
     default: break;
   }
   if (!is_fisheye(cam.model)) {
-    const Eigen::Vector2d uv = solve_newton(
-        [&](const Eigen::Vector2d& x) { return distort_normalized<double>(cam.model, extra, x); }, d);
+    const Eigen::Vector2d uv =
+        solve_newton([&](const Eigen::Vector2d& x) { return distort_normalized<double>(cam.model, extra, x); }, d);
     return Eigen::Vector3d(uv(0), uv(1), 1.0);
   }
   // Fisheye: solve in equidistant coordinates (well conditioned up to and beyond 90°), then map

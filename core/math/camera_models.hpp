@@ -53,9 +53,7 @@ inline std::optional<CameraModelInfo> camera_model_by_name(std::string_view name
     if (m.name == name) return m;
   return std::nullopt;
 }
-inline const CameraModelInfo& camera_model_info(CameraModel m) {
-  return kCameraModels[static_cast<int>(m)];
-}
+inline const CameraModelInfo& camera_model_info(CameraModel m) { return kCameraModels[static_cast<int>(m)]; }
 
 // One camera of a COLMAP model. params follow COLMAP's order for `model`.
 struct CameraIntrinsics {

@@ -8,13 +8,17 @@
 
 namespace prism3d::math {
 
-template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
-template <class S> using Mat4 = Eigen::Matrix<S, 4, 4>;
-template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
+template <class S>
+using Vec6 = Eigen::Matrix<S, 6, 1>;
+template <class S>
+using Mat4 = Eigen::Matrix<S, 4, 4>;
+template <class S>
+using Mat6 = Eigen::Matrix<S, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-template <class S> Mat4<S> se3_from_rt(const Mat3<S>& R, const Vec3<S>& t) {
+template <class S>
+Mat4<S> se3_from_rt(const Mat3<S>& R, const Vec3<S>& t) {
   Mat4<S> T = Mat4<S>::Identity();
   T.template topLeftCorner<3, 3>() = R;
   T.template topRightCorner<3, 1>() = t;
@@ -22,32 +26,37 @@ template <class S> Mat4<S> se3_from_rt(const Mat3<S>& R, const Vec3<S>& t) {
 }
 
 // Inverse of a rigid transform (uses Rᵀ, not a general 4×4 inverse).
-template <class S> Mat4<S> se3_inverse(const Mat4<S>& T) {
+template <class S>
+Mat4<S> se3_inverse(const Mat4<S>& T) {
   const Mat3<S> Rt = T.template topLeftCorner<3, 3>().transpose();
   return se3_from_rt<S>(Rt, Vec3<S>(-(Rt * T.template topRightCorner<3, 1>())));
 }
 
 // 4×4 matrix of the twist: [[φ^, ρ], [0, 0]].
-template <class S> Mat4<S> se3_hat(const Vec6<S>& xi) {
+template <class S>
+Mat4<S> se3_hat(const Vec6<S>& xi) {
   Mat4<S> m = Mat4<S>::Zero();
   m.template topLeftCorner<3, 3>() = hat<S>(xi.template tail<3>());
   m.template topRightCorner<3, 1>() = xi.template head<3>();
   return m;
 }
-template <class S> Vec6<S> se3_vee(const Mat4<S>& m) {
+template <class S>
+Vec6<S> se3_vee(const Mat4<S>& m) {
   Vec6<S> xi;
   xi.template head<3>() = m.template topRightCorner<3, 1>();
   xi.template tail<3>() = vee<S>(Mat3<S>(m.template topLeftCorner<3, 3>()));
   return xi;
 }
 
-template <class S> Mat4<S> se3_exp(const Vec6<S>& xi) {
+template <class S>
+Mat4<S> se3_exp(const Vec6<S>& xi) {
   const Vec3<S> rho = xi.template head<3>();
   const Vec3<S> phi = xi.template tail<3>();
   return se3_from_rt<S>(so3_exp<S>(phi), Vec3<S>(so3_left_jacobian<S>(phi) * rho));
 }
 
-template <class S> Vec6<S> se3_log(const Mat4<S>& T) {
+template <class S>
+Vec6<S> se3_log(const Mat4<S>& T) {
   const Vec3<S> phi = so3_log<S>(Mat3<S>(T.template topLeftCorner<3, 3>()));
   Vec6<S> xi;
   xi.template head<3>() = so3_left_jacobian_inv<S>(phi) * T.template topRightCorner<3, 1>();
@@ -56,7 +65,8 @@ template <class S> Vec6<S> se3_log(const Mat4<S>& T) {
 }
 
 // Ad(T) = [[R, t^R], [0, R]]: T Exp(ξ) T⁻¹ = Exp(Ad(T) ξ).
-template <class S> Mat6<S> se3_adjoint(const Mat4<S>& T) {
+template <class S>
+Mat6<S> se3_adjoint(const Mat4<S>& T) {
   const Mat3<S> R = T.template topLeftCorner<3, 3>();
   const Vec3<S> t = T.template topRightCorner<3, 1>();
   Mat6<S> A = Mat6<S>::Zero();
@@ -68,7 +78,8 @@ template <class S> Mat6<S> se3_adjoint(const Mat4<S>& T) {
 
 namespace detail {
 // Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian.
-template <class S> Mat3<S> se3_q_block(const Vec3<S>& rho, const Vec3<S>& phi) {
+template <class S>
+Mat3<S> se3_q_block(const Vec3<S>& rho, const Vec3<S>& phi) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -97,7 +108,8 @@ template <class S> Mat3<S> se3_q_block(const Vec3<S>& rho, const Vec3<S>& phi) {
 }  // namespace detail
 
 // 𝒥_l(ξ) = [[J_l(φ), Q], [0, J_l(φ)]]: Exp(ξ + δ) ≈ Exp(𝒥_l(ξ)δ) Exp(ξ).
-template <class S> Mat6<S> se3_left_jacobian(const Vec6<S>& xi) {
+template <class S>
+Mat6<S> se3_left_jacobian(const Vec6<S>& xi) {
   const Vec3<S> rho = xi.template head<3>();
   const Vec3<S> phi = xi.template tail<3>();
   const Mat3<S> J = so3_left_jacobian<S>(phi);
@@ -108,9 +120,13 @@ template <class S> Mat6<S> se3_left_jacobian(const Vec6<S>& xi) {
   return out;
 }
 // 𝒥_r(ξ) = 𝒥_l(−ξ): Exp(ξ + δ) ≈ Exp(ξ) Exp(𝒥_r(ξ)δ).
-template <class S> Mat6<S> se3_right_jacobian(const Vec6<S>& xi) { return se3_left_jacobian<S>(Vec6<S>(-xi)); }
+template <class S>
+Mat6<S> se3_right_jacobian(const Vec6<S>& xi) {
+  return se3_left_jacobian<S>(Vec6<S>(-xi));
+}
 
-template <class S> Mat6<S> se3_left_jacobian_inv(const Vec6<S>& xi) {
+template <class S>
+Mat6<S> se3_left_jacobian_inv(const Vec6<S>& xi) {
   const Vec3<S> rho = xi.template head<3>();
   const Vec3<S> phi = xi.template tail<3>();
   const Mat3<S> Ji = so3_left_jacobian_inv<S>(phi);
@@ -120,7 +136,8 @@ template <class S> Mat6<S> se3_left_jacobian_inv(const Vec6<S>& xi) {
   out.template topRightCorner<3, 3>() = -Ji * detail::se3_q_block<S>(rho, phi) * Ji;
   return out;
 }
-template <class S> Mat6<S> se3_right_jacobian_inv(const Vec6<S>& xi) {
+template <class S>
+Mat6<S> se3_right_jacobian_inv(const Vec6<S>& xi) {
   return se3_left_jacobian_inv<S>(Vec6<S>(-xi));
 }
 

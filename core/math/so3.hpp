@@ -10,9 +10,12 @@
 
 namespace prism3d::math {
 
-template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
-template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
-template <class S> using Vec4 = Eigen::Matrix<S, 4, 1>;
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <class S>
+using Vec4 = Eigen::Matrix<S, 4, 1>;
 
 namespace detail {
 // Below θ² = kSeriesTheta2 every coefficient uses its series (5 terms: truncation < 1e-20 there);
@@ -20,13 +23,15 @@ namespace detail {
 inline constexpr double kSeriesTheta2 = 1e-2;
 
 // Coefficients of φ^ and φ^² as functions of θ² (series) or θ (closed form).
-template <class S> struct So3Coeffs {
-  S sin_over_t;         // sinθ/θ
-  S one_minus_cos_t2;   // (1−cosθ)/θ²
-  S t_minus_sin_t3;     // (θ−sinθ)/θ³
+template <class S>
+struct So3Coeffs {
+  S sin_over_t;        // sinθ/θ
+  S one_minus_cos_t2;  // (1−cosθ)/θ²
+  S t_minus_sin_t3;    // (θ−sinθ)/θ³
 };
 
-template <class S> So3Coeffs<S> so3_coeffs(const S& t2) {
+template <class S>
+So3Coeffs<S> so3_coeffs(const S& t2) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -49,7 +54,8 @@ template <class S> So3Coeffs<S> so3_coeffs(const S& t2) {
 }
 
 // (1 − (θ/2)cot(θ/2))/θ², the φ^² coefficient of J_l⁻¹ (singular only at θ = 2π).
-template <class S> S so3_inv_coeff(const S& t2) {
+template <class S>
+S so3_inv_coeff(const S& t2) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -61,18 +67,21 @@ template <class S> S so3_inv_coeff(const S& t2) {
 }
 }  // namespace detail
 
-template <class S> Mat3<S> hat(const Vec3<S>& w) {
+template <class S>
+Mat3<S> hat(const Vec3<S>& w) {
   Mat3<S> m;
   m << S(0), -w(2), w(1), w(2), S(0), -w(0), -w(1), w(0), S(0);
   return m;
 }
 
 // Inverse of hat; takes the antisymmetric part so a nearly-skew matrix gives its best vector.
-template <class S> Vec3<S> vee(const Mat3<S>& m) {
+template <class S>
+Vec3<S> vee(const Mat3<S>& m) {
   return Vec3<S>(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)) * S(0.5);
 }
 
-template <class S> Mat3<S> so3_exp(const Vec3<S>& phi) {
+template <class S>
+Mat3<S> so3_exp(const Vec3<S>& phi) {
   const auto c = detail::so3_coeffs<S>(phi.squaredNorm());
   const Mat3<S> W = hat<S>(phi);
   return Mat3<S>::Identity() + c.sin_over_t * W + c.one_minus_cos_t2 * (W * W);
@@ -80,7 +89,8 @@ template <class S> Mat3<S> so3_exp(const Vec3<S>& phi) {
 
 // Unit quaternion (w,x,y,z) of a rotation matrix, w ≥ 0 (Shepperd: pivot on the largest of
 // w², x², y², z² so nothing is divided by a small number).
-template <class S> Vec4<S> rotation_to_quaternion(const Mat3<S>& R) {
+template <class S>
+Vec4<S> rotation_to_quaternion(const Mat3<S>& R) {
   using std::sqrt;
   const S tr = R(0, 0) + R(1, 1) + R(2, 2);
   Vec4<S> q;
@@ -102,7 +112,8 @@ template <class S> Vec4<S> rotation_to_quaternion(const Mat3<S>& R) {
 }
 
 // Rotation matrix of a quaternion (w,x,y,z); the quaternion is normalised first.
-template <class S> Mat3<S> quaternion_to_rotation(const Vec4<S>& q_in) {
+template <class S>
+Mat3<S> quaternion_to_rotation(const Vec4<S>& q_in) {
   using std::sqrt;
   const Vec4<S> q = q_in / sqrt(q_in.squaredNorm());
   const S w = q(0), x = q(1), y = q(2), z = q(3);
@@ -114,7 +125,8 @@ template <class S> Mat3<S> quaternion_to_rotation(const Vec4<S>& q_in) {
 }
 
 // Log of a unit quaternion (w,x,y,z) as a rotation vector with θ ∈ [0, π].
-template <class S> Vec3<S> quaternion_log(const Vec4<S>& q_in) {
+template <class S>
+Vec3<S> quaternion_log(const Vec4<S>& q_in) {
   using std::atan2;
   using std::sqrt;
   const Vec4<S> q = q_in(0) < S(0) ? Vec4<S>(-q_in) : q_in;
@@ -130,22 +142,31 @@ template <class S> Vec3<S> quaternion_log(const Vec4<S>& q_in) {
   return v * (S(2) * atan2(n, w) / n);
 }
 
-template <class S> Vec3<S> so3_log(const Mat3<S>& R) { return quaternion_log<S>(rotation_to_quaternion<S>(R)); }
+template <class S>
+Vec3<S> so3_log(const Mat3<S>& R) {
+  return quaternion_log<S>(rotation_to_quaternion<S>(R));
+}
 
 // Left Jacobian J_l(φ): Exp(φ + δ) ≈ Exp(J_l(φ)δ) Exp(φ).
-template <class S> Mat3<S> so3_left_jacobian(const Vec3<S>& phi) {
+template <class S>
+Mat3<S> so3_left_jacobian(const Vec3<S>& phi) {
   const auto c = detail::so3_coeffs<S>(phi.squaredNorm());
   const Mat3<S> W = hat<S>(phi);
   return Mat3<S>::Identity() + c.one_minus_cos_t2 * W + c.t_minus_sin_t3 * (W * W);
 }
 // Right Jacobian J_r(φ) = J_l(−φ): Exp(φ + δ) ≈ Exp(φ) Exp(J_r(φ)δ).
-template <class S> Mat3<S> so3_right_jacobian(const Vec3<S>& phi) { return so3_left_jacobian<S>(Vec3<S>(-phi)); }
+template <class S>
+Mat3<S> so3_right_jacobian(const Vec3<S>& phi) {
+  return so3_left_jacobian<S>(Vec3<S>(-phi));
+}
 
-template <class S> Mat3<S> so3_left_jacobian_inv(const Vec3<S>& phi) {
+template <class S>
+Mat3<S> so3_left_jacobian_inv(const Vec3<S>& phi) {
   const Mat3<S> W = hat<S>(phi);
   return Mat3<S>::Identity() - S(0.5) * W + detail::so3_inv_coeff<S>(phi.squaredNorm()) * (W * W);
 }
-template <class S> Mat3<S> so3_right_jacobian_inv(const Vec3<S>& phi) {
+template <class S>
+Mat3<S> so3_right_jacobian_inv(const Vec3<S>& phi) {
   return so3_left_jacobian_inv<S>(Vec3<S>(-phi));
 }
 

@@ -42,8 +42,8 @@ PoseJacobian Trajectory::pose_jacobian(double u) const {
 
 std::vector<double> Trajectory::backward(std::span<const double> u, std::span<const Vector6d> dL_deps) const {
   if (u.size() != dL_deps.size())
-    throw Error("Trajectory::backward: " + std::to_string(u.size()) + " times but " +
-                std::to_string(dL_deps.size()) + " pose gradients");
+    throw Error("Trajectory::backward: " + std::to_string(u.size()) + " times but " + std::to_string(dL_deps.size()) +
+                " pose gradients");
   Eigen::VectorXd g = Eigen::VectorXd::Zero(num_params());
   if (num_params() > 0)
     for (std::size_t k = 0; k < u.size(); ++k) g += pose_jacobian(u[k]).transpose() * dL_deps[k];
@@ -86,22 +86,18 @@ TrajectoryKind trajectory_kind(std::string_view name) {
 std::unique_ptr<Trajectory> make_trajectory(TrajectoryKind kind, int control_points, const Eigen::Matrix4d& T_wc_init,
                                             bool recentre) {
   switch (kind) {
-    case TrajectoryKind::kStatic:
-      return std::make_unique<StaticTrajectory>(T_wc_init);
-    case TrajectoryKind::kLinear:
-      return std::make_unique<LinearTrajectory>(T_wc_init, recentre);
-    case TrajectoryKind::kSpline:
-      return std::make_unique<CubicBsplineTrajectory>(T_wc_init, recentre);
-    case TrajectoryKind::kBezier:
-      break;
+    case TrajectoryKind::kStatic: return std::make_unique<StaticTrajectory>(T_wc_init);
+    case TrajectoryKind::kLinear: return std::make_unique<LinearTrajectory>(T_wc_init, recentre);
+    case TrajectoryKind::kSpline: return std::make_unique<CubicBsplineTrajectory>(T_wc_init, recentre);
+    case TrajectoryKind::kBezier: break;
   }
   if (control_points < 1 || control_points > 64)
     throw Error("trajectory 'bezier': control points must be in [1, 64], got " + std::to_string(control_points));
   return std::make_unique<BezierTrajectory>(T_wc_init, control_points, recentre);
 }
 
-std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
-                                            const Eigen::Matrix4d& T_wc_init, bool recentre) {
+std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points, const Eigen::Matrix4d& T_wc_init,
+                                            bool recentre) {
   return make_trajectory(trajectory_kind(kind), control_points, T_wc_init, recentre);
 }
 

@@ -74,11 +74,11 @@ class Trajectory {
 
 // control_points is the number of Bézier knots (M+1 ≥ 1, default 9); linear (2 knots), spline (4)
 // and static (0) ignore it. Throws prism3d::Error for a bad knot count.
-std::unique_ptr<Trajectory> make_trajectory(TrajectoryKind kind, int control_points,
-                                            const Eigen::Matrix4d& T_wc_init, bool recentre = false);
+std::unique_ptr<Trajectory> make_trajectory(TrajectoryKind kind, int control_points, const Eigen::Matrix4d& T_wc_init,
+                                            bool recentre = false);
 // The same by name (trajectory_kind); throws prism3d::Error for an unknown one.
-std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points,
-                                            const Eigen::Matrix4d& T_wc_init, bool recentre = false);
+std::unique_ptr<Trajectory> make_trajectory(std::string_view kind, int control_points, const Eigen::Matrix4d& T_wc_init,
+                                            bool recentre = false);
 
 // The rasterizer gives dL/dδ for a LEFT perturbation of the world-to-camera V ← Exp(δ)V. Since
 // T_wc ← T_wc·Exp(ε) ⇔ V ← Exp(−ε)V, the trajectory's dL/dε = −dL/dδ.

@@ -33,7 +33,8 @@ inline std::array<double, 3> cubic_bspline_rotation_weights(double u) {
   return {(5 + 3 * u - 3 * u2 + u3) / 6, (1 + 3 * u + 3 * u2 - 2 * u3) / 6, u3 / 6};
 }
 
-template <class S> Vec6<S> knot(const S* params, int j) {
+template <class S>
+Vec6<S> knot(const S* params, int j) {
   return Eigen::Map<const Vec6<S>>(params + 6 * j);
 }
 
@@ -58,37 +59,36 @@ Mat4<S> split_spline_delta(const S* params, int num_knots, const double* tw, con
   return se3_from_rt<S>(R, t);
 }
 
-template <class S> Mat4<S> linear_delta(const S* params, double u) {
+template <class S>
+Mat4<S> linear_delta(const S* params, double u) {
   const double tw[2] = {1 - u, u};
   const double rw[1] = {u};
   return split_spline_delta<S>(params, 2, tw, rw);
 }
 
-template <class S> Mat4<S> cubic_bspline_delta(const S* params, double u) {
+template <class S>
+Mat4<S> cubic_bspline_delta(const S* params, double u) {
   const auto tw = cubic_bspline_translation_weights(u);
   const auto rw = cubic_bspline_rotation_weights(u);
   return split_spline_delta<S>(params, 4, tw.data(), rw.data());
 }
 
 // Δ(u) = Π_{j=0..M} Exp(B_j(u) ξ_j), product in index order, M = num_knots − 1.
-template <class S> Mat4<S> bezier_delta(const S* params, int num_knots, double u) {
+template <class S>
+Mat4<S> bezier_delta(const S* params, int num_knots, double u) {
   Mat4<S> D = Mat4<S>::Identity();
-  for (int j = 0; j < num_knots; ++j)
-    D = D * se3_exp<S>(Vec6<S>(S(bernstein(num_knots - 1, j, u)) * knot(params, j)));
+  for (int j = 0; j < num_knots; ++j) D = D * se3_exp<S>(Vec6<S>(S(bernstein(num_knots - 1, j, u)) * knot(params, j)));
   return D;
 }
 
 // Δ(u) for a kind name as make_trajectory accepts it (trajectory_kind).
-template <class S> Mat4<S> trajectory_delta(std::string_view kind, const S* params, int num_knots, double u) {
+template <class S>
+Mat4<S> trajectory_delta(std::string_view kind, const S* params, int num_knots, double u) {
   switch (trajectory_kind(kind)) {
-    case TrajectoryKind::kLinear:
-      return linear_delta<S>(params, u);
-    case TrajectoryKind::kSpline:
-      return cubic_bspline_delta<S>(params, u);
-    case TrajectoryKind::kBezier:
-      return bezier_delta<S>(params, num_knots, u);
-    case TrajectoryKind::kStatic:
-      break;
+    case TrajectoryKind::kLinear: return linear_delta<S>(params, u);
+    case TrajectoryKind::kSpline: return cubic_bspline_delta<S>(params, u);
+    case TrajectoryKind::kBezier: return bezier_delta<S>(params, num_knots, u);
+    case TrajectoryKind::kStatic: break;
   }
   return Mat4<S>::Identity();
 }

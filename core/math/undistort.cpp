@@ -66,8 +66,9 @@ CameraIntrinsics undistorted_pinhole(const CameraIntrinsics& cam, const Undistor
   double left = -std::numeric_limits<double>::infinity(), right = -left, top = left, bottom = right;
   const auto ray = [&](double x, double y) {
     const Eigen::Vector3d r = unproject(cam, Eigen::Vector2d(x, y));
-    if (!(r(2) > 1e-6)) throw Error("camera " + std::to_string(cam.camera_id) +
-                                    ": the field of view reaches 90 degrees; it cannot be undistorted to PINHOLE");
+    if (!(r(2) > 1e-6))
+      throw Error("camera " + std::to_string(cam.camera_id) +
+                  ": the field of view reaches 90 degrees; it cannot be undistorted to PINHOLE");
     return Eigen::Vector2d(r(0) / r(2), r(1) / r(2));
   };
   for (std::uint64_t i = 0; i < cam.height; ++i) {

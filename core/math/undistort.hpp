@@ -15,9 +15,9 @@ struct UndistortOptions {
 };
 
 struct UndistortMaps {
-  CameraIntrinsics pinhole;  // PINHOLE (fx, fy, cx, cy), same camera_id
-  cv::Mat map_x, map_y;      // CV_32FC1, pinhole.height × pinhole.width, source pixel indices
-  bool identity = false;     // the input was already (SIMPLE_)PINHOLE: remapping is a copy
+  CameraIntrinsics pinhole;                 // PINHOLE (fx, fy, cx, cy), same camera_id
+  cv::Mat map_x, map_y;                     // CV_32FC1, pinhole.height × pinhole.width, source pixel indices
+  bool identity = false;                    // the input was already (SIMPLE_)PINHOLE: remapping is a copy
   int source_width = 0, source_height = 0;  // size of the distorted images
 };
 

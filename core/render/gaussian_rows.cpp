@@ -36,21 +36,17 @@ void append_gaussian_rows(Gaussians& g, std::span<const std::size_t> src) {
     if (s >= n) throw std::out_of_range("append_gaussian_rows: row index out of range");
   for_each_array(g, [&](std::vector<float>& a, std::size_t w) {
     a.resize((n + src.size()) * w);
-    for (std::size_t k = 0; k < src.size(); ++k)
-      std::copy_n(a.begin() + src[k] * w, w, a.begin() + (n + k) * w);
+    for (std::size_t k = 0; k < src.size(); ++k) std::copy_n(a.begin() + src[k] * w, w, a.begin() + (n + k) * w);
   });
 }
 
-void copy_gaussian_rows(Gaussians& g, std::span<const std::size_t> src,
-                        std::span<const std::size_t> dst) {
+void copy_gaussian_rows(Gaussians& g, std::span<const std::size_t> src, std::span<const std::size_t> dst) {
   if (src.size() != dst.size()) throw std::invalid_argument("copy_gaussian_rows: size mismatch");
   const std::size_t n = g.size();
   for (std::size_t k = 0; k < src.size(); ++k)
-    if (src[k] >= n || dst[k] >= n)
-      throw std::out_of_range("copy_gaussian_rows: row index out of range");
+    if (src[k] >= n || dst[k] >= n) throw std::out_of_range("copy_gaussian_rows: row index out of range");
   for_each_array(g, [&](std::vector<float>& a, std::size_t w) {
-    for (std::size_t k = 0; k < src.size(); ++k)
-      std::copy_n(a.begin() + src[k] * w, w, a.begin() + dst[k] * w);
+    for (std::size_t k = 0; k < src.size(); ++k) std::copy_n(a.begin() + src[k] * w, w, a.begin() + dst[k] * w);
   });
 }
 

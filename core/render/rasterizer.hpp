@@ -17,7 +17,7 @@
 namespace prism3d::render {
 
 struct RenderOptions {
-  int sh_degree = 3;                                  // active SH degree 0..3
+  int sh_degree = 3;  // active SH degree 0..3
   Eigen::Vector3f background = Eigen::Vector3f::Zero();
   float near_plane = 0.01f;
   float far_plane = 1e10f;
@@ -68,8 +68,7 @@ class Rasterizer {
 
   // Renders n nearly identical virtual views of one exposure; implementations share culling
   // and sorting work between them where that is valid.
-  virtual std::vector<Render> forward_batch(const Gaussians& g, std::span<const Camera> cams,
-                                            const RenderOptions& opt);
+  virtual std::vector<Render> forward_batch(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt);
   // forward_batch into `out`, whose image buffers are reused when their sizes match: a trainer
   // calling it every iteration then allocates (and page-faults) nothing.
   virtual void forward_batch_into(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt,
@@ -77,9 +76,8 @@ class Rasterizer {
 
   // Adds dL/dparameters into `grads` (which must already have g's size) and returns the
   // background and pose gradients. `stats` may be null.
-  virtual BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
-                                  const Render& fwd, const RenderGradIn& grad_in,
-                                  GaussianGrads& grads, ScreenStats* stats = nullptr) = 0;
+  virtual BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt, const Render& fwd,
+                                  const RenderGradIn& grad_in, GaussianGrads& grads, ScreenStats* stats = nullptr) = 0;
 
   // Which kernels run, for benchmark reports (the CPU backend: "avx2" or "avx512").
   virtual std::string kernels() const { return ""; }

@@ -12,7 +12,8 @@ struct BackendRow {
 };
 
 const BackendRow kBackends[] = {
-    {Backend::kCpu, [](const RasterizerOptions& o) -> std::unique_ptr<Rasterizer> {
+    {Backend::kCpu,
+     [](const RasterizerOptions& o) -> std::unique_ptr<Rasterizer> {
        return std::make_unique<CpuRasterizer>(o.threads, o.cpu_isa);
      }},
 };

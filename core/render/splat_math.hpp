@@ -16,7 +16,6 @@ namespace prism3d::render::splat {
 // Classic 3DGS lambda_max floor (gsplat 1.x uses 0.01): r = ceil(3 sqrt(lambda_max)).
 inline constexpr double kLambdaFloor = 0.1;
 
-
 inline int sh_coeffs(int degree) { return (degree + 1) * (degree + 1); }
 
 template <class T>
@@ -62,18 +61,18 @@ M3<T> quat_to_rot(T w, T x, T y, T z) {
 template <class T>
 struct Projection {
   bool visible = false;
-  V3<T> p;          // camera-space mean
-  M3<T> rot;        // world rotation of the Gaussian (normalised quaternion)
-  V3<T> scale;      // exp(log_scale)
-  M3<T> cov_cam;    // Sigma_c
-  M23<T> J;         // perspective Jacobian (FoV clamped)
+  V3<T> p;        // camera-space mean
+  M3<T> rot;      // world rotation of the Gaussian (normalised quaternion)
+  V3<T> scale;    // exp(log_scale)
+  M3<T> cov_cam;  // Sigma_c
+  M23<T> J;       // perspective Jacobian (FoV clamped)
   bool clamp_x = false, clamp_y = false;
-  T tx, ty;         // FoV-clamped x, y used in J
-  M2<T> cov2d;      // J Sigma_c J^T + eps2d I
+  T tx, ty;     // FoV-clamped x, y used in J
+  M2<T> cov2d;  // J Sigma_c J^T + eps2d I
   T mean2d[2];
-  T conic[3];       // (a, b, c) of cov2d^-1
-  T opacity;        // sigmoid(logit)
-  T radius;         // pixels (integer valued)
+  T conic[3];                    // (a, b, c) of cov2d^-1
+  T opacity;                     // sigmoid(logit)
+  T radius;                      // pixels (integer valued)
   int tile_min[2], tile_max[2];  // [min, max) tile rectangle
 };
 
@@ -108,8 +107,7 @@ void tile_rect(T mx, T my, T r, int width, int height, int tile_min[2], int tile
 
 // Projection and culling of Gaussian i (docs/method.md#projection, tile rectangle: #tile-binning).
 template <class T>
-Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T near_plane,
-                      T far_plane, T eps2d) {
+Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T near_plane, T far_plane, T eps2d) {
   Projection<T> pr;
   const float* m = &g.means[3 * i];
   const V3<T> mu(static_cast<T>(m[0]), static_cast<T>(m[1]), static_cast<T>(m[2]));
@@ -151,8 +149,7 @@ Projection<T> project(const Gaussians& g, std::size_t i, const Cam<T>& cam, T ne
   pr.mean2d[0] = cam.fx * xz + cam.cx;
   pr.mean2d[1] = cam.fy * yz + cam.cy;
   const T mx = pr.mean2d[0], my = pr.mean2d[1], r = pr.radius;
-  if (!(r > 0) || mx + r <= 0 || mx - r >= cam.width || my + r <= 0 || my - r >= cam.height)
-    return pr;
+  if (!(r > 0) || mx + r <= 0 || mx - r >= cam.width || my + r <= 0 || my - r >= cam.height) return pr;
   tile_rect(mx, my, r, cam.width, cam.height, pr.tile_min, pr.tile_max);
   if (pr.tile_min[0] >= pr.tile_max[0] || pr.tile_min[1] >= pr.tile_max[1]) return pr;
   pr.opacity = sigmoid(T(g.opacity_logits[i]));
@@ -238,9 +235,8 @@ struct ScreenGrad {
 // forward (the clamp), or -1 to recompute it here.
 template <class T>
 Eigen::Matrix<T, 6, 1> projection_backward(const Gaussians& g, std::size_t i, const Cam<T>& cam,
-                                           const Projection<T>& pr, int degree,
-                                           const ScreenGrad<T>& sg, GaussianGrads& grads,
-                                           int positive_mask = -1) {
+                                           const Projection<T>& pr, int degree, const ScreenGrad<T>& sg,
+                                           GaussianGrads& grads, int positive_mask = -1) {
   // Colour -> SH coefficients and view direction.
   const float* m = &g.means[3 * i];
   const V3<T> mu(static_cast<T>(m[0]), static_cast<T>(m[1]), static_cast<T>(m[2]));
@@ -283,16 +279,18 @@ Eigen::Matrix<T, 6, 1> projection_backward(const Gaussians& g, std::size_t i, co
 
   const T x = pr.p.x(), yv = pr.p.y(), z = pr.p.z();
   const T fx = cam.fx, fy = cam.fy;
-  V3<T> gp(fx / z * sg.mean2d[0], fy / z * sg.mean2d[1],
-           -(fx * x * sg.mean2d[0] + fy * yv * sg.mean2d[1]) / (z * z));
+  V3<T> gp(fx / z * sg.mean2d[0], fy / z * sg.mean2d[1], -(fx * x * sg.mean2d[0] + fy * yv * sg.mean2d[1]) / (z * z));
   const T tx = pr.tx, ty = pr.ty;
   const T z2 = z * z, z3 = z2 * z;
-  if (!pr.clamp_x) gp.x() += -fx / z2 * GJ(0, 2);
-  else gp.z() += -fx * tx / z3 * GJ(0, 2);
-  if (!pr.clamp_y) gp.y() += -fy / z2 * GJ(1, 2);
-  else gp.z() += -fy * ty / z3 * GJ(1, 2);
-  gp.z() += -fx / z2 * GJ(0, 0) - fy / z2 * GJ(1, 1) + 2 * fx * tx / z3 * GJ(0, 2) +
-            2 * fy * ty / z3 * GJ(1, 2);
+  if (!pr.clamp_x)
+    gp.x() += -fx / z2 * GJ(0, 2);
+  else
+    gp.z() += -fx * tx / z3 * GJ(0, 2);
+  if (!pr.clamp_y)
+    gp.y() += -fy / z2 * GJ(1, 2);
+  else
+    gp.z() += -fy * ty / z3 * GJ(1, 2);
+  gp.z() += -fx / z2 * GJ(0, 0) - fy / z2 * GJ(1, 1) + 2 * fx * tx / z3 * GJ(0, 2) + 2 * fy * ty / z3 * GJ(1, 2);
   gp.z() += sg.depth;
 
   // World-space mean and covariance.

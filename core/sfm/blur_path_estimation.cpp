@@ -153,8 +153,10 @@ Params nelder_mead(const F& f, const Params& x0, double step, int iterations) {
     if (fr < fx[0]) {
       const Params xe = along(c, x[k], 2.0);
       const double fe = f(xe);
-      if (fe < fr) x[k] = xe, fx[k] = fe;
-      else x[k] = xr, fx[k] = fr;
+      if (fe < fr)
+        x[k] = xe, fx[k] = fe;
+      else
+        x[k] = xr, fx[k] = fr;
     } else if (fr < fx[k - 1]) {
       x[k] = xr, fx[k] = fr;
     } else {
@@ -207,7 +209,8 @@ BlurPathEstimate estimate_blur_paths(const std::vector<cv::Mat>& grey, const std
   BlurPathEstimate out;
   out.cost_start = total_cost(pairs, paths);
   std::vector<std::vector<int>> of_view(n);
-  for (int k = 0; k < static_cast<int>(pairs.size()); ++k) of_view[pairs[k].a].push_back(k), of_view[pairs[k].b].push_back(k);
+  for (int k = 0; k < static_cast<int>(pairs.size()); ++k)
+    of_view[pairs[k].a].push_back(k), of_view[pairs[k].b].push_back(k);
   for (int sweep = 0; sweep < o.sweeps; ++sweep) {
     for (int i = 0; i < n; ++i) {
       if (of_view[i].empty()) continue;
@@ -229,7 +232,8 @@ BlurPathEstimate estimate_blur_paths(const std::vector<cv::Mat>& grey, const std
     }
     pairs = align(img, edges, paths, *dis, o);
     of_view.assign(n, {});
-    for (int k = 0; k < static_cast<int>(pairs.size()); ++k) of_view[pairs[k].a].push_back(k), of_view[pairs[k].b].push_back(k);
+    for (int k = 0; k < static_cast<int>(pairs.size()); ++k)
+      of_view[pairs[k].a].push_back(k), of_view[pairs[k].b].push_back(k);
   }
   out.cost_end = total_cost(pairs, paths);
   out.paths = std::move(paths);

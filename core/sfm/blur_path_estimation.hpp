@@ -19,10 +19,10 @@
 namespace prism3d::sfm {
 
 struct BlurPathEstimationOptions {
-  int samples = 11;              // instants per path
-  int sweeps = 8;                // over all views, each followed by a re-alignment
-  int simplex_iterations = 60;   // Nelder-Mead steps per view and sweep
-  double initial_length_px = 10; // start: straight, along the view's weakest gradient direction
+  int samples = 11;               // instants per path
+  int sweeps = 8;                 // over all views, each followed by a re-alignment
+  int simplex_iterations = 60;    // Nelder-Mead steps per view and sweep
+  double initial_length_px = 10;  // start: straight, along the view's weakest gradient direction
   double simplex_step_px = 3;
   int stride = 3;                // px between the pixels the cost is evaluated on
   double fb_threshold_px = 1.0;  // alignment flow: pixels with larger forward-backward error
@@ -30,7 +30,7 @@ struct BlurPathEstimationOptions {
 };
 
 struct BlurPathEstimate {
-  std::vector<BlurPath> paths;   // one per image, px of the images given
+  std::vector<BlurPath> paths;          // one per image, px of the images given
   double cost_start = 0, cost_end = 0;  // normalised cross-relation cost, all pairs
 };
 

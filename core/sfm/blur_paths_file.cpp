@@ -33,8 +33,8 @@ std::vector<BlurPath> read_blur_paths(const std::filesystem::path& file, const s
       if (used != token.size() || !std::isfinite(x)) throw Error(where() + "'" + token + "' is not a finite number");
       v.push_back(x);
     }
-    if (v.empty() || v.size() % 2) throw Error(where() + "expected NAME followed by pairs dx dy, got " +
-                                               std::to_string(v.size()) + " numbers");
+    if (v.empty() || v.size() % 2)
+      throw Error(where() + "expected NAME followed by pairs dx dy, got " + std::to_string(v.size()) + " numbers");
     BlurPath path;
     for (size_t i = 0; i < v.size(); i += 2) path.emplace_back(static_cast<float>(v[i]), static_cast<float>(v[i + 1]));
     if (!by_name.emplace(name, centred(std::move(path))).second) throw Error(where() + "a second path for " + name);

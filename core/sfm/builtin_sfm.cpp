@@ -72,8 +72,8 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     const auto pairs = feature_pairs(tracking);
     features = weighted_feature_tracks(work.grey, pairs, options.features.weight);
     result.stats.feature_tracks = static_cast<int>(features.size());
-    timer.stage("features", std::to_string(features.size()) + " SIFT tracks from " + std::to_string(pairs.size()) +
-                                " pairs");
+    timer.stage("features",
+                std::to_string(features.size()) + " SIFT tracks from " + std::to_string(pairs.size()) + " pairs");
   }
 
   const auto& recon = options.reconstruction;
@@ -262,8 +262,7 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
       case HeavyBlurAction::kPresmoothRetries:  // nothing to lose: the resolution retries again, at the heavy sigma
         with_retries(options.heavy_blur.presmooth_px);
         break;
-      case HeavyBlurAction::kNone:
-        break;
+      case HeavyBlurAction::kNone: break;
     }
   }
   if (!summary.have_model) std::rethrow_exception(first_error);

@@ -143,8 +143,8 @@ double rms_reprojection_error(const SfmState& state) {
     if (!track.has_point) continue;
     for (const auto& o : track.obs) {
       if (!o.inlier || !state.poses[o.image].registered) continue;
-      const math::Vec3<double> p = math::so3_exp<double>(state.poses[o.image].rotation) * track.xyz +
-                                   state.poses[o.image].translation;
+      const math::Vec3<double> p =
+          math::so3_exp<double>(state.poses[o.image].rotation) * track.xyz + state.poses[o.image].translation;
       if (p.z() <= 0) continue;
       const double u = p.x() / p.z(), v = p.y() / p.z(), d = 1 + k1 * (u * u + v * v);
       const Eigen::Vector2d r(focal * d * u + state.camera.cx - o.xy.x(), focal * d * v + state.camera.cy - o.xy.y());

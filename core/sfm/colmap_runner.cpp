@@ -60,9 +60,9 @@ io::ColmapModel run_colmap(const fs::path& image_dir, const ColmapRunOptions& op
     std::string name, args;
   };
   const std::vector<Step> steps{
-      {"feature_extractor", "--database_path " + quote(db.string()) + " --image_path " + quote(image_dir.string()) +
-                                " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
-                                threads},
+      {"feature_extractor",
+       "--database_path " + quote(db.string()) + " --image_path " + quote(image_dir.string()) +
+           " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " + threads},
       {options.sequential ? "sequential_matcher" : "exhaustive_matcher",
        "--database_path " + quote(db.string()) + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " + threads},
       {"mapper", "--database_path " + quote(db.string()) + " --image_path " + quote(image_dir.string()) +
@@ -73,8 +73,8 @@ io::ColmapModel run_colmap(const fs::path& image_dir, const ColmapRunOptions& op
     const std::string cmd = exe + " " + step.name + " " + step.args + " >> " + quote(log.string()) + " 2>&1";
     const int rc = std::system(cmd.c_str());
     if (rc != 0) {
-      const std::string msg = "colmap " + step.name + " failed (exit " + std::to_string(rc) + "); log " +
-                              log.string() + " ends with:\n" + tail_of(log, 1500);
+      const std::string msg = "colmap " + step.name + " failed (exit " + std::to_string(rc) + "); log " + log.string() +
+                              " ends with:\n" + tail_of(log, 1500);
       if (!options.keep_workspace) {
         std::error_code ec;
         fs::remove_all(ws, ec);

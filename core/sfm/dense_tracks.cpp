@@ -25,8 +25,8 @@ cv::Point2f sample_flow(const cv::Mat& flow, const cv::Point2f& p) {
   const auto* r1 = flow.ptr<cv::Vec2s>(y0 + 1);
   cv::Point2f out;
   for (int c = 0; c < 2; ++c) {
-    const float v = (1 - ay) * ((1 - ax) * r0[x0][c] + ax * r0[x0 + 1][c]) +
-                    ay * ((1 - ax) * r1[x0][c] + ax * r1[x0 + 1][c]);
+    const float v =
+        (1 - ay) * ((1 - ax) * r0[x0][c] + ax * r0[x0 + 1][c]) + ay * ((1 - ax) * r1[x0][c] + ax * r1[x0 + 1][c]);
     (c == 0 ? out.x : out.y) = v / kFlowScale;
   }
   return out;
@@ -153,7 +153,8 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   std::vector<std::vector<bool>> covered(n, std::vector<bool>(static_cast<size_t>(cells_x) * cells_y, false));
   auto cover = [&](int image, const cv::Point2f& p) {
     const int cx = static_cast<int>(p.x) / s, cy = static_cast<int>(p.y) / s;
-    if (cx >= 0 && cy >= 0 && cx < cells_x && cy < cells_y) covered[image][static_cast<size_t>(cy) * cells_x + cx] = true;
+    if (cx >= 0 && cy >= 0 && cx < cells_x && cy < cells_y)
+      covered[image][static_cast<size_t>(cy) * cells_x + cx] = true;
   };
   const int q_count = options.query_frames <= 0 ? n : std::clamp(options.query_frames, 1, n);
   const float inf = std::numeric_limits<float>::infinity();

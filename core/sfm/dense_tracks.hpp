@@ -15,20 +15,20 @@
 namespace prism3d::sfm {
 
 struct TrackingOptions {
-  int query_frames = 0;          // spread over the images in order; 0: every image (cells that
-                                 // earlier query frames' tracks cover are not seeded again)
-  int grid_spacing = 10;         // px at working resolution
-  double fb_threshold = 1.0;     // px; larger forward-backward error drops the observation
+  int query_frames = 0;                 // spread over the images in order; 0: every image (cells that
+                                        // earlier query frames' tracks cover are not seeded again)
+  int grid_spacing = 10;                // px at working resolution
+  double fb_threshold = 1.0;            // px; larger forward-backward error drops the observation
   double min_cell_gradient = 1.5;       // grey levels/px (0..255 scale): textureless cells are skipped
   double relative_cell_gradient = 0.2;  // ... and cells below this fraction of the median cell
-  int dis_preset = 2;            // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
-                                 // strongly foreshortened surfaces such as floors)
-  int dis_finest_scale = -1;     // finest pyramid level DIS computes (0: full resolution; -1: the preset's)
+  int dis_preset = 2;                   // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
+                                        // strongly foreshortened surfaces such as floors)
+  int dis_finest_scale = -1;            // finest pyramid level DIS computes (0: full resolution; -1: the preset's)
   int min_track_length = 2;
-  double min_consistent_fraction = 0.08;  // pairs with fewer FB-consistent pixels are dropped
+  double min_consistent_fraction = 0.08;     // pairs with fewer FB-consistent pixels are dropped
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median
                                              // view's best pair is left out (unrelated image)
-  TriangleCheckOptions triangles;         // loop verification of the remaining pairs
+  TriangleCheckOptions triangles;            // loop verification of the remaining pairs
   // One per image (px at working resolution), or empty: each pair's flow is computed between
   // the two images each blurred along the other's path (core/sfm/cross_blur.hpp).
   std::vector<BlurPath> blur_paths;
@@ -42,10 +42,10 @@ struct PairReport {
 };
 
 struct TrackingResult {
-  std::vector<SfmTrack> tracks;  // pixel coords in COLMAP convention at working resolution
-  int flows = 0;                 // flow fields kept (two per edge)
-  std::vector<PairReport> pairs; // every edge tried, in order
-  double mean_fb_error = 0;      // over kept observations
+  std::vector<SfmTrack> tracks;      // pixel coords in COLMAP convention at working resolution
+  int flows = 0;                     // flow fields kept (two per edge)
+  std::vector<PairReport> pairs;     // every edge tried, in order
+  double mean_fb_error = 0;          // over kept observations
   std::vector<int> unrelated_views;  // views left out: their best pair is far below the others'
 };
 

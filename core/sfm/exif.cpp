@@ -13,9 +13,7 @@ struct Tiff {
   size_t n;
   bool little;
   bool ok(size_t off, size_t len) const { return off <= n && len <= n - off; }
-  unsigned u16(size_t off) const {
-    return little ? p[off] | (p[off + 1] << 8) : (p[off] << 8) | p[off + 1];
-  }
+  unsigned u16(size_t off) const { return little ? p[off] | (p[off + 1] << 8) : (p[off] << 8) | p[off + 1]; }
   unsigned long u32(size_t off) const {
     return little ? (unsigned long)p[off] | ((unsigned long)p[off + 1] << 8) | ((unsigned long)p[off + 2] << 16) |
                         ((unsigned long)p[off + 3] << 24)

@@ -16,8 +16,8 @@ struct Triangle {
 };
 
 // Agreement of a->c with a->b->c on a grid of a; -1 when too few samples are valid on all flows.
-double triangle_agreement(const cv::Mat& ab, const cv::Mat& ba, const cv::Mat& bc, const cv::Mat& cb,
-                          const cv::Mat& ac, const cv::Mat& ca, const TriangleCheckOptions& o) {
+double triangle_agreement(const cv::Mat& ab, const cv::Mat& ba, const cv::Mat& bc, const cv::Mat& cb, const cv::Mat& ac,
+                          const cv::Mat& ca, const TriangleCheckOptions& o) {
   const int step = std::max(2, ab.cols / 40);
   int valid = 0, agree = 0;
   for (int y = step / 2; y < ab.rows; y += step)
@@ -61,8 +61,8 @@ std::vector<EdgeVerdict> verify_by_triangles(const std::map<std::pair<int, int>,
       if (b < 0) continue;
       const int e_bc = edge_of(b, c);
       if (e_bc < 0) continue;
-      const double agreement = triangle_agreement(flows.at({a, b}), flows.at({b, a}), flows.at({b, c}), flows.at({c, b}),
-                                                  flows.at({a, c}), flows.at({c, a}), options);
+      const double agreement = triangle_agreement(flows.at({a, b}), flows.at({b, a}), flows.at({b, c}),
+                                                  flows.at({c, b}), flows.at({a, c}), flows.at({c, a}), options);
       if (agreement < 0) continue;
       const int id = static_cast<int>(triangles.size());
       triangles.push_back({{static_cast<int>(i), static_cast<int>(j), e_bc}, agreement});

@@ -12,10 +12,10 @@
 namespace prism3d::sfm {
 
 struct TriangleCheckOptions {
-  double agree_px = 2.0;      // direct and composed positions closer than this agree
-  double min_score = 0.5;     // edges whose triangles agree less often are removed
-  int min_samples = 20;       // triangles with fewer jointly valid samples say nothing
-  double fb_px = 1.0;         // FB error a sample needs on every flow used
+  double agree_px = 2.0;   // direct and composed positions closer than this agree
+  double min_score = 0.5;  // edges whose triangles agree less often are removed
+  int min_samples = 20;    // triangles with fewer jointly valid samples say nothing
+  double fb_px = 1.0;      // FB error a sample needs on every flow used
 };
 
 struct EdgeVerdict {

@@ -15,9 +15,9 @@ namespace prism3d::sfm {
 
 struct FocalStartOptions {
   std::vector<double> factors{1.0, 1.4, 2.0, 0.7};  // starts: factor x the estimated focal
-  bool retry_refined = true;  // then start from where bundle adjustment took the best model
+  bool retry_refined = true;                        // then start from where bundle adjustment took the best model
   int max_refined_starts = 2;
-  double same_focal = 0.03;   // starts closer than this (relative) count as one
+  double same_focal = 0.03;  // starts closer than this (relative) count as one
   // Models whose focal length leaves [min, max] x the longest image side ran away (an almost
   // affine solution) and are not kept.
   double min_focal_side = 0.25, max_focal_side = 4.0;

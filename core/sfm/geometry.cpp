@@ -12,9 +12,7 @@ namespace prism3d::sfm {
 
 Eigen::Matrix3d pose_rotation(const SfmPose& pose) { return math::so3_exp<double>(pose.rotation); }
 
-Eigen::Vector3d camera_centre(const SfmPose& pose) {
-  return -pose_rotation(pose).transpose() * pose.translation;
-}
+Eigen::Vector3d camera_centre(const SfmPose& pose) { return -pose_rotation(pose).transpose() * pose.translation; }
 
 std::optional<Eigen::Vector2d> project(const SfmCamera& camera, const SfmPose& pose, const Eigen::Vector3d& X) {
   const Eigen::Vector3d p = pose_rotation(pose) * X + pose.translation;

@@ -25,8 +25,8 @@ std::optional<Eigen::Vector3d> triangulate_dlt(const std::vector<Eigen::Matrix<d
 double triangulation_angle(const Eigen::Vector3d& c1, const Eigen::Vector3d& c2, const Eigen::Vector3d& X);
 
 struct TriangulationCheck {
-  double min_angle_rad = 0;       // the largest ray angle among the views must reach this
-  double max_reproj_error = 4;    // px, every used observation
+  double min_angle_rad = 0;     // the largest ray angle among the views must reach this
+  double max_reproj_error = 4;  // px, every used observation
 };
 // Triangulates track from its inlier observations in registered images; checks cheirality,
 // reprojection error and angle. On success sets xyz and has_point.

@@ -9,7 +9,7 @@ namespace prism3d::sfm {
 
 struct ImportReport {
   int cameras_rescaled = 0;
-  int images_matched = 0;   // model images whose name exists in the image folder
+  int images_matched = 0;  // model images whose name exists in the image folder
 };
 
 // Scales a camera made for model_w x model_h to image_w x image_h. Same aspect ratio: f, cx, cy

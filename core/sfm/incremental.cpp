@@ -167,7 +167,6 @@ double median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-
 bool register_image(SfmState& state, int image, const IncrementalOptions& options, int* inlier_count) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;
@@ -242,8 +241,8 @@ int register_remaining(SfmState& state, const IncrementalOptions& options, int* 
     int registered = 0;
     for (const auto& p : state.poses) registered += p.registered;
     std::ostringstream line;
-    line << "registered image " << best << " (" << inliers << " PnP inliers, " << tri << " new points), "
-         << registered << "/" << n;
+    line << "registered image " << best << " (" << inliers << " PnP inliers, " << tri << " new points), " << registered
+         << "/" << n;
     say(options, line.str());
     if (registered >= *ba_mark * 5 / 4 || registered < 8) {
       BundleOptions ba = options.bundle;
@@ -285,8 +284,7 @@ std::vector<int> far_cameras(const SfmState& state, double factor) {
   const double med = median_of(nn);
   if (!(med > 0)) return out;
   for (int i = 0; i < static_cast<int>(nn.size()); ++i)
-    if (state.poses[i].registered && i != state.gauge_image && i != state.scale_image &&
-        !(nn[i] <= factor * med))
+    if (state.poses[i].registered && i != state.gauge_image && i != state.scale_image && !(nn[i] <= factor * med))
       out.push_back(i);
   return out;
 }
@@ -367,9 +365,9 @@ void refine_rounds(SfmState& state, const IncrementalOptions& options, int* ba_m
       const int added_points = triangulate_missing(state, check_with(options, px));
       const int added_images = register_remaining(state, options, ba_mark);
       std::ostringstream line;
-      line << "refine " << px << " px round " << round + 1 << ": rms " << r.initial_rms_px << " -> "
-           << r.final_rms_px << " px, f " << state.camera.f << ", dropped " << dropped << " obs, +" << added_points
-           << " points, +" << added_images << " images";
+      line << "refine " << px << " px round " << round + 1 << ": rms " << r.initial_rms_px << " -> " << r.final_rms_px
+           << " px, f " << state.camera.f << ", dropped " << dropped << " obs, +" << added_points << " points, +"
+           << added_images << " images";
       say(options, line.str());
       if (added_images == 0 && dropped + added_points <= 0.005 * r.residuals) break;
     }

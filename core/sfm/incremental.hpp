@@ -16,7 +16,7 @@ struct IncrementalOptions {
   double max_init_angle_deg = 8.0;  // larger median angles do not raise a pair's score
   double min_init_inlier_ratio = 0.7;
   double min_tri_angle_deg = 1.5;
-  double essential_px = 1.0;        // RANSAC threshold of the essential matrix
+  double essential_px = 1.0;  // RANSAC threshold of the essential matrix
   double pnp_px = 4.0;
   int min_pnp_inliers = 15;
   double min_pnp_inlier_ratio = 0.5;  // of the image's 2D-3D matches: fewer means wrong tracks

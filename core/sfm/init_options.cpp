@@ -150,8 +150,7 @@ std::string describe(const InitOptions& o) {
     << " heavy_blur.pass=" << to_string(o.heavy_blur.pass) << " heavy_blur.error_px=" << o.heavy_blur.error_px
     << " heavy_blur.presmooth_px=" << o.heavy_blur.presmooth_px << " refit.fine_flow=" << o.refit.fine_flow
     << " refit.fine_max_error_ratio=" << o.refit.fine_max_error_ratio
-    << " retries.resolutions=" << o.retries.resolutions
-    << " reconstruction.focal_px=" << o.reconstruction.focal_px
+    << " retries.resolutions=" << o.retries.resolutions << " reconstruction.focal_px=" << o.reconstruction.focal_px
     << " reconstruction.refine_focal=" << o.reconstruction.refine_focal
     << " reconstruction.camera_model=" << init_camera_model_name(o.reconstruction.camera_model);
   return s.str();

@@ -34,10 +34,10 @@ struct InitOptions {
   struct ViewGraphOptions {
     ViewGraphMode mode = ViewGraphMode::kSequential;  // sequences: name order; unordered: a photo set
     std::vector<int> sequence_offsets{1, 2, 3};       // sequential: pairs (k, k+d)
-    bool sequence_wrap = true;          // sequential: also pairs across the end of the sequence (orbits)
-    int sequence_extra_neighbours = 2;  // sequential: also each image's most similar images ...
-    double min_similarity = 0.5;        // ... when their thumbnail NCC reaches this
-    int unordered_neighbours = 5;       // unordered: most similar images per image
+    bool sequence_wrap = true;                        // sequential: also pairs across the end of the sequence (orbits)
+    int sequence_extra_neighbours = 2;                // sequential: also each image's most similar images ...
+    double min_similarity = 0.5;                      // ... when their thumbnail NCC reaches this
+    int unordered_neighbours = 5;                     // unordered: most similar images per image
     void Check() const;
   };
 
@@ -94,15 +94,15 @@ struct InitOptions {
     double focal_px = 0;       // full resolution; 0: EXIF, else estimated from the best pairs
     bool refine_focal = true;  // refine the focal length in bundle adjustment
     math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
-    double min_tri_angle_deg = 1.5;  // triangulation angle a new point needs
+    double min_tri_angle_deg = 1.5;                                // triangulation angle a new point needs
     void Check() const;
   };
 
   // --method colmap.
   struct ColmapOptions {
     std::filesystem::path binary = "/usr/bin/colmap";  // the COLMAP 3.8 executable
-    bool sequential_matcher = false;  // sequential_matcher instead of exhaustive_matcher
-    bool keep_workspace = false;      // keep COLMAP's temporary workspace
+    bool sequential_matcher = false;                   // sequential_matcher instead of exhaustive_matcher
+    bool keep_workspace = false;                       // keep COLMAP's temporary workspace
     void Check() const;
   };
 

@@ -81,7 +81,8 @@ cv::Mat flow_with(cv::DISOpticalFlow& dis, const cv::Mat& a, const cv::Mat& b, c
 }
 
 cv::Vec2f bilinear(const cv::Mat& flow, float x, float y) {
-  const int x0 = std::clamp(static_cast<int>(x), 0, flow.cols - 2), y0 = std::clamp(static_cast<int>(y), 0, flow.rows - 2);
+  const int x0 = std::clamp(static_cast<int>(x), 0, flow.cols - 2),
+            y0 = std::clamp(static_cast<int>(y), 0, flow.rows - 2);
   const float ax = x - x0, ay = y - y0;
   const auto* r0 = flow.ptr<cv::Vec2f>(y0);
   const auto* r1 = flow.ptr<cv::Vec2f>(y0 + 1);
@@ -220,7 +221,8 @@ ThumbnailShift thumbnail_shift(const cv::Mat& a, const cv::Mat& b, double min_ov
         best_score = score;
         best.ncc = ncc;
         best.overlap = ov;
-        best.shift = cv::Point2d(dx * static_cast<double>(a.cols) / fa.cols, dy * static_cast<double>(a.rows) / fa.rows);
+        best.shift =
+            cv::Point2d(dx * static_cast<double>(a.cols) / fa.cols, dy * static_cast<double>(a.rows) / fa.rows);
       }
     }
   return best;

@@ -12,9 +12,9 @@
 namespace prism3d::sfm {
 
 struct ThumbnailShift {
-  cv::Point2d shift;  // b(x + shift) ≈ a(x), in pixels of the images given
-  double ncc = -1;    // normalised cross-correlation over the overlap, -1..1
-  double overlap = 0; // overlap area / image area
+  cv::Point2d shift;   // b(x + shift) ≈ a(x), in pixels of the images given
+  double ncc = -1;     // normalised cross-correlation over the overlap, -1..1
+  double overlap = 0;  // overlap area / image area
 };
 
 // Best translation of b against a by NCC over all shifts leaving at least min_overlap of the
@@ -22,8 +22,8 @@ struct ThumbnailShift {
 ThumbnailShift thumbnail_shift(const cv::Mat& a, const cv::Mat& b, double min_overlap = 0.35);
 
 struct PairFlow {
-  cv::Mat forward, backward;  // CV_16SC2 fixed point (1/kFlowScale px): a -> b and b -> a
-  int hypotheses = 0;         // pre-alignments tried (1..3)
+  cv::Mat forward, backward;       // CV_16SC2 fixed point (1/kFlowScale px): a -> b and b -> a
+  int hypotheses = 0;              // pre-alignments tried (1..3)
   double consistent_fraction = 0;  // of a's pixels with FB error <= 1 px after the merge
 };
 

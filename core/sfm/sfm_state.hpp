@@ -25,9 +25,9 @@ struct SfmPose {
 struct SfmObservation {
   int image = 0;
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
-  float fb_error = 0;   // forward-backward error of the flow chain that found it (px)
-  float weight = 1;     // of its residual in bundle adjustment
-  bool inlier = true;   // false once rejected by the reprojection filter
+  float fb_error = 0;  // forward-backward error of the flow chain that found it (px)
+  float weight = 1;    // of its residual in bundle adjustment
+  bool inlier = true;  // false once rejected by the reprojection filter
 };
 
 struct SfmTrack {
@@ -38,10 +38,10 @@ struct SfmTrack {
 
 struct SfmState {
   SfmCamera camera;
-  std::vector<SfmPose> poses;   // one per input image
+  std::vector<SfmPose> poses;  // one per input image
   std::vector<SfmTrack> tracks;
-  int gauge_image = -1;         // pose held fixed in bundle adjustment
-  int scale_image = -1;         // one translation coordinate of this pose is held fixed
+  int gauge_image = -1;  // pose held fixed in bundle adjustment
+  int scale_image = -1;  // one translation coordinate of this pose is held fixed
 };
 
 }  // namespace prism3d::sfm

@@ -46,8 +46,7 @@ void validate(const SynthOptions& o) {
       bad("--levels: level " + std::to_string(L) + " must be odd and at most --subframes (" +
           std::to_string(o.subframes) + ")");
   if (o.test_views < 0 || o.test_views > o.views) bad("--test-views must be in 0..--views");
-  if (o.width < 8 || o.height < 8 || o.width > 4096 || o.height > 4096)
-    bad("--size must be between 8x8 and 4096x4096");
+  if (o.width < 8 || o.height < 8 || o.width > 4096 || o.height > 4096) bad("--size must be between 8x8 and 4096x4096");
   if (o.exposure_s <= 0 || o.gap_s < 0) bad("--exposure must be positive");
   if (o.shake_trans < 0 || o.shake_rot_deg < 0) bad("--shake-trans/--shake-rot must be >= 0");
 }
@@ -79,8 +78,8 @@ io::ColmapModel make_model(const Intrinsics& K, const std::vector<Eigen::Isometr
 std::string pose_line(const std::string& name, double u, const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   char b[320];
-  std::snprintf(b, sizeof b, "%s %.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", name.c_str(), u,
-                T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w());
+  std::snprintf(b, sizeof b, "%s %.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", name.c_str(), u, T.translation().x(),
+                T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w());
   return b;
 }
 
@@ -125,8 +124,8 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
   if (!scene.path) {
     const auto b = renderer.bounds();
     scene.path = orbit_path(b);
-    const double r = 0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-                                     (b[5] - b[4]) * (b[5] - b[4]));
+    const double r =
+        0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
     renderer.set_clip_range(0.02 * r, 20 * r);
     scene.shake_scale = r;
   }
@@ -222,8 +221,8 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
     if (o.progress) {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_view).count();
       char b[200];
-      std::snprintf(b, sizeof b, "%s: view %d/%d (%d renders so far, %zu events, %.2f s)",
-                    scene.name.c_str(), k + 1, N, rep.renders, view_events, secs);
+      std::snprintf(b, sizeof b, "%s: view %d/%d (%d renders so far, %zu events, %.2f s)", scene.name.c_str(), k + 1, N,
+                    rep.renders, view_events, secs);
       o.progress(b);
     }
   }
@@ -267,8 +266,7 @@ SceneReport generate_scene(Scene scene, const SynthOptions& o, std::uint64_t see
           link_or_copy(folders[0] / sub / file, f / sub / file);
       if (o.events)
         for (const char* file : {"events.txt", "events.h5"})
-          if (fs::exists(folders[0] / "events" / file))
-            link_or_copy(folders[0] / "events" / file, f / "events" / file);
+          if (fs::exists(folders[0] / "events" / file)) link_or_copy(folders[0] / "events" / file, f / "events" / file);
     }
     // Sub-frame poses and exposure windows of the L central sub-frames.
     const int first = (F - L) / 2;
@@ -307,7 +305,8 @@ std::vector<SceneReport> generate(const SynthOptions& o) {
   SceneRenderer::require_display();
   std::vector<SceneReport> reports;
   if (!o.mesh.empty()) {
-    reports.push_back(generate_scene(make_mesh_scene(o.mesh), o, o.seed * 1000003ull + name_hash(o.mesh.stem().string())));
+    reports.push_back(
+        generate_scene(make_mesh_scene(o.mesh), o, o.seed * 1000003ull + name_hash(o.mesh.stem().string())));
     return reports;
   }
   std::vector<std::string> presets;
@@ -316,8 +315,8 @@ std::vector<SceneReport> generate(const SynthOptions& o) {
   else
     presets = {o.preset};
   for (size_t i = 0; i < presets.size(); ++i)
-    reports.push_back(
-        generate_scene(make_preset(presets[i], o.seed, o.texture_size), o, o.seed * 1000003ull + name_hash(presets[i])));
+    reports.push_back(generate_scene(make_preset(presets[i], o.seed, o.texture_size), o,
+                                     o.seed * 1000003ull + name_hash(presets[i])));
   return reports;
 }
 

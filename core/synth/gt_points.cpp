@@ -24,8 +24,8 @@ bool stable_depth(const std::vector<float>& d, int w, int h, int x, int y, float
 
 }  // namespace
 
-void add_surface_points(io::ColmapModel& model, const Intrinsics& K,
-                        const std::vector<ViewObservation>& views, int count, std::uint64_t seed) {
+void add_surface_points(io::ColmapModel& model, const Intrinsics& K, const std::vector<ViewObservation>& views,
+                        int count, std::uint64_t seed) {
   if (count <= 0 || views.size() < 2) return;
   Rng rng(seed ^ 0x7017u);
   const int w = K.width, h = K.height;

@@ -15,8 +15,8 @@ int MeshBuilder::add(const Eigen::Vector3d& p, double u, double v) {
   return static_cast<int>(points_.size()) - 1;
 }
 
-MeshBuilder& MeshBuilder::quad(const Eigen::Vector3d& o, const Eigen::Vector3d& e1,
-                               const Eigen::Vector3d& e2, double tile) {
+MeshBuilder& MeshBuilder::quad(const Eigen::Vector3d& o, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                               double tile) {
   const double su = e1.norm() / tile, sv = e2.norm() / tile;
   // Subdivided so that long thin surfaces keep well-shaped triangles for point sampling.
   const int nu = std::max(1, static_cast<int>(std::ceil(e1.norm() / 1.0)));
@@ -38,25 +38,23 @@ MeshBuilder& MeshBuilder::quad(const Eigen::Vector3d& o, const Eigen::Vector3d& 
 
 MeshBuilder& MeshBuilder::box(const Eigen::Vector3d& m, const Eigen::Vector3d& s, double tile) {
   const Eigen::Vector3d X(s.x(), 0, 0), Y(0, s.y(), 0), Z(0, 0, s.z());
-  quad(m, Y, Z, tile);          // -x
-  quad(m + X, Z, Y, tile);      // +x
-  quad(m, Z, X, tile);          // -y
-  quad(m + Y, X, Z, tile);      // +y
-  quad(m, X, Y, tile);          // bottom
-  quad(m + Z, Y, X, tile);      // top
+  quad(m, Y, Z, tile);      // -x
+  quad(m + X, Z, Y, tile);  // +x
+  quad(m, Z, X, tile);      // -y
+  quad(m + Y, X, Z, tile);  // +y
+  quad(m, X, Y, tile);      // bottom
+  quad(m + Z, Y, X, tile);  // top
   return *this;
 }
 
-MeshBuilder& MeshBuilder::cylinder(const Eigen::Vector3d& base, double r, double h, double tile,
-                                   int seg, bool caps) {
+MeshBuilder& MeshBuilder::cylinder(const Eigen::Vector3d& base, double r, double h, double tile, int seg, bool caps) {
   const double circ = 2 * M_PI * r;
   const int b0 = static_cast<int>(points_.size());
   for (int i = 0; i <= seg; ++i) {
     const double a = 2 * M_PI * i / seg;
     const Eigen::Vector3d d(std::cos(a), std::sin(a), 0);
     add(base + r * d, double(i) / seg * std::max(1.0, std::round(circ / tile)), 0);
-    add(base + r * d + Eigen::Vector3d(0, 0, h), double(i) / seg * std::max(1.0, std::round(circ / tile)),
-        h / tile);
+    add(base + r * d + Eigen::Vector3d(0, 0, h), double(i) / seg * std::max(1.0, std::round(circ / tile)), h / tile);
   }
   for (int i = 0; i < seg; ++i) {
     const int a = b0 + 2 * i, b = a + 1, c = a + 2, d = a + 3;
@@ -77,8 +75,7 @@ MeshBuilder& MeshBuilder::cylinder(const Eigen::Vector3d& base, double r, double
   return *this;
 }
 
-MeshBuilder& MeshBuilder::ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector3d& r, double rep,
-                                    int seg) {
+MeshBuilder& MeshBuilder::ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector3d& r, double rep, int seg) {
   const int rings = seg / 2;
   const int b0 = static_cast<int>(points_.size());
   for (int j = 0; j <= rings; ++j) {

@@ -17,8 +17,7 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 
 // Camera-to-world pose of a camera at `eye` looking at `target` (OpenCV: x right, y down,
 // z forward); `up` is the world direction that appears upwards in the image.
-Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                          const Eigen::Vector3d& up);
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
 
 struct Intrinsics {
   int width = 0, height = 0;

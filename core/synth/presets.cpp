@@ -71,7 +71,8 @@ Scene make_room(std::uint64_t seed) {
     add(s, MeshBuilder().box({rng.uniform(-2.9, -2.2), rng.uniform(-2.6, 2.2), 0}, {sz, sz * 1.2, sz}, 0.4), tex);
   }
   // Sofa-like blocks.
-  add(s, MeshBuilder().box({-1.5, 2.1, 0}, {2.2, 0.8, 0.45}, 0.8).box({-1.5, 2.6, 0.45}, {2.2, 0.3, 0.45}, 0.8), fabric);
+  add(s, MeshBuilder().box({-1.5, 2.1, 0}, {2.2, 0.8, 0.45}, 0.8).box({-1.5, 2.6, 0.45}, {2.2, 0.3, 0.45}, 0.8),
+      fabric);
   // Vase, ball and a plant.
   add(s, MeshBuilder().cylinder({2.6, 1.9, 0}, 0.22, 0.7, 0.5), marble);
   add(s, MeshBuilder().ellipsoid({2.0, -1.8, 1.0}, {0.18, 0.18, 0.18}, 2), poster);

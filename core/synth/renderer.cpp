@@ -120,8 +120,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, int width, int height, int supe
       reader->SetFileName(f.string().c_str());
       reader->Update();
       vtkPolyData* pd = reader->GetOutput();
-      if (!pd || pd->GetNumberOfCells() == 0)
-        throw Error(f.string() + ": not a readable PLY mesh with faces");
+      if (!pd || pd->GetNumberOfCells() == 0) throw Error(f.string() + ": not a readable PLY mesh with faces");
       vtkNew<vtkPolyDataMapper> mapper;
       mapper->SetInputData(pd);
       vtkNew<vtkActor> actor;
@@ -180,11 +179,9 @@ std::array<double, 6> SceneRenderer::bounds() const {
   return b;
 }
 
-RenderedFrame SceneRenderer::render(const Intrinsics& K, const Eigen::Isometry3d& c2w,
-                                    bool with_depth) {
+RenderedFrame SceneRenderer::render(const Intrinsics& K, const Eigen::Isometry3d& c2w, bool with_depth) {
   auto& m = *impl_;
-  if (K.width != m.width || K.height != m.height)
-    throw Error("synth: intrinsics size differs from the renderer's");
+  if (K.width != m.width || K.height != m.height) throw Error("synth: intrinsics size differs from the renderer's");
   const int s = m.ss, W = m.width * s, H = m.height * s;
   const Eigen::Vector3d c = c2w.translation(), fwd = c2w.linear().col(2), down = c2w.linear().col(1);
   m.camera->SetPosition(c.data());
@@ -195,10 +192,22 @@ RenderedFrame SceneRenderer::render(const Intrinsics& K, const Eigen::Isometry3d
   // X = xe, Y = -ye, Z = -ze, u = fx X/Z + cx maps to x_ndc = 2u/W - 1, v to y_ndc = 1 - 2v/H.
   const double fx = K.fx * s, fy = K.fy * s, cx = K.cx * s, cy = K.cy * s;
   const double n = m.near_clip, f = m.far_clip;
-  const double P[16] = {2 * fx / W, 0, 1 - 2 * cx / W, 0,               //
-                        0, 2 * fy / H, 2 * cy / H - 1, 0,               //
-                        0, 0, -(f + n) / (f - n), -2 * f * n / (f - n),  //
-                        0, 0, -1, 0};
+  const double P[16] = {2 * fx / W,
+                        0,
+                        1 - 2 * cx / W,
+                        0,  //
+                        0,
+                        2 * fy / H,
+                        2 * cy / H - 1,
+                        0,  //
+                        0,
+                        0,
+                        -(f + n) / (f - n),
+                        -2 * f * n / (f - n),  //
+                        0,
+                        0,
+                        -1,
+                        0};
   m.projection->DeepCopy(P);
   m.camera->SetExplicitProjectionTransformMatrix(m.projection);
   m.camera->UseExplicitProjectionTransformMatrixOn();

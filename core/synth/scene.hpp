@@ -28,7 +28,7 @@ struct Scene {
   Eigen::Vector3d background{0.5, 0.5, 0.5};
   double near_clip = 0.05, far_clip = 100;
   double hfov_deg = 60;
-  double shake_scale = 1.0;  // scene units per "metre" of --shake-trans (object scenes are small)
+  double shake_scale = 1.0;      // scene units per "metre" of --shake-trans (object scenes are small)
   double shake_rot_scale = 1.0;  // multiplies --shake-rot (distant content hides small rotations)
   // Camera-to-world pose along the path, s in [0, 1]: training view k uses s = k / N, test
   // views the midpoints between training views.

@@ -13,9 +13,7 @@ struct ShakeCurve {
 
   Vector6d xi(double s) const { return c1 * s + c2 * (s * s) + c3 * (s * s * s); }
   // u in [0, 1] across the burst; u = 0.5 is the mid-exposure (GT) pose.
-  Eigen::Isometry3d pose(const Eigen::Isometry3d& mid_c2w, double u) const {
-    return mid_c2w * se3_exp(xi(u - 0.5));
-  }
+  Eigen::Isometry3d pose(const Eigen::Isometry3d& mid_c2w, double u) const { return mid_c2w * se3_exp(xi(u - 0.5)); }
 };
 
 // trans: typical translation extent over the whole burst (scene units); rot_deg: typical rotation

@@ -10,8 +10,9 @@ namespace {
 
 std::uint64_t hash64(std::uint64_t x) { return prism3d::splitmix64(x); }
 double hash01(std::uint64_t seed, std::int64_t i, std::int64_t j) {
-  return (hash64(seed ^ hash64(static_cast<std::uint64_t>(i) * 73856093ull ^
-                               static_cast<std::uint64_t>(j) * 19349663ull)) >> 11) *
+  return (hash64(seed ^
+                 hash64(static_cast<std::uint64_t>(i) * 73856093ull ^ static_cast<std::uint64_t>(j) * 19349663ull)) >>
+          11) *
          (1.0 / 9007199254740992.0);
 }
 double quintic(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
@@ -94,7 +95,7 @@ Rgb shade(TextureKind kind, double u, double v, std::uint64_t s, const Rgb& a, c
       const double x = u * cols + (row % 2 ? 0.5 : 0.0);
       const int col = static_cast<int>(std::floor(x));
       const double fx = x - col, fy = y - row;
-      const double mortar = std::min({fx, 1 - fx, (fy) * 0.5, (1 - fy) * 0.5});
+      const double mortar = std::min({fx, 1 - fx, (fy)*0.5, (1 - fy) * 0.5});
       const double n = fbm(u, v, 16, 5, s);
       const Rgb brick = scale(random_colour(hash64(s + wrap(col, cols) * 31 + row * 7), a, b), 0.8 + 0.4 * n);
       const Rgb mortar_c = scale(Rgb{0.75, 0.72, 0.66}, 0.8 + 0.3 * n);

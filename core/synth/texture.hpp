@@ -15,8 +15,20 @@ struct TextureImage {
 
 using Rgb = std::array<double, 3>;
 
-enum class TextureKind { kPlaster, kBricks, kWood, kFoliage, kTiles, kPatches, kMarble, kFabric, kSky,
-                         kBark, kGround, kStone };
+enum class TextureKind {
+  kPlaster,
+  kBricks,
+  kWood,
+  kFoliage,
+  kTiles,
+  kPatches,
+  kMarble,
+  kFabric,
+  kSky,
+  kBark,
+  kGround,
+  kStone
+};
 
 // size: width = height (a power of two is best for mipmaps). Colours a/b tint the pattern.
 TextureImage make_texture(TextureKind kind, int size, std::uint64_t seed, const Rgb& a, const Rgb& b);

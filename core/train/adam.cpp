@@ -9,8 +9,7 @@
 
 namespace prism3d::train {
 
-AdamGroup::AdamGroup(std::size_t row_width, AdamConfig config)
-    : width_(row_width), config_(config) {
+AdamGroup::AdamGroup(std::size_t row_width, AdamConfig config) : width_(row_width), config_(config) {
   if (row_width == 0) throw std::invalid_argument("AdamGroup: row width must be positive");
 }
 
@@ -41,18 +40,14 @@ void AdamGroup::step_impl(std::span<P> params, std::span<const P> grads) {
   }
 }
 
-void AdamGroup::step(std::span<float> params, std::span<const float> grads) {
-  step_impl<float>(params, grads);
-}
-void AdamGroup::step(std::span<double> params, std::span<const double> grads) {
-  step_impl<double>(params, grads);
-}
+void AdamGroup::step(std::span<float> params, std::span<const float> grads) { step_impl<float>(params, grads); }
+void AdamGroup::step(std::span<double> params, std::span<const double> grads) { step_impl<double>(params, grads); }
 
 void AdamGroup::set_state(std::int64_t step, std::span<const float> m, std::span<const float> v) {
   if (step < 0 || m.size() != v.size() || m.size() % width_ != 0)
     throw Error("Adam state: expected step >= 0 and two moment arrays of equal size, a multiple of " +
-                std::to_string(width_) + " (got step " + std::to_string(step) + ", sizes " +
-                std::to_string(m.size()) + " and " + std::to_string(v.size()) + ")");
+                std::to_string(width_) + " (got step " + std::to_string(step) + ", sizes " + std::to_string(m.size()) +
+                " and " + std::to_string(v.size()) + ")");
   step_ = step;
   m_.assign(m.begin(), m.end());
   v_.assign(v.begin(), v.end());
@@ -98,8 +93,7 @@ void AdamGroup::copy_rows(std::span<const std::size_t> src, std::span<const std:
   if (src.size() != dst.size()) throw std::invalid_argument("AdamGroup::copy_rows: size mismatch");
   const std::size_t n = rows();
   for (std::size_t k = 0; k < src.size(); ++k) {
-    if (src[k] >= n || dst[k] >= n)
-      throw std::out_of_range("AdamGroup::copy_rows: row index out of range");
+    if (src[k] >= n || dst[k] >= n) throw std::out_of_range("AdamGroup::copy_rows: row index out of range");
     std::copy_n(m_.begin() + src[k] * width_, width_, m_.begin() + dst[k] * width_);
     std::copy_n(v_.begin() + src[k] * width_, width_, v_.begin() + dst[k] * width_);
   }

@@ -38,13 +38,13 @@ class AdamGroup {
   std::size_t row_width() const { return width_; }
   std::size_t rows() const { return m_.size() / width_; }
 
-  void resize_rows(std::size_t rows);                    // new rows get zero moments
-  void reset_rows(std::span<const std::size_t> rows);    // zero the moments of these rows
-  void reset_all();                                      // zero all moments (step kept)
+  void resize_rows(std::size_t rows);                  // new rows get zero moments
+  void reset_rows(std::span<const std::size_t> rows);  // zero the moments of these rows
+  void reset_all();                                    // zero all moments (step kept)
   // Restores saved state (checkpoint resume): rows = m.size() / row_width. Throws
   // prism3d::Error when the sizes do not fit together or step < 0.
   void set_state(std::int64_t step, std::span<const float> m, std::span<const float> v);
-  void append_rows(std::size_t count);                   // zero moments
+  void append_rows(std::size_t count);                     // zero moments
   void remove_rows(std::span<const std::uint8_t> remove);  // mask of rows() entries, 1 = drop
   void copy_rows(std::span<const std::size_t> src, std::span<const std::size_t> dst);
 

@@ -36,27 +36,22 @@ Eigen::Matrix3d rotation_of(const render::Gaussians& g, std::size_t i) {
 
 void AdcStrategy::reset_state(std::size_t n) { reset_screen_stats(stats_, n); }
 
-StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam& opt,
-                                     const StrategyContext& ctx) {
+StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam& opt, const StrategyContext& ctx) {
   if (!ctx.rng) throw std::invalid_argument("AdcStrategy::step: StrategyContext.rng is null");
-  if (opt.size() != g.size())
-    throw std::invalid_argument("AdcStrategy::step: optimiser and Gaussians sizes differ");
+  if (opt.size() != g.size()) throw std::invalid_argument("AdcStrategy::step: optimiser and Gaussians sizes differ");
   render::ScreenStats& st = stats_;
   const std::size_t n0 = g.size();
-  if (st.mean2d_grad_norm.size() != n0 || st.visible_count.size() != n0 ||
-      st.max_radius.size() != n0)
+  if (st.mean2d_grad_norm.size() != n0 || st.visible_count.size() != n0 || st.max_radius.size() != n0)
     throw std::invalid_argument("AdcStrategy::step: screen_stats not sized like the Gaussians");
 
   StrategyStepResult r;
-  const bool refine = it > options_.refine_start && it < options_.refine_stop &&
-                      it % options_.refine_every == 0;
+  const bool refine = it > options_.refine_start && it < options_.refine_stop && it % options_.refine_every == 0;
   if (refine) {
     r.refined = true;
     const double extent = ctx.scene_scale;
-    const double ndc_factor =
-        ctx.image_width > 0 && ctx.image_height > 0
-            ? 0.5 * std::sqrt(double(ctx.image_width) * double(ctx.image_height))
-            : 1.0;
+    const double ndc_factor = ctx.image_width > 0 && ctx.image_height > 0
+                                  ? 0.5 * std::sqrt(double(ctx.image_width) * double(ctx.image_height))
+                                  : 1.0;
     const double threshold = double(options_.grad_threshold) / std::max(1, ctx.virtual_views);
     const double dense = options_.percent_dense * extent;
 
@@ -76,9 +71,8 @@ StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam&
       std::vector<std::pair<std::size_t, bool>> cand;  // (index, is a split)
       for (std::size_t i : clone) cand.push_back({i, false});
       for (std::size_t i : split) cand.push_back({i, true});
-      std::stable_sort(cand.begin(), cand.end(), [&](const auto& a, const auto& b) {
-        return grad_of(a.first) > grad_of(b.first);
-      });
+      std::stable_sort(cand.begin(), cand.end(),
+                       [&](const auto& a, const auto& b) { return grad_of(a.first) > grad_of(b.first); });
       clone.clear(), split.clear();
       std::size_t rows = n0;
       for (const auto& [i, is_split] : cand) {
@@ -145,8 +139,7 @@ StrategyStepResult AdcStrategy::step(int it, render::Gaussians& g, GaussianAdam&
     reset_screen_stats(st, g.size());
   }
 
-  if (options_.reset_every > 0 && it > 0 && it % options_.reset_every == 0 &&
-      it < options_.refine_stop) {
+  if (options_.reset_every > 0 && it > 0 && it % options_.reset_every == 0 && it < options_.refine_stop) {
     const float cap = logit(options_.reset_opacity);
     for (float& l : g.opacity_logits) l = std::min(l, cap);
     opt.group(GaussianParam::kOpacities).reset_all();

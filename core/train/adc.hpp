@@ -15,18 +15,18 @@
 namespace prism3d::train {
 
 struct AdcOptions {
-  float grad_threshold = 2e-4f;    // NDC units, before division by the virtual views
-  float percent_dense = 0.01f;     // clone if max(s) <= this * extent, else split
-  float prune_opacity = 0.005f;    // prune o < this
-  int refine_start = 500;          // refine when refine_start < it < refine_stop ...
+  float grad_threshold = 2e-4f;  // NDC units, before division by the virtual views
+  float percent_dense = 0.01f;   // clone if max(s) <= this * extent, else split
+  float prune_opacity = 0.005f;  // prune o < this
+  int refine_start = 500;        // refine when refine_start < it < refine_stop ...
   int refine_stop = 15000;
-  int refine_every = 100;          // ... and it % refine_every == 0
-  int reset_every = 3000;          // opacity reset when it % reset_every == 0 (0 < it < stop)
-  float reset_opacity = 0.01f;     // o <- min(o, this)
-  float max_screen_radius = 20.0f; // after it > reset_every: prune radius > this (pixels)
-  float max_world_scale = 0.1f;    // ... or max(s) > this * extent
-  int split_count = 2;             // samples per split; new scale s / (0.8 * split_count)
-  std::size_t max_gaussians = 0;   // never more rows than this, even before pruning (0: none)
+  int refine_every = 100;           // ... and it % refine_every == 0
+  int reset_every = 3000;           // opacity reset when it % reset_every == 0 (0 < it < stop)
+  float reset_opacity = 0.01f;      // o <- min(o, this)
+  float max_screen_radius = 20.0f;  // after it > reset_every: prune radius > this (pixels)
+  float max_world_scale = 0.1f;     // ... or max(s) > this * extent
+  int split_count = 2;              // samples per split; new scale s / (0.8 * split_count)
+  std::size_t max_gaussians = 0;    // never more rows than this, even before pruning (0: none)
 };
 
 class AdcStrategy final : public Strategy {
@@ -40,8 +40,7 @@ class AdcStrategy final : public Strategy {
   render::ScreenStats* screen_stats() override { return &stats_; }
   // Needs screen_stats() sized g.size() and ctx.rng. Order on a refine iteration:
   // clone, split, prune; then the statistics are cleared and resized; then the opacity reset.
-  StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
-                          const StrategyContext& ctx) override;
+  StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt, const StrategyContext& ctx) override;
   std::string name() const override { return "adc"; }
 
   const AdcOptions& options() const { return options_; }

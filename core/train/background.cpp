@@ -10,10 +10,8 @@ Eigen::Vector3f training_background(BackgroundMode mode, Rng& rng) {
       const float b = static_cast<float>(rng.uniform());
       return {r, g, b};
     }
-    case BackgroundMode::kWhite:
-      return Eigen::Vector3f::Ones();
-    case BackgroundMode::kBlack:
-      break;
+    case BackgroundMode::kWhite: return Eigen::Vector3f::Ones();
+    case BackgroundMode::kBlack: break;
   }
   return Eigen::Vector3f::Zero();
 }

@@ -46,7 +46,8 @@ BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaus
   out.d_pose.reserve(views.size());
   for (size_t k = 0; k < views.size(); ++k) {
     if (!d_views.empty()) {
-      if (d_views[k].size() != d_view.size()) throw Error("backward_blurred: view gradient " + std::to_string(k) + " has the wrong size");
+      if (d_views[k].size() != d_view.size())
+        throw Error("backward_blurred: view gradient " + std::to_string(k) + " has the wrong size");
       for (size_t i = 0; i < d_view.size(); ++i) d_view[i] = d_blurred[i] * inv_n + d_views[k][i];
     }
     render::RenderGradIn in;

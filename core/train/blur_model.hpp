@@ -13,8 +13,8 @@ namespace prism3d::train {
 struct BlurRender {
   int width = 0;
   int height = 0;
-  std::vector<float> blurred;              // [H][W][3] mean of the n renders
-  std::vector<render::Render> views;       // kept for backward
+  std::vector<float> blurred;         // [H][W][3] mean of the n renders
+  std::vector<render::Render> views;  // kept for backward
 };
 
 struct BlurBackward {

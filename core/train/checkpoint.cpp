@@ -21,8 +21,7 @@ void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
-void put_entry(std::string& out, const std::string& name, Kind kind, const void* data,
-               std::uint64_t bytes) {
+void put_entry(std::string& out, const std::string& name, Kind kind, const void* data, std::uint64_t bytes) {
   put(out, static_cast<std::uint32_t>(name.size()));
   out += name;
   put(out, static_cast<std::uint8_t>(kind));
@@ -56,8 +55,8 @@ class Cursor {
  private:
   void need(std::uint64_t n, const char* what) const {
     if (n > buf_.size() - pos_)
-      fail(std::string("file ends inside ") + what + " (need " + std::to_string(n) +
-           " bytes, " + std::to_string(buf_.size() - pos_) + " left): truncated checkpoint");
+      fail(std::string("file ends inside ") + what + " (need " + std::to_string(n) + " bytes, " +
+           std::to_string(buf_.size() - pos_) + " left): truncated checkpoint");
   }
   const std::string& buf_;
   const std::filesystem::path& path_;

@@ -92,8 +92,8 @@ render::Camera scaled(render::Camera cam, int factor, int width, int height) {
   return cam;
 }
 
-std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> subframes_per_view(
-    const fs::path& file, const std::vector<TrainView>& views) {
+std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> subframes_per_view(const fs::path& file,
+                                                                                const std::vector<TrainView>& views) {
   std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> out(views.size());
   if (!fs::exists(file)) return out;
   auto all = io::read_subframes(file);
@@ -138,13 +138,13 @@ namespace {
 
 // What load_train_dataset runs when it makes the initial model itself.
 struct ModelSource {
-  sfm::InitOptions sfm;       // builtin | colmap (method set from init)
-  bool events = false;        // on EDI images of the events
+  sfm::InitOptions sfm;        // builtin | colmap (method set from init)
+  bool events = false;         // on EDI images of the events
   bool edi_threshold = false;  // estimate the EDI threshold even without events
 };
 
-TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample,
-                          const fs::path& model_override, std::size_t max_image_bytes, const ModelSource& source) {
+TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample, const fs::path& model_override,
+                          std::size_t max_image_bytes, const ModelSource& source) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -156,7 +156,8 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
   bool have_model = false;
   const bool runs_sfm = model_override.empty() && (init == InitSource::kBuiltin || init == InitSource::kColmap);
   if (source.events && model_override.empty() && !runs_sfm)
-    throw Error(std::string("--events initializes from the EDI images: use --init builtin or colmap, not ") + to_string(init));
+    throw Error(std::string("--events initializes from the EDI images: use --init builtin or colmap, not ") +
+                to_string(init));
   if (!model_override.empty()) {
     model_dir = model_override;
   } else if (runs_sfm) {
@@ -194,8 +195,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
 
   std::optional<render::Camera> full_cam;
   const auto image_paths = io::list_images(scene / "images");
-  if (image_paths.empty())
-    throw Error((scene / "images").string() + ": missing, or contains no PNG/JPEG images");
+  if (image_paths.empty()) throw Error((scene / "images").string() + ": missing, or contains no PNG/JPEG images");
   if (max_image_bytes > 0) {
     std::size_t bytes = 0, n = 0;
     for (const auto& path : image_paths) {
@@ -218,8 +218,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     const io::ColmapImage& im = *it->second;
     auto cam_it = model.cameras.find(im.camera_id);
     if (cam_it == model.cameras.end())
-      throw Error(model_dir.string() + ": image " + name + " names missing camera " +
-                  std::to_string(im.camera_id));
+      throw Error(model_dir.string() + ": image " + name + " names missing camera " + std::to_string(im.camera_id));
     const ModelCamera mc = pinhole_from(cam_it->second, model_dir);
     const render::Camera& cam = mc.pinhole;
     if (full_cam && (full_cam->width != cam.width || std::abs(full_cam->fx - cam.fx) > 1e-6 * cam.fx))
@@ -229,9 +228,8 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     v.name = name;
     io::Image img = io::read_image(path);
     if (img.width != cam.width || img.height != cam.height)
-      throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" +
-                  std::to_string(img.height) + " but its camera says " + std::to_string(cam.width) +
-                  "x" + std::to_string(cam.height));
+      throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                  " but its camera says " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
     if (!mc.dist.empty()) img = undistort_image(img, cam, mc.dist);
     v.image = downsample_image(img, downsample);
     v.T_wc_init = c2w_from_colmap(im.qvec, im.tvec);
@@ -240,8 +238,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     ds.views.push_back(std::move(v));
   }
   if (ds.views.empty())
-    throw Error(model_dir.string() + ": the model names none of the images in " +
-                (scene / "images").string());
+    throw Error(model_dir.string() + ": the model names none of the images in " + (scene / "images").string());
   // A pose without its image is a broken scene (renamed or deleted file), not a skipped view.
   for (const auto& [name, im] : by_name) {
     bool found = false;
@@ -286,7 +283,8 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     std::sort(ims.begin(), ims.end(), [](auto* a, auto* b) { return a->name < b->name; });
     for (const auto* im : ims) {
       fs::path p = scene / "gt" / "test" / "images" / im->name;
-      if (!fs::exists(p)) throw Error(test_sparse.string() + ": test image " + im->name + " not found in " + p.parent_path().string());
+      if (!fs::exists(p))
+        throw Error(test_sparse.string() + ": test image " + im->name + " not found in " + p.parent_path().string());
       const ModelCamera tm = pinhole_from(test.cameras.at(im->camera_id), test_sparse);
       if (!tm.dist.empty())
         throw Error(test_sparse.string() + ": test views need a pinhole camera (they are the sharp ground truth)");
@@ -309,8 +307,8 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
 
 }  // namespace
 
-TrainDataset load_train_dataset(const fs::path& scene, InitSource init, int downsample,
-                                const fs::path& model_override, std::size_t max_image_bytes) {
+TrainDataset load_train_dataset(const fs::path& scene, InitSource init, int downsample, const fs::path& model_override,
+                                std::size_t max_image_bytes) {
   return load_dataset(scene, init, downsample, model_override, max_image_bytes, ModelSource{});
 }
 

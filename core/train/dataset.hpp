@@ -20,19 +20,19 @@ namespace prism3d::train {
 
 struct TrainView {
   std::string name;
-  io::Image image;                 // blurry input at training resolution
+  io::Image image;  // blurry input at training resolution
   Eigen::Matrix4d T_wc_init = Eigen::Matrix4d::Identity();
   std::filesystem::path gt_sharp;  // empty when absent
 };
 
 struct GroundTruth {
   bool has_poses = false;
-  std::vector<Eigen::Matrix4d> T_wc;          // per training view (same order), mid-exposure
+  std::vector<Eigen::Matrix4d> T_wc;  // per training view (same order), mid-exposure
   std::vector<std::vector<std::pair<double, Eigen::Matrix4d>>> subframes;  // per view (u, c2w)
   std::vector<std::string> test_names;
   std::vector<std::filesystem::path> test_images;
   std::vector<Eigen::Matrix4d> test_T_wc;
-  render::Camera test_camera;                 // intrinsics of the test views at training scale
+  render::Camera test_camera;  // intrinsics of the test views at training scale
 };
 
 struct TrainDataset {
@@ -42,7 +42,7 @@ struct TrainDataset {
   std::vector<TrainView> views;
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<std::uint8_t, 3>> colors;
-  std::string init_method;  // what produced poses and points ("import", "gt-oracle", ...)
+  std::string init_method;     // what produced poses and points ("import", "gt-oracle", ...)
   io::ColmapModel init_model;  // the initial model as loaded (written to RUN/sparse)
   double edi_median_c = 0;     // PRISM3D-E: median contrast threshold of the EDI images (0: none made)
   GroundTruth gt;
@@ -55,9 +55,8 @@ struct TrainDataset {
 // or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
 // max_image_bytes > 0: the decoded training images (float RGB at the training resolution) must
 // fit, checked from the file headers before anything is decoded.
-TrainDataset load_train_dataset(const std::filesystem::path& scene, InitSource init,
-                                int downsample, const std::filesystem::path& model_override = {},
-                                std::size_t max_image_bytes = 0);
+TrainDataset load_train_dataset(const std::filesystem::path& scene, InitSource init, int downsample,
+                                const std::filesystem::path& model_override = {}, std::size_t max_image_bytes = 0);
 
 // The dataset of a training run: config.init on config.scene, builtin and colmap with config.sfm;
 // with config.events (PRISM3D-E) they run on EDI images of the events, and with config.event_loss

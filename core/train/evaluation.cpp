@@ -148,7 +148,8 @@ Metrics evaluate_session(TrainingSession& s, const EvalOptions& o) {
       rq.push_back(eval::ssim(intr.width, intr.height, img.data.data(), gt.data.data()));
     }
     if (!o.novel_dir.empty()) io::write_image(o.novel_dir / ds.gt.test_names[t], img);
-    m.novel_per_image.push_back({ds.gt.test_names[t], rp.empty() ? np.back() : rp.back(), rq.empty() ? nq.back() : rq.back()});
+    m.novel_per_image.push_back(
+        {ds.gt.test_names[t], rp.empty() ? np.back() : rp.back(), rq.empty() ? nq.back() : rq.back()});
   }
   m.novel_psnr = mean(np), m.novel_ssim = mean(nq);
   if (!rp.empty()) m.novel_psnr_refined = mean(rp), m.novel_ssim_refined = mean(rq);

@@ -28,7 +28,7 @@ struct Metrics {
 };
 
 struct EvalOptions {
-  int nvs_pose_steps = 200;   // 0 disables test-pose refinement
+  int nvs_pose_steps = 200;  // 0 disables test-pose refinement
   double nvs_pose_lr = 1e-3;
   // Where to write renders (empty: not written): deblurred/NAME and novel/NAME.
   std::filesystem::path deblurred_dir;

@@ -51,9 +51,8 @@ EventTargets make_event_targets(const io::EventStream& events, double t_start, d
   return out;
 }
 
-std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene,
-                                             const std::vector<std::string>& names, int intervals, int width,
-                                             int height) {
+std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene, const std::vector<std::string>& names,
+                                             int intervals, int width, int height) {
   const io::SceneFolder s = io::load_scene(scene);
   if (!s.events)
     throw Error((scene / "events").string() + ": --event-loss needs events/events.h5 or events/events.txt");
@@ -66,8 +65,7 @@ std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene,
   std::vector<EventTargets> out;
   for (const auto& name : names) {
     auto it = by_name.find(name);
-    if (it == by_name.end())
-      throw Error(s.events->exposures_file.string() + ": no exposure for image '" + name + "'");
+    if (it == by_name.end()) throw Error(s.events->exposures_file.string() + ": no exposure for image '" + name + "'");
     try {
       out.push_back(make_event_targets(stream, it->second.t_start, it->second.t_end, intervals, sw, sh, width, height));
     } catch (const Error& e) {
@@ -77,8 +75,8 @@ std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene,
   return out;
 }
 
-EventLossResult event_loss(std::span<const float* const> renders, int width, int height,
-                           const EventTargets& targets, const EventLossOptions& options) {
+EventLossResult event_loss(std::span<const float* const> renders, int width, int height, const EventTargets& targets,
+                           const EventLossOptions& options) {
   EventLossResult out;
   const int n = static_cast<int>(renders.size());
   const size_t n_pix = static_cast<size_t>(width) * height;
@@ -116,6 +114,5 @@ EventLossResult event_loss(std::span<const float* const> renders, int width, int
   out.value = scale * sum;
   return out;
 }
-
 
 }  // namespace prism3d::train

@@ -23,9 +23,9 @@
 namespace prism3d::train {
 
 struct EventTargets {
-  int width = 0;       // training resolution
+  int width = 0;  // training resolution
   int height = 0;
-  int intervals = 0;   // n - 1
+  int intervals = 0;          // n - 1
   std::vector<float> counts;  // [interval][y][x] signed counts (block means)
   float at(int k, int x, int y) const { return counts[(static_cast<size_t>(k) * height + y) * width + x]; }
 };
@@ -40,14 +40,13 @@ EventTargets make_event_targets(const io::EventStream& events, double t_start, d
 // Targets for the views `names` of SCENE (events/events.{h5,txt} + events/exposures.txt), one per
 // name in that order. Throws prism3d::Error naming the file when the scene has no events, or an
 // image has no exposure.
-std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene,
-                                             const std::vector<std::string>& names, int intervals, int width,
-                                             int height);
+std::vector<EventTargets> load_event_targets(const std::filesystem::path& scene, const std::vector<std::string>& names,
+                                             int intervals, int width, int height);
 
 struct EventLossOptions {
-  double c = 0.2;        // contrast threshold (log units per event)
+  double c = 0.2;  // contrast threshold (log units per event)
   double weight = 0.1;
-  double log_eps = 1e-3; // as the simulator's log(eps + Y)
+  double log_eps = 1e-3;  // as the simulator's log(eps + Y)
 };
 
 struct EventLossResult {
@@ -57,8 +56,7 @@ struct EventLossResult {
 
 // renders: n = targets.intervals + 1 colour images [H][W][3] (display sRGB, unclamped values
 // are clamped to [0, 1] with zero gradient outside). A target without intervals gives 0.
-EventLossResult event_loss(std::span<const float* const> renders, int width, int height,
-                           const EventTargets& targets, const EventLossOptions& options);
-
+EventLossResult event_loss(std::span<const float* const> renders, int width, int height, const EventTargets& targets,
+                           const EventLossOptions& options);
 
 }  // namespace prism3d::train

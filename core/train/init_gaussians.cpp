@@ -19,8 +19,8 @@ struct CloudAdaptor {
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
-                                                   CloudAdaptor, 3, std::size_t>;
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
+                                                   std::size_t>;
 
 const double kMinDist2 = 1e-7;
 
@@ -49,8 +49,7 @@ std::vector<float> knn3_rms_distance(std::span<const Eigen::Vector3d> points) {
 }
 
 render::Gaussians gaussians_from_points(std::span<const Eigen::Vector3d> points,
-                                        std::span<const std::array<std::uint8_t, 3>> rgb,
-                                        const InitOptions& options) {
+                                        std::span<const std::array<std::uint8_t, 3>> rgb, const InitOptions& options) {
   if (rgb.size() != points.size())
     throw std::invalid_argument("gaussians_from_points: points and colours differ in length");
   if (!(options.init_opacity > 0.0f && options.init_opacity < 1.0f) || !(options.init_scale > 0.0f))
@@ -90,8 +89,8 @@ void top_up_points(std::vector<Eigen::Vector3d>& points, std::vector<std::array<
   }
 }
 
-render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent,
-                                   Rng& rng, const InitOptions& options) {
+render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent, Rng& rng,
+                                   const InitOptions& options) {
   std::vector<Eigen::Vector3d> pts(count);
   std::vector<std::array<std::uint8_t, 3>> rgb(count);
   for (std::size_t i = 0; i < count; ++i) {

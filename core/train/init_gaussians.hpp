@@ -45,8 +45,8 @@ void top_up_points(std::vector<Eigen::Vector3d>& points, std::vector<std::array<
 
 // gsplat random init: `count` points uniform in centre + [-extent, extent]^3 with uniform random
 // colours, then as gaussians_from_points.
-render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent,
-                                   Rng& rng, const InitOptions& options = {});
+render::Gaussians random_gaussians(std::size_t count, const Eigen::Vector3d& centre, double extent, Rng& rng,
+                                   const InitOptions& options = {});
 
 // 1.1 * max_i |c_i - mean(c)| (3DGS getNerfppNorm radius). Zero cameras give 1 (a neutral
 // scale); a single camera gives 0 * 1.1 = 0, so callers should treat tiny values specially.

@@ -5,8 +5,7 @@
 
 namespace prism3d::train {
 
-PhotometricLossResult PhotometricLoss::compute(int width, int height, const float* rendered,
-                                               const float* target) {
+PhotometricLossResult PhotometricLoss::compute(int width, int height, const float* rendered, const float* target) {
   PhotometricLossResult out;
   compute_into(width, height, rendered, target, out);
   return out;
@@ -31,8 +30,8 @@ void PhotometricLoss::compute_into(int width, int height, const float* rendered,
   out.value = (1.0 - lambda_) * out.l1 + lambda_ * (1.0 - out.ssim);
 }
 
-RegulariserResult add_mcmc_regularisers(const render::Gaussians& g, float opacity_reg,
-                                        float scale_reg, render::GaussianGrads& grads) {
+RegulariserResult add_mcmc_regularisers(const render::Gaussians& g, float opacity_reg, float scale_reg,
+                                        render::GaussianGrads& grads) {
   RegulariserResult out;
   const std::size_t n = g.size();
   if (n == 0) return out;

@@ -10,9 +10,9 @@
 namespace prism3d::train {
 
 struct PhotometricLossResult {
-  double value = 0.0;  // (1 - lambda) * l1 + lambda * (1 - ssim)
-  double l1 = 0.0;     // mean |x - y| over pixels and channels
-  double ssim = 0.0;   // mean SSIM (zero "same" padding)
+  double value = 0.0;          // (1 - lambda) * l1 + lambda * (1 - ssim)
+  double l1 = 0.0;             // mean |x - y| over pixels and channels
+  double ssim = 0.0;           // mean SSIM (zero "same" padding)
   std::vector<float> d_image;  // dL/d(rendered image), HWC, same size as the image
 };
 
@@ -21,8 +21,7 @@ class PhotometricLoss {
   explicit PhotometricLoss(float ssim_lambda = 0.2f) : lambda_(ssim_lambda) {}
 
   // `rendered` and `target` are HWC RGB (3 channels). The gradient is returned in d_image.
-  PhotometricLossResult compute(int width, int height, const float* rendered,
-                                const float* target);
+  PhotometricLossResult compute(int width, int height, const float* rendered, const float* target);
   // compute() into `out`, reusing its gradient buffer (the trainer's every-iteration call).
   void compute_into(int width, int height, const float* rendered, const float* target, PhotometricLossResult& out);
 
@@ -41,7 +40,7 @@ struct RegulariserResult {
 
 // Adds the regulariser gradients into grads.opacity_logits / grads.log_scales (grads must have
 // g's size). Empty scenes give zero.
-RegulariserResult add_mcmc_regularisers(const render::Gaussians& g, float opacity_reg,
-                                        float scale_reg, render::GaussianGrads& grads);
+RegulariserResult add_mcmc_regularisers(const render::Gaussians& g, float opacity_reg, float scale_reg,
+                                        render::GaussianGrads& grads);
 
 }  // namespace prism3d::train

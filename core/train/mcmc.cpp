@@ -66,8 +66,7 @@ McmcStrategy::McmcStrategy(McmcOptions options) : options_(options) {
 }
 
 bool McmcStrategy::is_refine_iteration(int it) const {
-  return it > options_.refine_start && it < options_.refine_stop &&
-         it % options_.refine_every == 0;
+  return it > options_.refine_start && it < options_.refine_stop && it % options_.refine_every == 0;
 }
 
 bool McmcStrategy::is_noise_iteration(int it, int total_iterations) const {
@@ -75,8 +74,8 @@ bool McmcStrategy::is_noise_iteration(int it, int total_iterations) const {
   return it < total_iterations - options_.noise_stop_before_end;
 }
 
-std::vector<std::size_t> McmcStrategy::update_sources(
-    render::Gaussians& g, std::span<const std::size_t> sampled) const {
+std::vector<std::size_t> McmcStrategy::update_sources(render::Gaussians& g,
+                                                      std::span<const std::size_t> sampled) const {
   std::vector<std::size_t> sources(sampled.begin(), sampled.end());
   std::sort(sources.begin(), sources.end());
   std::vector<std::size_t> unique;
@@ -158,13 +157,11 @@ void McmcStrategy::inject_noise(render::Gaussians& g, float means_lr, Rng& rng) 
     const double gate = 1.0 / (1.0 + std::exp(double(options_.gate_k) * (o - options_.gate_t)));
     const double amount = gate * scaler;
     if (!(amount > 0.0)) continue;
-    Eigen::Quaterniond q(g.quats[i * 4], g.quats[i * 4 + 1], g.quats[i * 4 + 2],
-                         g.quats[i * 4 + 3]);
+    Eigen::Quaterniond q(g.quats[i * 4], g.quats[i * 4 + 1], g.quats[i * 4 + 2], g.quats[i * 4 + 3]);
     const double qn = q.norm();
     const Eigen::Matrix3d R =
         qn > 0.0 ? Eigen::Matrix3d(Eigen::Quaterniond(q.coeffs() / qn)) : Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d s2(std::exp(2.0 * g.log_scales[i * 3]),
-                             std::exp(2.0 * g.log_scales[i * 3 + 1]),
+    const Eigen::Vector3d s2(std::exp(2.0 * g.log_scales[i * 3]), std::exp(2.0 * g.log_scales[i * 3 + 1]),
                              std::exp(2.0 * g.log_scales[i * 3 + 2]));
     // Sigma * eps with Sigma = R diag(s^2) R^T (the full covariance, as in gsplat).
     const Eigen::Vector3d d = R * (s2.asDiagonal() * (R.transpose() * eps)) * amount;
@@ -180,8 +177,7 @@ double McmcStrategy::add_regularisers(const render::Gaussians& g, render::Gaussi
 StrategyStepResult McmcStrategy::step(int iteration, render::Gaussians& g, GaussianAdam& opt,
                                       const StrategyContext& ctx) {
   if (!ctx.rng) throw std::invalid_argument("McmcStrategy::step: StrategyContext.rng is null");
-  if (opt.size() != g.size())
-    throw std::invalid_argument("McmcStrategy::step: optimiser and Gaussians sizes differ");
+  if (opt.size() != g.size()) throw std::invalid_argument("McmcStrategy::step: optimiser and Gaussians sizes differ");
   StrategyStepResult r;
   if (is_refine_iteration(iteration)) {
     r.refined = true;

@@ -21,18 +21,18 @@ namespace prism3d::train {
 struct McmcOptions {
   std::size_t cap_max = 250000;
   float noise_lr = 5e5f;
-  int refine_start = 500;    // refine when refine_start < it < refine_stop ...
+  int refine_start = 500;  // refine when refine_start < it < refine_stop ...
   int refine_stop = 6000;
-  int refine_every = 100;    // ... and it % refine_every == 0
+  int refine_every = 100;           // ... and it % refine_every == 0
   int noise_stop_before_end = 500;  // noise while it < total_iterations - this (<0: always)
   float min_opacity = 0.005f;       // dead threshold and lower clamp of o'
   double growth = 0.05;             // n_target = min(cap_max, floor((1 + growth) N))
   float gate_k = 100.0f;            // noise gate sigmoid(-k (o - t))
   float gate_t = 0.005f;
-  int n_max = 51;                   // binomial table size; N is clamped to [1, n_max]
+  int n_max = 51;  // binomial table size; N is clamped to [1, n_max]
   bool reset_dead_slot_moments = true;
-  float opacity_reg = 0.01f;        // loss weight of mean sigmoid(opacity logit)
-  float scale_reg = 0.01f;          // loss weight of mean exp(log scale)
+  float opacity_reg = 0.01f;  // loss weight of mean sigmoid(opacity logit)
+  float scale_reg = 0.01f;    // loss weight of mean exp(log scale)
 };
 
 // New opacity and scale factor for a Gaussian of opacity o shared among `copies` Gaussians
@@ -42,8 +42,7 @@ struct RelocatedValues {
   double opacity = 0.0;
   double scale_factor = 1.0;
 };
-RelocatedValues mcmc_relocation_values(double o, int copies, double min_opacity,
-                                       bool clamp = true);
+RelocatedValues mcmc_relocation_values(double o, int copies, double min_opacity, bool clamp = true);
 
 class McmcStrategy final : public Strategy {
  public:
@@ -53,8 +52,7 @@ class McmcStrategy final : public Strategy {
   InitOptions initial_gaussians() const override { return {0.5f, 0.1f}; }
   // The opacity and scale terms of 3DGS-MCMC (docs/method.md#losses).
   double add_regularisers(const render::Gaussians& g, render::GaussianGrads& grads) override;
-  StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt,
-                          const StrategyContext& ctx) override;
+  StrategyStepResult step(int iteration, render::Gaussians& g, GaussianAdam& opt, const StrategyContext& ctx) override;
   std::string name() const override { return "mcmc"; }
 
   const McmcOptions& options() const { return options_; }
@@ -69,8 +67,7 @@ class McmcStrategy final : public Strategy {
 
  private:
   // Writes (o', s') with N = (times drawn) + 1 into each distinct source; returns the sources.
-  std::vector<std::size_t> update_sources(render::Gaussians& g,
-                                          std::span<const std::size_t> sampled) const;
+  std::vector<std::size_t> update_sources(render::Gaussians& g, std::span<const std::size_t> sampled) const;
 
   McmcOptions options_;
   mutable std::vector<double> noise_;  // inject_noise's normals, kept so no call allocates

@@ -41,8 +41,10 @@ void Rng::normals(std::span<double> out) {
     const std::size_t j = 2 * std::size_t(p);
     o[j] = r * std::cos(theta);
     const double s = r * std::sin(theta);
-    if (j + 1 < rest) o[j + 1] = s;
-    else last_sin = s;  // an odd count leaves the pair's second value for the next call
+    if (j + 1 < rest)
+      o[j + 1] = s;
+    else
+      last_sin = s;  // an odd count leaves the pair's second value for the next call
   }
   if (rest % 2 == 1) spare_ = last_sin, has_spare_ = true;
 }

@@ -29,8 +29,7 @@ RunOutputs::RunOutputs(fs::path dir, const TrainingSession& s) : dir_(std::move(
   // A run killed in the middle of a write (kill -9, power loss) leaves its temporary file.
   io::remove_stale_temp_files(dir_);
   io::write_json_file(dir_ / "config.json", config_to_json(s.config()));
-  if (!s.dataset().init_model.images.empty())
-    io::write_colmap_model_binary(s.dataset().init_model, dir_ / "sparse");
+  if (!s.dataset().init_model.images.empty()) io::write_colmap_model_binary(s.dataset().init_model, dir_ / "sparse");
 }
 
 void RunOutputs::after_iteration(TrainingSession& s) {
@@ -52,8 +51,8 @@ void RunOutputs::write_progress_eval(TrainingSession& s) {
     return std::string(b);
   };
   if (eval_csv_.empty()) eval_csv_ = "iteration,deblur_psnr,deblur_ssim,input_psnr,novel_psnr,novel_ssim,ape_rel\n";
-  eval_csv_ += std::to_string(s.iteration()) + "," + f(m.deblur_psnr) + "," + f(m.deblur_ssim) + "," +
-               f(m.input_psnr) + "," + f(m.novel_psnr) + "," + f(m.novel_ssim) + "," + f(m.ape_rmse_rel) + "\n";
+  eval_csv_ += std::to_string(s.iteration()) + "," + f(m.deblur_psnr) + "," + f(m.deblur_ssim) + "," + f(m.input_psnr) +
+               "," + f(m.novel_psnr) + "," + f(m.novel_ssim) + "," + f(m.ape_rmse_rel) + "\n";
   io::write_file_atomic(dir_ / "eval.csv", eval_csv_);
 }
 
@@ -67,7 +66,8 @@ void RunOutputs::write_log(const TrainingSession& s) {
   out << "iteration,loss,psnr_blur,gaussians,seconds\n";
   char line[160];
   for (const auto& h : s.history()) {
-    std::snprintf(line, sizeof line, "%d,%.6f,%.4f,%d,%.3f\n", h.iteration, h.loss, h.psnr_blur, h.gaussians, h.seconds);
+    std::snprintf(line, sizeof line, "%d,%.6f,%.4f,%d,%.3f\n", h.iteration, h.loss, h.psnr_blur, h.gaussians,
+                  h.seconds);
     out << line;
   }
   io::write_file_atomic(dir_ / "log.csv", out.str());

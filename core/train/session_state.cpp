@@ -14,7 +14,8 @@ namespace {
 const char* kGroupNames[kGaussianParamCount] = {"means", "quats", "log_scales", "opacity_logits", "sh0", "sh_rest"};
 
 std::vector<float>* gaussian_array(render::Gaussians& g, int i) {
-  std::vector<float>* a[kGaussianParamCount] = {&g.means, &g.quats, &g.log_scales, &g.opacity_logits, &g.sh0, &g.sh_rest};
+  std::vector<float>* a[kGaussianParamCount] = {&g.means,          &g.quats, &g.log_scales,
+                                                &g.opacity_logits, &g.sh0,   &g.sh_rest};
   return a[i];
 }
 
@@ -69,8 +70,7 @@ void TrainingSession::reset_gaussians(render::Gaussians g, int iteration) {
 
 void TrainingSession::set_parameter(const std::string& name, double value) {
   const auto* option = find_live_option(train_options(), name);
-  if (!option)
-    throw Error("unknown trainer parameter '" + name + "' (" + live_option_names(train_options()) + ")");
+  if (!option) throw Error("unknown trainer parameter '" + name + "' (" + live_option_names(train_options()) + ")");
   option->live(config_, value, LiveContext{iteration_});
 }
 
@@ -156,8 +156,7 @@ void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
 void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   CheckpointArchive a = read_checkpoint(path);
   auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
-  if (a.get_bytes("traj_kind") != to_string(config_.traj) ||
-      a.get_bytes("densify") != to_string(config_.densify))
+  if (a.get_bytes("traj_kind") != to_string(config_.traj) || a.get_bytes("densify") != to_string(config_.densify))
     fail("was written with --traj " + a.get_bytes("traj_kind") + " --densify " + a.get_bytes("densify") +
          "; resume with the same settings");
   const auto& state = a.get_i64("state");
@@ -170,14 +169,16 @@ void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   g.resize(n);
   for (int i = 0; i < kGaussianParamCount; ++i) {
     const auto& v = a.get_f32(std::string("gaussians/") + kGroupNames[i]);
-    if (v.size() != gaussian_array(g, i)->size()) fail(std::string("entry gaussians/") + kGroupNames[i] + " has the wrong size");
+    if (v.size() != gaussian_array(g, i)->size())
+      fail(std::string("entry gaussians/") + kGroupNames[i] + " has the wrong size");
     *gaussian_array(g, i) = v;
   }
   gaussians_ = std::move(g);
   init_common();
   for (int i = 0; i < kGaussianParamCount; ++i) {
     const std::string key = std::string("adam/") + kGroupNames[i];
-    adam_->group(static_cast<GaussianParam>(i)).set_state(a.get_i64(key + "/step").at(0), a.get_f32(key + "/m"), a.get_f32(key + "/v"));
+    adam_->group(static_cast<GaussianParam>(i))
+        .set_state(a.get_i64(key + "/step").at(0), a.get_f32(key + "/m"), a.get_f32(key + "/v"));
   }
   for (size_t k = 0; k < trajectories_.size(); ++k) {
     const std::string key = "traj/" + std::to_string(k);

@@ -46,17 +46,22 @@ void FastSsim<T>::ensure_size(int width, int channels) {
 // sum in registers and vectorises over j.
 template <typename T>
 void weighted_sum_11(std::size_t n, const T* const* src, const T* w, T* __restrict o) {
-  const T* __restrict s0 = src[0]; const T* __restrict s1 = src[1];
-  const T* __restrict s2 = src[2]; const T* __restrict s3 = src[3];
-  const T* __restrict s4 = src[4]; const T* __restrict s5 = src[5];
-  const T* __restrict s6 = src[6]; const T* __restrict s7 = src[7];
-  const T* __restrict s8 = src[8]; const T* __restrict s9 = src[9];
+  const T* __restrict s0 = src[0];
+  const T* __restrict s1 = src[1];
+  const T* __restrict s2 = src[2];
+  const T* __restrict s3 = src[3];
+  const T* __restrict s4 = src[4];
+  const T* __restrict s5 = src[5];
+  const T* __restrict s6 = src[6];
+  const T* __restrict s7 = src[7];
+  const T* __restrict s8 = src[8];
+  const T* __restrict s9 = src[9];
   const T* __restrict s10 = src[10];
   const T w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3], w4 = w[4], w5 = w[5];
   const T w6 = w[6], w7 = w[7], w8 = w[8], w9 = w[9], w10 = w[10];
   for (std::size_t j = 0; j < n; ++j)
-    o[j] = w0 * s0[j] + w1 * s1[j] + w2 * s2[j] + w3 * s3[j] + w4 * s4[j] + w5 * s5[j] +
-           w6 * s6[j] + w7 * s7[j] + w8 * s8[j] + w9 * s9[j] + w10 * s10[j];
+    o[j] = w0 * s0[j] + w1 * s1[j] + w2 * s2[j] + w3 * s3[j] + w4 * s4[j] + w5 * s5[j] + w6 * s6[j] + w7 * s7[j] +
+           w8 * s8[j] + w9 * s9[j] + w10 * s10[j];
 }
 
 // Horizontal pass with zero padding: out(c) = sum_k w_k in(c + k - 5), per channel.
@@ -76,8 +81,7 @@ void FastSsim<T>::vblur_row(const T* ring, int r, int height, T* out) const {
   const int k1 = std::min(kSsimWindow, height - r + kRadius);
   if (k0 == 0 && k1 == kSsimWindow) {
     const T* src[kSsimWindow];
-    for (int k = 0; k < kSsimWindow; ++k)
-      src[k] = ring + std::size_t((r + k - kRadius) % kSsimWindow) * row;
+    for (int k = 0; k < kSsimWindow; ++k) src[k] = ring + std::size_t((r + k - kRadius) % kSsimWindow) * row;
     weighted_sum_11<T>(row, src, taps_, out);
     return;
   }
@@ -97,10 +101,9 @@ void FastSsim<T>::vblur_row(const T* ring, int r, int height, T* out) const {
 // One row of the SSIM map: adds S to acc and writes dS/d(mu_x), dS/dE[x^2], dS/dE[xy]
 // (scaled by inv_m) for the backward.
 template <typename T>
-void ssim_map_row(std::size_t n, const T* __restrict mx, const T* __restrict my,
-                  const T* __restrict exx, const T* __restrict eyy, const T* __restrict exy,
-                  T inv_m, T* __restrict acc, T* __restrict g_mu, T* __restrict g_xx,
-                  T* __restrict g_xy) {
+void ssim_map_row(std::size_t n, const T* __restrict mx, const T* __restrict my, const T* __restrict exx,
+                  const T* __restrict eyy, const T* __restrict exy, T inv_m, T* __restrict acc, T* __restrict g_mu,
+                  T* __restrict g_xx, T* __restrict g_xy) {
   const T c1 = static_cast<T>(kSsimC1);
   const T c2 = static_cast<T>(kSsimC2);
   for (std::size_t j = 0; j < n; ++j) {
@@ -126,10 +129,8 @@ void ssim_map_row(std::size_t n, const T* __restrict mx, const T* __restrict my,
 }
 
 template <typename T>
-double FastSsim<T>::compute(int width, int height, int channels, const T* x, const T* y, T* d_x,
-                            T grad_scale) {
-  if (width <= 0 || height <= 0 || channels <= 0)
-    throw std::invalid_argument("FastSsim: image size must be positive");
+double FastSsim<T>::compute(int width, int height, int channels, const T* x, const T* y, T* d_x, T grad_scale) {
+  if (width <= 0 || height <= 0 || channels <= 0) throw std::invalid_argument("FastSsim: image size must be positive");
   ensure_size(width, channels);
   const std::size_t row = row_, padw = row_ + 2 * pad_;
   const std::size_t ring_stride = std::size_t(kSsimWindow) * row;
@@ -143,11 +144,21 @@ double FastSsim<T>::compute(int width, int height, int channels, const T* x, con
     T* __restrict p = in_pad_.data() + pad_;
     for (int m = 0; m < 5; ++m) {
       switch (m) {
-        case 0: for (std::size_t j = 0; j < row; ++j) p[j] = xr[j]; break;
-        case 1: for (std::size_t j = 0; j < row; ++j) p[j] = yr[j]; break;
-        case 2: for (std::size_t j = 0; j < row; ++j) p[j] = xr[j] * xr[j]; break;
-        case 3: for (std::size_t j = 0; j < row; ++j) p[j] = yr[j] * yr[j]; break;
-        default: for (std::size_t j = 0; j < row; ++j) p[j] = xr[j] * yr[j]; break;
+        case 0:
+          for (std::size_t j = 0; j < row; ++j) p[j] = xr[j];
+          break;
+        case 1:
+          for (std::size_t j = 0; j < row; ++j) p[j] = yr[j];
+          break;
+        case 2:
+          for (std::size_t j = 0; j < row; ++j) p[j] = xr[j] * xr[j];
+          break;
+        case 3:
+          for (std::size_t j = 0; j < row; ++j) p[j] = yr[j] * yr[j];
+          break;
+        default:
+          for (std::size_t j = 0; j < row; ++j) p[j] = xr[j] * yr[j];
+          break;
       }
       hblur_row(in_pad_.data(), ring_a_.data() + m * ring_stride + slot);
     }
@@ -163,8 +174,7 @@ double FastSsim<T>::compute(int width, int height, int channels, const T* x, con
     const T* __restrict xr = x + std::size_t(q) * row;
     const T* __restrict yr = y + std::size_t(q) * row;
     T* __restrict dr = d_x + std::size_t(q) * row;
-    for (std::size_t j = 0; j < row; ++j)
-      dr[j] += grad_scale * (bmu[j] + 2 * xr[j] * bxx[j] + yr[j] * bxy[j]);
+    for (std::size_t j = 0; j < row; ++j) dr[j] += grad_scale * (bmu[j] + 2 * xr[j] * bxx[j] + yr[j] * bxy[j]);
   };
 
   const T inv_m = T(1) / static_cast<T>(row * height);
@@ -172,13 +182,12 @@ double FastSsim<T>::compute(int width, int height, int channels, const T* x, con
   for (int p = 0; p < height; ++p) {
     while (fed <= std::min(height - 1, p + kRadius)) feed(fed++);
     for (int m = 0; m < 5; ++m) vblur_row(ring_a_.data() + m * ring_stride, p, height, v_.data() + m * row);
-    ssim_map_row<T>(row, v_.data(), v_.data() + row, v_.data() + 2 * row, v_.data() + 3 * row,
-                    v_.data() + 4 * row, inv_m, col_sum_.data(), g_pad_.data() + pad_,
-                    g_pad_.data() + padw + pad_, g_pad_.data() + 2 * padw + pad_);
+    ssim_map_row<T>(row, v_.data(), v_.data() + row, v_.data() + 2 * row, v_.data() + 3 * row, v_.data() + 4 * row,
+                    inv_m, col_sum_.data(), g_pad_.data() + pad_, g_pad_.data() + padw + pad_,
+                    g_pad_.data() + 2 * padw + pad_);
     if (!d_x) continue;
     const std::size_t slot = std::size_t(p % kSsimWindow) * row;
-    for (int m = 0; m < 3; ++m)
-      hblur_row(g_pad_.data() + m * padw, ring_b_.data() + m * ring_stride + slot);
+    for (int m = 0; m < 3; ++m) hblur_row(g_pad_.data() + m * padw, ring_b_.data() + m * ring_stride + slot);
     if (p >= kRadius) emit_gradient(p - kRadius);
   }
   if (d_x)

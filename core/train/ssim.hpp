@@ -24,20 +24,19 @@ class FastSsim {
  public:
   // Returns mean SSIM(x, y). If d_x is not null, adds grad_scale * dSSIM/dx into d_x
   // (so the loss passes grad_scale = -lambda for lambda * (1 - SSIM)). y is the fixed target.
-  double compute(int width, int height, int channels, const T* x, const T* y, T* d_x = nullptr,
-                 T grad_scale = T(1));
+  double compute(int width, int height, int channels, const T* x, const T* y, T* d_x = nullptr, T grad_scale = T(1));
 
  private:
   // One streaming pass over the rows: horizontal blurs go into 11-row rings, so the working
   // set stays in cache (about 0.5 MB at 512x384) instead of a dozen full-image buffers.
   void ensure_size(int width, int channels);
-  void hblur_row(const T* padded, T* out) const;  // padded: row_ + 2 * pad_ values
+  void hblur_row(const T* padded, T* out) const;                   // padded: row_ + 2 * pad_ values
   void vblur_row(const T* ring, int r, int height, T* out) const;  // ring of 11 rows
 
   T taps_[kSsimWindow];
   bool taps_ready_ = false;
-  std::size_t row_ = 0;   // width * channels
-  std::size_t pad_ = 0;   // radius * channels
+  std::size_t row_ = 0;  // width * channels
+  std::size_t pad_ = 0;  // radius * channels
   int channels_ = 0;
   std::vector<T> in_pad_;   // one zero-padded input row (x, y or a product)
   std::vector<T> g_pad_;    // 3 zero-padded rows: dSSIM/d(mu_x), d(E[x^2]), d(E[xy])

@@ -19,25 +19,25 @@
 namespace prism3d::train {
 
 struct StrategyContext {
-  float means_lr = 0.0f;       // current means learning rate (scene-scaled and decayed)
-  float scene_scale = 1.0f;    // docs/method.md#scene-scale; the "extent" of classic ADC
+  float means_lr = 0.0f;     // current means learning rate (scene-scaled and decayed)
+  float scene_scale = 1.0f;  // docs/method.md#scene-scale; the "extent" of classic ADC
   int total_iterations = 0;
-  Rng* rng = nullptr;          // required
-  int virtual_views = 1;       // ADC divides its gradient threshold by this
-  int image_width = 0;         // ADC converts pixel gradients to Inria's NDC units with these
+  Rng* rng = nullptr;     // required
+  int virtual_views = 1;  // ADC divides its gradient threshold by this
+  int image_width = 0;    // ADC converts pixel gradients to Inria's NDC units with these
   int image_height = 0;
 };
 
 struct StrategyStepResult {
-  std::size_t relocated = 0;  // MCMC: dead Gaussians moved onto live ones
-  std::size_t added = 0;      // MCMC: new Gaussians appended
-  std::size_t cloned = 0;     // ADC
-  std::size_t split = 0;      // ADC: originals split (each becomes two)
-  std::size_t pruned = 0;     // ADC
-  bool noise_applied = false;   // MCMC SGLD position noise
-  bool opacity_reset = false;   // ADC
-  bool refined = false;         // a refine (relocate/add or clone/split/prune) step ran
-  bool capped = false;          // ADC: growth was cut to stay within max_gaussians
+  std::size_t relocated = 0;   // MCMC: dead Gaussians moved onto live ones
+  std::size_t added = 0;       // MCMC: new Gaussians appended
+  std::size_t cloned = 0;      // ADC
+  std::size_t split = 0;       // ADC: originals split (each becomes two)
+  std::size_t pruned = 0;      // ADC
+  bool noise_applied = false;  // MCMC SGLD position noise
+  bool opacity_reset = false;  // ADC
+  bool refined = false;        // a refine (relocate/add or clone/split/prune) step ran
+  bool capped = false;         // ADC: growth was cut to stay within max_gaussians
   // True when rows were added, removed or overwritten: gradients of this iteration no longer
   // line up with the parameters.
   bool topology_changed() const { return relocated || added || cloned || split || pruned; }

@@ -21,7 +21,7 @@ std::unique_ptr<Strategy> make_strategy(const TrainConfig& config, std::size_t g
       o.refine_stop = T >= 7000 ? T - 1000 : static_cast<int>(T * 6 / 7);
       o.noise_stop_before_end = std::min(500, T / 14);
       return std::make_unique<McmcStrategy>(o);
-      }
+    }
     case Densify::kAdc: {
       AdcOptions o;
       o.max_gaussians = config.max_gaussians > 0 ? std::size_t(config.max_gaussians) : 0;

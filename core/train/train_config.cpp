@@ -36,8 +36,7 @@ const OptionTable<TrainConfig>& train_options() {
       option("max-image-mb", "max_image_mb", &C::max_image_mb, "MB",
              "refuse training images that decode to more than MB, 0: none")
           .at_least(0, "(0: no limit)"),
-      option("init", "init", &C::init, "METHOD",
-             "where the initial poses and points come from"),
+      option("init", "init", &C::init, "METHOD", "where the initial poses and points come from"),
       option("events", "events", &C::events, "",
              "PRISM3D-E: initialize from EDI images of events/ (in RUN/edi/), train on the blurry ones"),
       option("event-loss", "event_loss", &C::event_loss, "",

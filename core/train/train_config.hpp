@@ -58,7 +58,8 @@ struct TrainConfig {
   BackgroundMode bg = BackgroundMode::kRandom;
   render::Backend backend = render::Backend::kCpu;
   std::string resume;
-  sfm::InitOptions sfm;  // init builtin|colmap (and --events): the SfM's options, by add_init_options (not in config.json)
+  sfm::InitOptions
+      sfm;  // init builtin|colmap (and --events): the SfM's options, by add_init_options (not in config.json)
 };
 
 // The rows, in config.json order.

@@ -17,12 +17,23 @@ namespace {
 struct CmdStart {};
 struct CmdPause {};
 struct CmdResume {};
-struct CmdStep { int n; };
+struct CmdStep {
+  int n;
+};
 struct CmdStop {};
-struct CmdSet { std::string name; double value; };
-struct CmdDelete { std::vector<int> indices; };
-struct CmdCrop { Eigen::Vector3f lo, hi; };
-struct CmdResetTraj { int image; };
+struct CmdSet {
+  std::string name;
+  double value;
+};
+struct CmdDelete {
+  std::vector<int> indices;
+};
+struct CmdCrop {
+  Eigen::Vector3f lo, hi;
+};
+struct CmdResetTraj {
+  int image;
+};
 struct CmdUndoDelete {};
 using Command = std::variant<CmdStart, CmdPause, CmdResume, CmdStep, CmdStop, CmdSet, CmdDelete, CmdCrop, CmdResetTraj,
                              CmdUndoDelete>;
@@ -91,11 +102,13 @@ class TrainerImpl {
     }
     for (auto& c : cmds) {
       if (std::holds_alternative<CmdStart>(c) || std::holds_alternative<CmdResume>(c)) {
-        if (state_ == TrainerState::kReady || state_ == TrainerState::kPaused) state_ = TrainerState::kRunning, steps_left_ = -1;
+        if (state_ == TrainerState::kReady || state_ == TrainerState::kPaused)
+          state_ = TrainerState::kRunning, steps_left_ = -1;
       } else if (std::holds_alternative<CmdPause>(c)) {
         if (state_ == TrainerState::kRunning) state_ = TrainerState::kPaused;
       } else if (auto* s = std::get_if<CmdStep>(&c)) {
-        if (state_ == TrainerState::kReady || state_ == TrainerState::kPaused) state_ = TrainerState::kRunning, steps_left_ = s->n;
+        if (state_ == TrainerState::kReady || state_ == TrainerState::kPaused)
+          state_ = TrainerState::kRunning, steps_left_ = s->n;
       } else if (std::holds_alternative<CmdStop>(c)) {
         if (state_ != TrainerState::kCompleted && state_ != TrainerState::kError) state_ = TrainerState::kStopping;
       } else if (auto* s = std::get_if<CmdSet>(&c)) {
@@ -153,8 +166,7 @@ class TrainerImpl {
         if (outputs_) outputs_->after_iteration(*session_);
         if (steps_left_ > 0 && --steps_left_ == 0) state_ = TrainerState::kPaused;
         const int it = session_->iteration();
-        if (it % std::max(1, config_.publish_every) == 0 || state_ == TrainerState::kPaused)
-          publish_session(true);
+        if (it % std::max(1, config_.publish_every) == 0 || state_ == TrainerState::kPaused) publish_session(true);
       }
       state_ = TrainerState::kStopping;
       publish_session(true);

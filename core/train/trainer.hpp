@@ -27,14 +27,14 @@ class Trainer {
   Trainer& operator=(const Trainer&) = delete;
 
   // Commands (callable from any thread; they return immediately).
-  void start();                  // Ready/Paused -> Running
-  void pause();                  // Running -> Paused
-  void resume();                 // Paused -> Running
-  void step(int iterations = 1); // Ready/Paused: run exactly N iterations then pause
-  void stop();                   // -> Stopping -> Completed (writes outputs if configured)
+  void start();                                               // Ready/Paused -> Running
+  void pause();                                               // Running -> Paused
+  void resume();                                              // Paused -> Running
+  void step(int iterations = 1);                              // Ready/Paused: run exactly N iterations then pause
+  void stop();                                                // -> Stopping -> Completed (writes outputs if configured)
   void set_parameter(const std::string& name, double value);  // e.g. "pose_lr", "virtual_views"
   void delete_gaussians(std::vector<int> indices);            // edit: applied between iterations
-  void undo_delete();                                          // puts back the latest delete/crop
+  void undo_delete();                                         // puts back the latest delete/crop
   void crop_gaussians(Eigen::Vector3f box_min, Eigen::Vector3f box_max);  // keep only inside
   void reset_trajectory(int image_index);
 

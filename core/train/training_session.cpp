@@ -41,14 +41,14 @@ void zero_grads(render::GaussianGrads& g) {
 }
 
 bool grads_finite(const render::GaussianGrads& g) {
-  return all_finite(g.means) && all_finite(g.quats) && all_finite(g.log_scales) &&
-         all_finite(g.opacity_logits) && all_finite(g.sh0) && all_finite(g.sh_rest);
+  return all_finite(g.means) && all_finite(g.quats) && all_finite(g.log_scales) && all_finite(g.opacity_logits) &&
+         all_finite(g.sh0) && all_finite(g.sh_rest);
 }
 
 // Keeps `cap` of the initial points, chosen uniformly: MCMC never prunes, so an initial cloud
 // above cap_max would otherwise exceed the cap for the whole run (gsplat issue #516).
-void subsample_points(std::vector<Eigen::Vector3d>& pts, std::vector<std::array<std::uint8_t, 3>>& rgb,
-                      size_t cap, Rng& rng) {
+void subsample_points(std::vector<Eigen::Vector3d>& pts, std::vector<std::array<std::uint8_t, 3>>& rgb, size_t cap,
+                      Rng& rng) {
   if (pts.size() <= cap) return;
   std::vector<size_t> idx(pts.size());
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
@@ -107,7 +107,8 @@ void TrainingSession::init_fresh() {
   auto pts = dataset_.points;
   auto rgb = dataset_.colors;
   subsample_points(pts, rgb, growth_ceiling(), rng_);
-  top_up_points(pts, rgb, std::min<std::size_t>(std::size_t(std::max(0, config_.min_init_points)), growth_ceiling()), rng_);
+  top_up_points(pts, rgb, std::min<std::size_t>(std::size_t(std::max(0, config_.min_init_points)), growth_ceiling()),
+                rng_);
   if (pts.empty()) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (const auto& v : dataset_.views) centre += v.T_wc_init.block<3, 1>(0, 3);
@@ -128,8 +129,7 @@ void TrainingSession::init_fresh() {
 }
 
 void TrainingSession::init_common() {
-  adam_ = std::make_unique<GaussianAdam>(gaussians_.size(), GaussianLearningRates{},
-                                         static_cast<float>(scene_scale_));
+  adam_ = std::make_unique<GaussianAdam>(gaussians_.size(), GaussianLearningRates{}, static_cast<float>(scene_scale_));
   traj_adam_.clear();
   for (const auto& t : trajectories_) {
     AdamConfig c;
@@ -143,9 +143,7 @@ void TrainingSession::init_common() {
   image_loss_.assign(dataset_.views.size(), 0.0f);
 }
 
-int TrainingSession::active_sh_degree() const {
-  return std::min(iteration_ / 1000, config_.sh_degree);
-}
+int TrainingSession::active_sh_degree() const { return std::min(iteration_ / 1000, config_.sh_degree); }
 
 void TrainingSession::update_learning_rates() {
   const int T = std::max(1, config_.iterations);
@@ -229,7 +227,8 @@ IterationStats TrainingSession::run_iteration() {
     event_grads = std::move(el.d_renders);
   }
   clock.lap(tm.event_loss);
-  BlurBackward bb = backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats, event_grads);
+  BlurBackward bb =
+      backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats, event_grads);
   clock.lap(tm.backward);
   std::vector<math::Vector6d> deps;
   for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));

@@ -107,16 +107,16 @@ class TrainingSession {
   PhotometricLossResult loss_out_;
   Rng rng_;
   BackgroundMode bg_mode_ = BackgroundMode::kRandom;
-  std::vector<int> order_;     // image order of the current epoch
+  std::vector<int> order_;  // image order of the current epoch
   std::vector<float> image_loss_;
   std::vector<LossPoint> history_;
   double scene_scale_ = 1;
   int iteration_ = 0;
   int nan_skipped_ = 0;
   int ceiling_iteration_ = -1;  // first iteration whose growth --max-gaussians held back
-  double seconds_ = 0;         // accumulated training wall time (survives resume)
+  double seconds_ = 0;          // accumulated training wall time (survives resume)
   std::uint64_t gaussians_version_ = 1;
-  std::vector<render::Gaussians> deleted_;  // undo stack of deleted batches, oldest first
+  std::vector<render::Gaussians> deleted_;   // undo stack of deleted batches, oldest first
   std::vector<EventTargets> event_targets_;  // per view, --event-loss only
 };
 

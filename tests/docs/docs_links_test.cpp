@@ -34,8 +34,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 bool is_source(const fs::path& p) {
-  static const std::set<std::string> kExt = {".cpp", ".hpp", ".h", ".inl", ".c", ".cmake", ".txt", ".sh",
-                                             ".md",  ".vert", ".frag", ".glsl", ".py"};
+  static const std::set<std::string> kExt = {".cpp", ".hpp", ".h",    ".inl",  ".c",    ".cmake", ".txt",
+                                             ".sh",  ".md",  ".vert", ".frag", ".glsl", ".py"};
   return kExt.count(p.extension().string()) > 0;
 }
 
@@ -61,10 +61,12 @@ std::vector<fs::path> files_under(const std::vector<std::string>& dirs, const st
 std::string github_slug(const std::string& heading) {
   std::string s;
   for (unsigned char c : heading) {
-    if (c >= 'A' && c <= 'Z') s += static_cast<char>(c - 'A' + 'a');
+    if (c >= 'A' && c <= 'Z')
+      s += static_cast<char>(c - 'A' + 'a');
     else if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c >= 0x80)
       s += static_cast<char>(c);
-    else if (c == ' ') s += '-';
+    else if (c == ' ')
+      s += '-';
   }
   return s;
 }
@@ -119,11 +121,12 @@ TEST(DocsLinks, AnchorsComeFromHeadingsOutsideCode) {
 
 TEST(DocsLinks, NothingCitesTheOldDocsOutsideTheRepository) {
   // Built from pieces, so this file does not match what it looks for.
-  const std::vector<std::string> banned = {std::string("../") + "shared/",  std::string("METH") + "OD §",
-                                           std::string("METH") + "OD.md",   std::string("FORM") + "ATS.md",
+  const std::vector<std::string> banned = {std::string("../") + "shared/",      std::string("METH") + "OD §",
+                                           std::string("METH") + "OD.md",       std::string("FORM") + "ATS.md",
                                            std::string("ARCHITEC") + "TURE.md", std::string("shared") + "/docs"};
   std::vector<std::string> hits;
-  const auto files = files_under({"core", "app", "ui", "tests", "scripts", "docs", "cmake"}, {"README.md", "CMakeLists.txt"});
+  const auto files =
+      files_under({"core", "app", "ui", "tests", "scripts", "docs", "cmake"}, {"README.md", "CMakeLists.txt"});
   for (const auto& f : files) {
     const auto lines = lines_of(read_text(f));
     for (std::size_t i = 0; i < lines.size(); ++i)

@@ -75,7 +75,8 @@ io::ColmapModel make_model(int n_images) {
     pt.xyz = Eigen::Vector3d(0.1 * p, 0.2, 3);
     pt.rgb = {10, 20, 30};
     pt.error = 0.5;
-    for (int i = 0; i < n_images; ++i) pt.track.push_back({static_cast<std::uint32_t>(i + 1), static_cast<std::uint32_t>(p)});
+    for (int i = 0; i < n_images; ++i)
+      pt.track.push_back({static_cast<std::uint32_t>(i + 1), static_cast<std::uint32_t>(p)});
     m.points[pt.point3d_id] = pt;
   }
   return m;
@@ -155,8 +156,8 @@ int main(int argc, char** argv) {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     T.block<3, 3>(0, 0) = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     T.block<3, 1>(0, 3) = Eigen::Vector3d(0.5, -1, 2);
-    put(out / "tum" / "run", "# trajectories\n# 0 a.png\n" + io::tum_line(0, T) + io::tum_line(1, T) +
-                                 "# 1 b.png\n" + io::tum_line(1, T) + io::tum_line(1.5, T));
+    put(out / "tum" / "run", "# trajectories\n# 0 a.png\n" + io::tum_line(0, T) + io::tum_line(1, T) + "# 1 b.png\n" +
+                                 io::tum_line(1, T) + io::tum_line(1.5, T));
   }
   // npy: the writer's float64, and LLFF poses_bounds for the scene target.
   io::write_npy(tmp / "a.npy", {2, 3}, {1, 2, 3, 4, 5, 6});

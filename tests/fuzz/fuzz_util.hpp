@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the libFuzzer targets: the readers take paths, so each input is written to a scratch
-// file (in $PRISM3D_FUZZ_SCRATCH, else /dev/shm when present; one folder per process) and read back. Only prism3d::Error is an
-// accepted outcome; any other exception escapes and libFuzzer reports it as a crash.
+// file (in $PRISM3D_FUZZ_SCRATCH, else /dev/shm when present; one folder per process) and read back. Only
+// prism3d::Error is an accepted outcome; any other exception escapes and libFuzzer reports it as a crash.
 #include <unistd.h>
 
 #include <cstddef>
@@ -20,7 +20,7 @@ inline const std::filesystem::path& scratch_dir() {
     std::error_code ec;
     const char* env = std::getenv("PRISM3D_FUZZ_SCRATCH");  // scripts/fuzz.sh sets and removes it
     std::filesystem::path base = env && *env ? std::filesystem::path(env)
-                               : std::filesystem::is_directory("/dev/shm", ec)
+                                 : std::filesystem::is_directory("/dev/shm", ec)
                                      ? std::filesystem::path("/dev/shm")
                                      : std::filesystem::temp_directory_path();
     auto d = base / ("prism3d_fuzz_" + std::to_string(::getpid()));

@@ -30,9 +30,27 @@ struct BadInput {
 };
 
 std::vector<std::string> train_on(const fs::path& scene, const fs::path& out) {
-  return {"train", scene.string(), "--out", out.string(), "--init", "import", "--iters", "4", "--downsample", "1",
-          "--virtual-views", "2", "--control-points", "3", "--threads", "1", "--cap-max", "200",
-          "--nvs-pose-steps", "0", "--quiet"};
+  return {"train",
+          scene.string(),
+          "--out",
+          out.string(),
+          "--init",
+          "import",
+          "--iters",
+          "4",
+          "--downsample",
+          "1",
+          "--virtual-views",
+          "2",
+          "--control-points",
+          "3",
+          "--threads",
+          "1",
+          "--cap-max",
+          "200",
+          "--nvs-pose-steps",
+          "0",
+          "--quiet"};
 }
 
 void truncate_file(const fs::path& p, double keep) {
@@ -42,49 +60,61 @@ void truncate_file(const fs::path& p, double keep) {
 
 const std::vector<BadInput>& bad_inputs() {
   static const std::vector<BadInput> cases = {
-      {"path that does not exist", "info",
-       [](const fs::path& d) { return std::vector<std::string>{"info", (d / "nope.ply").string()}; },
+      {"path that does not exist",
+       "info",
+       [](const fs::path& d) {
+         return std::vector<std::string>{"info", (d / "nope.ply").string()};
+       },
        {"nope.ply"}},
-      {"scene folder that does not exist", "train",
-       [](const fs::path& d) { return train_on(d / "no_scene", d / "out"); }, {"no_scene"}},
-      {"empty scene folder", "train",
+      {"scene folder that does not exist",
+       "train",
+       [](const fs::path& d) { return train_on(d / "no_scene", d / "out"); },
+       {"no_scene"}},
+      {"empty scene folder",
+       "train",
        [](const fs::path& d) {
          fs::create_directories(d / "empty");
          return train_on(d / "empty", d / "out");
        },
        {"empty", "sparse"}},
-      {"images/ without images", "info",
+      {"images/ without images",
+       "info",
        [](const fs::path& d) {
          fs::create_directories(d / "noimg/images");
          return std::vector<std::string>{"info", (d / "noimg").string()};
        },
        {"images", "no PNG or JPEG"}},
-      {"truncated COLMAP images.bin", "info",
+      {"truncated COLMAP images.bin",
+       "info",
        [](const fs::path& d) {
          truncate_file(d / "scene/sparse/0/images.bin", 0.6);
          return std::vector<std::string>{"info", (d / "scene/sparse/0").string()};
        },
        {"images.bin", "byte offset 0", "bytes are left"}},
-      {"truncated COLMAP points3D.bin", "train",
+      {"truncated COLMAP points3D.bin",
+       "train",
        [](const fs::path& d) {
          truncate_file(d / "scene/sparse/0/points3D.bin", 0.5);
          return train_on(d / "scene", d / "out");
        },
        {"points3D.bin", "byte offset 0", "bytes are left"}},
-      {"truncated COLMAP images.txt", "info",
+      {"truncated COLMAP images.txt",
+       "info",
        [](const fs::path& d) {
          io::write_colmap_model_text(io::read_colmap_model(d / "scene/sparse/0"), d / "txt");
          truncate_file(d / "txt/images.txt", 0.7);
          return std::vector<std::string>{"info", (d / "txt").string()};
        },
        {"images.txt:"}},
-      {"model names an image that does not exist", "info",
+      {"model names an image that does not exist",
+       "info",
        [](const fs::path& d) {
          fs::remove(d / "scene/images/v1.png");
          return std::vector<std::string>{"info", (d / "scene").string()};
        },
        {"sparse/0", "v1.png", "is not in"}},
-      {"images of different sizes", "train",
+      {"images of different sizes",
+       "train",
        [](const fs::path& d) {
          io::Image im;
          im.width = 20;
@@ -94,7 +124,8 @@ const std::vector<BadInput>& bad_inputs() {
          return train_on(d / "scene", d / "out");
        },
        {"v2.png", "20x10"}},
-      {"corrupt PNG (valid header, garbage data)", "train",
+      {"corrupt PNG (valid header, garbage data)",
+       "train",
        [](const fs::path& d) {
          std::string s = read_text(d / "scene/images/v0.png");
          for (size_t i = 40; i < s.size(); ++i) s[i] = static_cast<char>(i * 37);
@@ -102,48 +133,56 @@ const std::vector<BadInput>& bad_inputs() {
          return train_on(d / "scene", d / "out");
        },
        {"v0.png", "byte offset 33", "corrupt PNG"}},
-      {"image of the model that is not an image at all", "train",
+      {"image of the model that is not an image at all",
+       "train",
        [](const fs::path& d) {
          write_text(d / "scene/images/v1.png", "this is not a png");
          return train_on(d / "scene", d / "out");
        },
        {"v1.png", "decode"}},
-      {"corrupt JPEG (not a JPEG at all)", "info",
+      {"corrupt JPEG (not a JPEG at all)",
+       "info",
        [](const fs::path& d) {
          write_text(d / "scene/images/v3.jpg", "this is not a jpeg");
          return std::vector<std::string>{"info", (d / "scene").string()};
        },
        {"v3.jpg", "decode"}},
-      {"truncated JPEG (header only)", "info",
+      {"truncated JPEG (header only)",
+       "info",
        [](const fs::path& d) {
          write_text(d / "scene/images/v3.jpg", std::string("\xFF\xD8\xFF\xE0\x00\x10JFIF", 10));
          return std::vector<std::string>{"info", (d / "scene").string()};
        },
        {"v3.jpg", "JPEG"}},
-      {"events out of order", "info",
+      {"events out of order",
+       "info",
        [](const fs::path& d) {
          write_text(d / "ev.txt", "0.001 1 1 1\n0.003 2 2 -1\n0.002 3 3 1\n");
          return std::vector<std::string>{"info", (d / "ev.txt").string()};
        },
        {"ev.txt", "event 2", "time-sorted"}},
-      {"events outside the sensor", "info",
+      {"events outside the sensor",
+       "info",
        [](const fs::path& d) {
          write_text(d / "ev.txt", "# sensor 8 6\n0.000 1 1 1\n0.001 9 2 -1\n");
          return std::vector<std::string>{"info", (d / "ev.txt").string()};
        },
        {"ev.txt", "event 1", "outside the sensor"}},
-      {"polarity not +-1 in events.txt", "info",
+      {"polarity not +-1 in events.txt",
+       "info",
        [](const fs::path& d) {
          write_text(d / "ev.txt", "0.001 1 1 1\n0.002 2 2 7\n");
          return std::vector<std::string>{"info", (d / "ev.txt").string()};
        },
        {"ev.txt", "polarity"}},
-      {"edi on a scene without events", "edi",
+      {"edi on a scene without events",
+       "edi",
        [](const fs::path& d) {
          return std::vector<std::string>{"edi", (d / "scene").string(), "--out", (d / "edi").string()};
        },
        {"scene", "events"}},
-      {"NaN in a PLY", "info",
+      {"NaN in a PLY",
+       "info",
        [](const fs::path& d) {
          write_text(d / "nan.ply",
                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
@@ -154,7 +193,8 @@ const std::vector<BadInput>& bad_inputs() {
          return std::vector<std::string>{"info", (d / "nan.ply").string()};
        },
        {"nan.ply"}},
-      {"NaN in a binary PLY", "info",
+      {"NaN in a binary PLY",
+       "info",
        [](const fs::path& d) {
          render::Gaussians g;
          g.resize(2);
@@ -166,7 +206,8 @@ const std::vector<BadInput>& bad_inputs() {
        },
        {"nanb.ply"}},
       // A valid, empty file: `info` summarises it (count 0) and succeeds.
-      {"PLY with zero Gaussians (valid, empty)", "info",
+      {"PLY with zero Gaussians (valid, empty)",
+       "info",
        [](const fs::path& d) {
          write_text(d / "zero.ply",
                     "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
@@ -176,15 +217,18 @@ const std::vector<BadInput>& bad_inputs() {
                     "end_header\n");
          return std::vector<std::string>{"info", (d / "zero.ply").string()};
        },
-       {"\"count\": 0"}, 0},
-      {"wrong-size poses_bounds.npy", "info",
+       {"\"count\": 0"},
+       0},
+      {"wrong-size poses_bounds.npy",
+       "info",
        [](const fs::path& d) {
          fs::remove_all(d / "scene/sparse");
          io::write_npy(d / "scene/poses_bounds.npy", {3, 5}, std::vector<double>(15, 1.0));
          return std::vector<std::string>{"info", (d / "scene").string()};
        },
        {"poses_bounds.npy", "got (3, 5)"}},
-      {"truncated npy", "info",
+      {"truncated npy",
+       "info",
        [](const fs::path& d) {
          fs::remove_all(d / "scene/sparse");
          io::write_npy(d / "scene/poses_bounds.npy", {3, 17}, std::vector<double>(51, 1.0));
@@ -192,7 +236,8 @@ const std::vector<BadInput>& bad_inputs() {
          return std::vector<std::string>{"info", (d / "scene").string()};
        },
        {"poses_bounds.npy", "bytes"}},
-      {"NaN in a checkpoint", "train --resume",
+      {"NaN in a checkpoint",
+       "train --resume",
        [](const fs::path& d) {
          auto a = train::read_checkpoint(d / "run/checkpoint.p3d");
          auto& v = a.f32.begin()->second;
@@ -201,36 +246,42 @@ const std::vector<BadInput>& bad_inputs() {
          return std::vector<std::string>{"train", "--resume", (d / "run").string(), "--quiet"};
        },
        {"checkpoint.p3d", "not finite"}},
-      {"truncated checkpoint", "eval",
+      {"truncated checkpoint",
+       "eval",
        [](const fs::path& d) {
          truncate_file(d / "run/checkpoint.p3d", 0.7);
          return std::vector<std::string>{"eval", (d / "run").string()};
        },
        {"checkpoint.p3d"}},
-      {"resume of a folder that is not a run", "train --resume",
+      {"resume of a folder that is not a run",
+       "train --resume",
        [](const fs::path& d) {
          return std::vector<std::string>{"train", "--resume", (d / "scene").string(), "--quiet"};
        },
        {"config.json"}},
-      {"corrupt config.json in a run", "eval",
+      {"corrupt config.json in a run",
+       "eval",
        [](const fs::path& d) {
          write_text(d / "run/config.json", "{\"iterations\": 4,, }");
          return std::vector<std::string>{"eval", (d / "run").string()};
        },
        {"config.json:1:"}},
-      {"config.json with a wrong type", "train --resume",
+      {"config.json with a wrong type",
+       "train --resume",
        [](const fs::path& d) {
          write_text(d / "run/config.json", "{\"iterations\": \"many\"}");
          return std::vector<std::string>{"train", "--resume", (d / "run").string(), "--quiet"};
        },
        {"iterations"}},
-      {"unwritable output folder (a file is in the way)", "train",
+      {"unwritable output folder (a file is in the way)",
+       "train",
        [](const fs::path& d) {
          write_text(d / "blocker", "x");
          return train_on(d / "scene", d / "blocker" / "run");
        },
        {"blocker"}},
-      {"init on a scene without images", "init",
+      {"init on a scene without images",
+       "init",
        [](const fs::path& d) {
          fs::create_directories(d / "empty/images");
          return std::vector<std::string>{"init", (d / "empty").string(), "--out", (d / "sp").string()};
@@ -290,7 +341,8 @@ TEST_P(BadInputTest, ExitsWithCodeOneAndOneLineNamingTheFileAndTheProblem) {
   EXPECT_EQ(r.signal, 0) << "crashed: " << r.output;
   EXPECT_EQ(r.exit_code, c.exit_code) << r.output;
   if (c.exit_code == 0) {  // a valid input among the bad ones: its output holds the fragments
-    for (const auto& f : c.fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "'" << f << "' not in: " << r.output;
+    for (const auto& f : c.fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << "'" << f << "' not in: " << r.output;
     return;
   }
   EXPECT_NE(first.find("error"), std::string::npos) << "first line: " << first;

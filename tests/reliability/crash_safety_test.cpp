@@ -23,10 +23,33 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> train_args(const fs::path& scene, const fs::path& run, int iters) {
-  return {"train", scene.string(), "--out", run.string(), "--init", "import", "--iters", std::to_string(iters),
-          "--downsample", "1", "--virtual-views", "3", "--control-points", "3", "--threads", "1",
-          "--seed", "3", "--cap-max", "400", "--bg", "black", "--checkpoint-every", "4",
-          "--nvs-pose-steps", "0", "--quiet"};
+  return {"train",
+          scene.string(),
+          "--out",
+          run.string(),
+          "--init",
+          "import",
+          "--iters",
+          std::to_string(iters),
+          "--downsample",
+          "1",
+          "--virtual-views",
+          "3",
+          "--control-points",
+          "3",
+          "--threads",
+          "1",
+          "--seed",
+          "3",
+          "--cap-max",
+          "400",
+          "--bg",
+          "black",
+          "--checkpoint-every",
+          "4",
+          "--nvs-pose-steps",
+          "0",
+          "--quiet"};
 }
 
 // Parses every file of RUN with the reader of its kind; returns the checkpoint's iteration (-1

@@ -25,8 +25,9 @@ std::string sfm_options_line(const std::string& output) {
 TEST(InitEntryPoints, TrainInitBuiltinReachesTheSfmWithTheUsersFlags) {
   Scratch dir;
   make_tiny_scene(dir / "scene", 4, 64, 48);
-  const std::vector<std::string> train = {"train", (dir / "scene").string(), "--init", "builtin", "--iters", "0",
-                                          "--downsample", "1", "--nvs-pose-steps", "0", "--verbose"};
+  const std::vector<std::string> train = {"train",    (dir / "scene").string(), "--init", "builtin",          "--iters",
+                                          "0",        "--downsample",           "1",      "--nvs-pose-steps", "0",
+                                          "--verbose"};
   std::vector<std::string> flagged = train;
   flagged.insert(flagged.end(), {"--out", (dir / "a").string(), "--threads", "1", "--heavy-pass", "presmooth"});
   const ChildResult r = run_prism3d(flagged, dir / "a.log");
@@ -79,8 +80,9 @@ TEST(InitEntryPoints, ViewAndTrainWithEventsInitialiseIdentically) {
   if (help.exit_code != 0) GTEST_SKIP() << "this build has no studio (`view`)";
   // The studio's trainer loads the scene (and initialises) while the frames are drawn, and the
   // run folder gets the initial model before any training step.
-  std::vector<std::string> view = {"view", scene.string(), "--out", (dir / "view").string(), "--backend", "osmesa",
-                                   "--frames", "1", "--size", "320x200"};
+  std::vector<std::string> view = {"view",      scene.string(), "--out",    (dir / "view").string(),
+                                   "--backend", "osmesa",       "--frames", "1",
+                                   "--size",    "320x200"};
   view.insert(view.end(), common.begin(), common.end());
   const ChildResult v = run_prism3d(view, dir / "view.log");
   ASSERT_EQ(v.exit_code, 0) << v.output;
@@ -89,8 +91,8 @@ TEST(InitEntryPoints, ViewAndTrainWithEventsInitialiseIdentically) {
   for (const char* f : {"cameras.bin", "images.bin", "points3D.bin"})
     EXPECT_TRUE(same_bytes(dir / "train" / "sparse" / f, dir / "view" / "sparse" / f)) << f << "\n" << v.output;
   // ... and the EDI images, not the blurry ones, are what they initialised from.
-  std::vector<std::string> blurry = {"train", scene.string(), "--out", (dir / "blurry").string(), "--quiet",
-                                     "--iters", "0", "--downsample", "1", "--nvs-pose-steps", "0"};
+  std::vector<std::string> blurry = {"train", scene.string(), "--out", (dir / "blurry").string(), "--quiet", "--iters",
+                                     "0",     "--downsample", "1",     "--nvs-pose-steps",        "0"};
   ASSERT_EQ(run_prism3d(blurry, dir / "blurry.log").exit_code, 0);
   EXPECT_FALSE(same_bytes(dir / "train" / "sparse" / "images.bin", dir / "blurry" / "sparse" / "images.bin"));
 }

@@ -160,8 +160,8 @@ class StudioWindowInput : public ::testing::Test {
 
   // Repeats `act` (a click or key that is harmless to repeat while the wanted state is absent)
   // until the last logged state satisfies `want`.
-  bool act_until(const std::function<void()>& act, const std::function<bool(const StateLine&)>& want,
-                 int tries = 4, double wait_s = 45) {
+  bool act_until(const std::function<void()>& act, const std::function<bool(const StateLine&)>& want, int tries = 4,
+                 double wait_s = 45) {
     for (int t = 0; t < tries; ++t) {
       act();
       if (poll_until(wait_s, [&] {
@@ -193,17 +193,20 @@ TEST_F(StudioWindowInput, ClicksAndKeysDriveTrainerAndScrubber) {
   ASSERT_TRUE(fs::is_directory(scene / "images")) << scene;
   log_ = dir_ / "state.log";
   fs::remove(log_);
-  view_ = spawn(env() + exe_.string() + " view " + scene.string() +
-                " --backend window --size 1000x700 --init gt-oracle --iters 1000000 --cap-max 2000 --threads 1 --state-log " +
-                log_.string() + " > " + (dir_ / "view.out").string() + " 2>&1");
+  view_ = spawn(
+      env() + exe_.string() + " view " + scene.string() +
+      " --backend window --size 1000x700 --init gt-oracle --iters 1000000 --cap-max 2000 --threads 1 --state-log " +
+      log_.string() + " > " + (dir_ / "view.out").string() + " 2>&1");
   ASSERT_GT(view_, 0);
 
   // Ready: the trainer initialised and the studio drew its controls.
-  ASSERT_TRUE(poll_until(300, [&] {
-    const Log log = read_log(log_);
-    return log.rects.count("start") && log.rects.count("pause") && log.rects.count("u_slider") &&
-           !log.states.empty() && log.states.back().state == "ready";
-  })) << "studio never showed a ready trainer; log:\n"
+  ASSERT_TRUE(poll_until(300,
+                         [&] {
+                           const Log log = read_log(log_);
+                           return log.rects.count("start") && log.rects.count("pause") && log.rects.count("u_slider") &&
+                                  !log.states.empty() && log.states.back().state == "ready";
+                         }))
+      << "studio never showed a ready trainer; log:\n"
       << std::ifstream(log_).rdbuf();
   const std::string ids = dir_ / "window.id";
   ASSERT_EQ(run("xdotool search --sync --name 'PRISM3D Studio' > " + ids), 0);

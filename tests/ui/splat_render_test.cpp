@@ -25,8 +25,8 @@ TEST_P(SplatRenderTest, MatchesCpuReferenceSplatting) {
   const io::Image gl_img = render_gaussians(g, cam, style, /*float_output=*/true);
   const io::Image ref = reference_render(g, cam, 3, style.background.cast<double>());
   const ImageDiff d = compare(gl_img, ref);
-  std::printf("[%s] GL vs CPU reference: mean %.5f, p99 %.5f, max %.5f\n", context_->description().c_str(),
-              d.mean_abs, d.p99, d.max_abs);
+  std::printf("[%s] GL vs CPU reference: mean %.5f, p99 %.5f, max %.5f\n", context_->description().c_str(), d.mean_abs,
+              d.p99, d.max_abs);
   // Back-to-front blending equals front-to-back compositing except past the T-stop (1e-4),
   // where the CPU drops at most ~1% of a pixel's colour; float vs double adds ~1e-6.
   EXPECT_LT(d.mean_abs, 1.0 / 255);
@@ -40,7 +40,8 @@ TEST_P(SplatRenderTest, DegreeZeroAndBackgroundOnly) {
   SplatStyle style;
   style.sh_degree = 0;
   style.background = Eigen::Vector3f(1, 1, 1);
-  const ImageDiff d = compare(render_gaussians(g, cam, style, true), reference_render(g, cam, 0, Eigen::Vector3d(1, 1, 1)));
+  const ImageDiff d =
+      compare(render_gaussians(g, cam, style, true), reference_render(g, cam, 0, Eigen::Vector3d(1, 1, 1)));
   EXPECT_LT(d.mean_abs, 1.0 / 255);
   // Everything behind the camera: the picture is the background.
   for (size_t i = 0; i < g.size(); ++i) g.means[3 * i + 2] = -g.means[3 * i + 2];
@@ -48,8 +49,8 @@ TEST_P(SplatRenderTest, DegreeZeroAndBackgroundOnly) {
   for (float v : empty.data) ASSERT_FLOAT_EQ(v, 1.0f);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, SplatRenderTest,
-                         ::testing::Values(app::Backend::kEgl, app::Backend::kOsmesa), backend_name);
+INSTANTIATE_TEST_SUITE_P(Backends, SplatRenderTest, ::testing::Values(app::Backend::kEgl, app::Backend::kOsmesa),
+                         backend_name);
 
 TEST(DepthSort, RadixAndComparisonSortAgree) {
   const auto g = make_scene(5000, 11);
@@ -65,7 +66,8 @@ TEST(DepthSort, RadixAndComparisonSortAgree) {
   ASSERT_LT(a.size(), g.size());
   float prev = 1e30f;
   for (auto i : a) {
-    const float z = in.view_row_z.dot(Eigen::Vector3f(g.means[3 * i], g.means[3 * i + 1], g.means[3 * i + 2])) + in.view_t_z;
+    const float z =
+        in.view_row_z.dot(Eigen::Vector3f(g.means[3 * i], g.means[3 * i + 1], g.means[3 * i + 2])) + in.view_t_z;
     ASSERT_GE(z, in.near_plane);
     ASSERT_LE(z, prev);
     prev = z;
@@ -85,7 +87,7 @@ TEST(DepthSort, MillionGaussiansBackToFront) {
   const auto order = sort_back_to_front(in);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("radix depth sort of %zu Gaussians: %.1f ms\n", in.count, ms);
-  ASSERT_EQ(order.size(), in.count);  // all in front of the near plane
+  ASSERT_EQ(order.size(), in.count);                                         // all in front of the near plane
   auto z = [&](size_t k) { return means[3 * order[k] + 2] + in.view_t_z; };  // the sort key, in float
   for (size_t i = 1; i < order.size(); ++i) ASSERT_GE(z(i - 1), z(i));
 }

@@ -100,11 +100,22 @@ inline io::Image reference_render(const render::Gaussians& g, const render::Came
     sp.o = 1.0 / (1.0 + std::exp(-double(g.opacity_logits[i])));
     const Eigen::Vector3d d = (mu - cam.center()).normalized();
     const double x = d.x(), y = d.y(), zz_ = d.z(), xx = x * x, yy = y * y, zz = zz_ * zz_;
-    const double Y[16] = {C0, -C1 * y, C1 * zz_, -C1 * x, C2[0] * x * y, C2[1] * y * zz_,
-                          C2[2] * (2 * zz - xx - yy), C2[3] * x * zz_, C2[4] * (xx - yy),
-                          C3[0] * y * (3 * xx - yy), C3[1] * x * y * zz_, C3[2] * y * (4 * zz - xx - yy),
-                          C3[3] * zz_ * (2 * zz - 3 * xx - 3 * yy), C3[4] * x * (4 * zz - xx - yy),
-                          C3[5] * zz_ * (xx - yy), C3[6] * x * (xx - 3 * yy)};
+    const double Y[16] = {C0,
+                          -C1 * y,
+                          C1 * zz_,
+                          -C1 * x,
+                          C2[0] * x * y,
+                          C2[1] * y * zz_,
+                          C2[2] * (2 * zz - xx - yy),
+                          C2[3] * x * zz_,
+                          C2[4] * (xx - yy),
+                          C3[0] * y * (3 * xx - yy),
+                          C3[1] * x * y * zz_,
+                          C3[2] * y * (4 * zz - xx - yy),
+                          C3[3] * zz_ * (2 * zz - 3 * xx - 3 * yy),
+                          C3[4] * x * (4 * zz - xx - yy),
+                          C3[5] * zz_ * (xx - yy),
+                          C3[6] * x * (xx - 3 * yy)};
     const int nc = (sh_degree + 1) * (sh_degree + 1);
     for (int ch = 0; ch < 3; ++ch) {
       double v = Y[0] * g.sh0[3 * i + ch];

@@ -22,16 +22,10 @@ class Program {
   void set(const char* name, float v) { glUniform1f(location(name), v); }
   void set(const char* name, const Eigen::Vector2f& v) { glUniform2f(location(name), v.x(), v.y()); }
   void set(const char* name, const Eigen::Vector3f& v) { glUniform3f(location(name), v.x(), v.y(), v.z()); }
-  void set(const char* name, const Eigen::Vector4f& v) {
-    glUniform4f(location(name), v.x(), v.y(), v.z(), v.w());
-  }
+  void set(const char* name, const Eigen::Vector4f& v) { glUniform4f(location(name), v.x(), v.y(), v.z(), v.w()); }
   // Eigen is column-major like GLSL, so no transpose.
-  void set(const char* name, const Eigen::Matrix3f& m) {
-    glUniformMatrix3fv(location(name), 1, GL_FALSE, m.data());
-  }
-  void set(const char* name, const Eigen::Matrix4f& m) {
-    glUniformMatrix4fv(location(name), 1, GL_FALSE, m.data());
-  }
+  void set(const char* name, const Eigen::Matrix3f& m) { glUniformMatrix3fv(location(name), 1, GL_FALSE, m.data()); }
+  void set(const char* name, const Eigen::Matrix4f& m) { glUniformMatrix4fv(location(name), 1, GL_FALSE, m.data()); }
 
  private:
   ProgramHandle id_;

@@ -12,8 +12,7 @@ void ImageTexture::upload(const io::Image& image) {
   std::vector<unsigned char> rgba(static_cast<size_t>(width_) * height_ * 4);
   for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) {
     for (int c = 0; c < 3; ++c)
-      rgba[i * 4 + c] =
-          static_cast<unsigned char>(std::clamp(image.data[i * 3 + c], 0.0f, 1.0f) * 255.0f + 0.5f);
+      rgba[i * 4 + c] = static_cast<unsigned char>(std::clamp(image.data[i * 3 + c], 0.0f, 1.0f) * 255.0f + 0.5f);
     rgba[i * 4 + 3] = 255;
   }
   glBindTexture(GL_TEXTURE_2D, tex_.id());

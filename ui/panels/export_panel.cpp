@@ -40,8 +40,9 @@ void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport
   if (ImGui::Button("Export deblurred images")) {
     try {
       const int n = export_deblurred(snap, state.crop, state.deblurred_dir);
-      state.status = "wrote " + std::to_string(n) + " mid-exposure renders (iteration " + std::to_string(snap.iteration) +
-                     (state.crop.enabled ? ", cropped" : "") + ") to " + state.deblurred_dir;
+      state.status = "wrote " + std::to_string(n) + " mid-exposure renders (iteration " +
+                     std::to_string(snap.iteration) + (state.crop.enabled ? ", cropped" : "") + ") to " +
+                     state.deblurred_dir;
     } catch (const std::exception& e) {
       state.status = e.what();
     }
@@ -52,7 +53,8 @@ void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport
   if (ImGui::Button("Export trajectories")) {
     try {
       io::write_file_atomic(state.tum_path, trajectories_tum(snap));
-      state.status = "wrote " + std::to_string(snap.trajectories.size()) + " exposure trajectories to " + state.tum_path;
+      state.status =
+          "wrote " + std::to_string(snap.trajectories.size()) + " exposure trajectories to " + state.tum_path;
     } catch (const std::exception& e) {
       state.status = e.what();
     }

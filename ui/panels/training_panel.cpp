@@ -42,7 +42,8 @@ void draw_settings(SceneSource& source, const train::Snapshot& snap) {
 
 void draw_training_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state) {
   ImGui::Text("state: %s", source.trainable() ? train::to_string(snap.state) : "static scene (no trainer)");
-  if (snap.state == train::TrainerState::kError) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", snap.error_message.c_str());
+  if (snap.state == train::TrainerState::kError)
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", snap.error_message.c_str());
   if (source.trainable()) {
     const bool paused = snap.state == train::TrainerState::kPaused;
     ImGui::BeginDisabled(!source.can_start() && !paused);
@@ -63,7 +64,8 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
   }
   const float frac = snap.total_iterations > 0 ? float(snap.iteration) / float(snap.total_iterations) : 0.0f;
   char overlay[96];
-  std::snprintf(overlay, sizeof overlay, "%d / %d  ETA %.0f s", snap.iteration, snap.total_iterations, snap.eta_seconds);
+  std::snprintf(overlay, sizeof overlay, "%d / %d  ETA %.0f s", snap.iteration, snap.total_iterations,
+                snap.eta_seconds);
   ImGui::ProgressBar(frac, ImVec2(-1, 0), overlay);
   const size_t n_g = snap.gaussians ? snap.gaussians->size() : 0;
   ImGui::Text("Gaussians: %zu   SH degree: %d", n_g, snap.sh_degree);

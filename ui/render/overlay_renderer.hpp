@@ -15,16 +15,19 @@ struct OverlayVertex {
 };
 
 struct OverlayBatch {
-  std::vector<OverlayVertex> lines;   // pairs
+  std::vector<OverlayVertex> lines;  // pairs
   std::vector<OverlayVertex> points;
   std::vector<OverlayVertex> big_points;  // knots
 
   void line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector4f& c);
   void point(const Eigen::Vector3d& p, const Eigen::Vector4f& c, bool big = false);
   // A pyramid from the camera centre to the image corners at `depth` (world units).
-  void frustum(const Eigen::Matrix4d& T_wc, const render::Camera& intrinsics, double depth,
-               const Eigen::Vector4f& c);
-  void clear() { lines.clear(); points.clear(); big_points.clear(); }
+  void frustum(const Eigen::Matrix4d& T_wc, const render::Camera& intrinsics, double depth, const Eigen::Vector4f& c);
+  void clear() {
+    lines.clear();
+    points.clear();
+    big_points.clear();
+  }
 };
 
 class OverlayRenderer {

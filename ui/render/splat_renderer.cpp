@@ -55,24 +55,25 @@ void SplatRenderer::upload(const render::Gaussians& g) {
     q = qn > 0 ? Eigen::Vector4d(q / qn) : Eigen::Vector4d(1, 0, 0, 0);
     const double w = q[0], x = q[1], y = q[2], z = q[3];
     Eigen::Matrix3d R;
-    R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+    R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), 2 * (x * y + w * z),
+        1 - 2 * (x * x + z * z), 2 * (y * z - w * x), 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
     const Eigen::Vector3d s(std::exp(g.log_scales[3 * i]), std::exp(g.log_scales[3 * i + 1]),
                             std::exp(g.log_scales[3 * i + 2]));
     const Eigen::Matrix3d M = R * s.asDiagonal();
     const Eigen::Matrix3d S = M * M.transpose();
-    d[4] = float(S(0, 0)); d[5] = float(S(0, 1)); d[6] = float(S(0, 2)); d[7] = float(S(1, 1));
-    d[8] = float(S(1, 2)); d[9] = float(S(2, 2));
+    d[4] = float(S(0, 0));
+    d[5] = float(S(0, 1));
+    d[6] = float(S(0, 2));
+    d[7] = float(S(1, 1));
+    d[8] = float(S(1, 2));
+    d[9] = float(S(2, 2));
     float* sh = d + 12;
     for (int c = 0; c < 3; ++c) sh[c] = g.sh0[3 * i + c];
-    if (has_rest)
-      std::copy_n(g.sh_rest.data() + i * render::kShRestCoeffs * 3, render::kShRestCoeffs * 3, sh + 3);
+    if (has_rest) std::copy_n(g.sh_rest.data() + i * render::kShRestCoeffs * 3, render::kShRestCoeffs * 3, sh + 3);
   }
   glBindTexture(GL_TEXTURE_2D, data_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, tex_width_, static_cast<GLsizei>(rows), 0, GL_RGBA,
-               GL_FLOAT, data.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, tex_width_, static_cast<GLsizei>(rows), 0, GL_RGBA, GL_FLOAT, data.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 }
@@ -99,19 +100,18 @@ void SplatRenderer::sort_if_needed(const render::Camera& cam, float near_plane) 
       return in.view_row_z.dot(Eigen::Vector3f(m[0], m[1], m[2])) + in.view_t_z;
     };
     const size_t n = order_.size();
-    depth_range_ = Eigen::Vector2f(depth_of(order_[n - 1 - (n - 1) * 2 / 100]),
-                                   depth_of(order_[(n - 1) * 2 / 100]));
+    depth_range_ = Eigen::Vector2f(depth_of(order_[n - 1 - (n - 1) * 2 / 100]), depth_of(order_[(n - 1) * 2 / 100]));
   }
   glBindBuffer(GL_ARRAY_BUFFER, index_buffer_.id());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(order_.size() * sizeof(std::uint32_t)),
-               order_.data(), GL_DYNAMIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(order_.size() * sizeof(std::uint32_t)), order_.data(),
+               GL_DYNAMIC_DRAW);
   sorted_R_ = cam.R;
   sorted_t_ = cam.t;
   order_dirty_ = false;
 }
 
-void SplatRenderer::render(const render::Camera& cam, const SplatStyle& style,
-                           gl::Framebuffer& accum, gl::Framebuffer& display) {
+void SplatRenderer::render(const render::Camera& cam, const SplatStyle& style, gl::Framebuffer& accum,
+                           gl::Framebuffer& display) {
   gl::FramebufferScope keep;
   accum.resize(cam.width, cam.height);
   display.resize(cam.width, cam.height);

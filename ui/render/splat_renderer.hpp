@@ -41,8 +41,7 @@ class SplatRenderer {
 
   // Renders the view into `display` (RGBA8, colour composited over the background); `accum`
   // is the RGBA32F working target (premultiplied sum, alpha = 1 - T). Both are resized to cam.
-  void render(const render::Camera& cam, const SplatStyle& style, gl::Framebuffer& accum,
-              gl::Framebuffer& display);
+  void render(const render::Camera& cam, const SplatStyle& style, gl::Framebuffer& accum, gl::Framebuffer& display);
 
  private:
   void sort_if_needed(const render::Camera& cam, float near_plane);

@@ -13,7 +13,6 @@
 
 namespace prism3d::ui {
 
-
 class SceneSource {
  public:
   virtual ~SceneSource() = default;

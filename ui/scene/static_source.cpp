@@ -16,7 +16,6 @@
 namespace prism3d::ui {
 namespace fs = std::filesystem;
 
-
 namespace {
 
 class StaticSource final : public SceneSource {
@@ -95,8 +94,9 @@ render::Camera pinhole_from(const math::CameraIntrinsics& c) {
   cam.width = static_cast<int>(c.width);
   cam.height = static_cast<int>(c.height);
   const auto& p = c.params;
-  const bool single_focal = c.model == math::CameraModel::kSimplePinhole || c.model == math::CameraModel::kSimpleRadial ||
-                            c.model == math::CameraModel::kRadial || c.model == math::CameraModel::kSimpleRadialFisheye ||
+  const bool single_focal = c.model == math::CameraModel::kSimplePinhole ||
+                            c.model == math::CameraModel::kSimpleRadial || c.model == math::CameraModel::kRadial ||
+                            c.model == math::CameraModel::kSimpleRadialFisheye ||
                             c.model == math::CameraModel::kRadialFisheye;
   if (single_focal && p.size() >= 3) {
     cam.fx = cam.fy = p[0];
@@ -151,8 +151,7 @@ std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degr
 std::shared_ptr<SceneSource> open_static_source(const fs::path& path) {
   if (fs::is_directory(path)) {
     const fs::path ply = path / "point_cloud.ply";
-    if (!fs::exists(ply))
-      throw Error(path.string() + ": not a run folder (no point_cloud.ply) and not a PLY file");
+    if (!fs::exists(ply)) throw Error(path.string() + ": not a run folder (no point_cloud.ply) and not a PLY file");
     io::PlyGaussians pg = io::read_gaussian_ply(ply);
     std::vector<train::ImageTrajectory> trajectories;
     if (fs::exists(path / "trajectories.tum")) trajectories = read_tum_trajectories(path / "trajectories.tum");

@@ -55,8 +55,7 @@ io::Image heatmap(const io::Image& a, const io::Image& b, double& mean) {
 
 }  // namespace
 
-StripImages compute_strip(const train::Snapshot& snap, int image, float u, const fs::path& scene_dir,
-                          int max_width) {
+StripImages compute_strip(const train::Snapshot& snap, int image, float u, const fs::path& scene_dir, int max_width) {
   StripImages out;
   if (image < 0 || image >= int(snap.trajectories.size()) || !snap.gaussians) return out;
   const auto& tr = snap.trajectories[image];
@@ -125,8 +124,8 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
   if (state.playing) state.u = std::fmod(state.u + 0.25f * ImGui::GetIO().DeltaTime, 1.0f);
 
   const double now = ImGui::GetTime();
-  const bool changed = cached_image_ != state.selected_image || cached_u_ != state.u ||
-                       cached_version_ != snap.gaussians_version;
+  const bool changed =
+      cached_image_ != state.selected_image || cached_u_ != state.u || cached_version_ != snap.gaussians_version;
   // On demand, never more than twice a second: the CPU renders n+1 views.
   if (refresh || (changed && auto_refresh_ && now - last_compute_time_ > 0.5) || cached_image_ == -2) {
     const StripImages s = compute_strip(snap, state.selected_image, state.u, scene_dir, 200);

@@ -19,8 +19,8 @@ struct StripImages {
 };
 
 // Renders the images of trajectory `image` of snap at exposure time u, at most max_width wide.
-StripImages compute_strip(const train::Snapshot& snap, int image, float u,
-                          const std::filesystem::path& scene_dir, int max_width);
+StripImages compute_strip(const train::Snapshot& snap, int image, float u, const std::filesystem::path& scene_dir,
+                          int max_width);
 
 class ExposureStrip {
  public:

@@ -22,8 +22,8 @@ const Eigen::Vector4f kKnotColor(1.0f, 0.3f, 0.3f, 1.0f);
 const Eigen::Vector4f kGtColor(0.3f, 0.6f, 1.0f, 1.0f);
 
 bool inside(const CropBox& b, const float* m) {
-  return m[0] >= b.min.x() && m[1] >= b.min.y() && m[2] >= b.min.z() && m[0] <= b.max.x() &&
-         m[1] <= b.max.y() && m[2] <= b.max.z();
+  return m[0] >= b.min.x() && m[1] >= b.min.y() && m[2] >= b.min.z() && m[0] <= b.max.x() && m[1] <= b.max.y() &&
+         m[2] <= b.max.z();
 }
 
 }  // namespace
@@ -62,8 +62,7 @@ void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
   splats_.set_visibility(std::move(vis));
 }
 
-render::Camera Viewport::current_camera(const train::Snapshot& snap, const StudioState& state, int w,
-                                        int h) const {
+render::Camera Viewport::current_camera(const train::Snapshot& snap, const StudioState& state, int w, int h) const {
   const bool valid = state.selected_image >= 0 && state.selected_image < int(snap.trajectories.size());
   if (state.look_through && valid) {
     const auto& traj = snap.trajectories[state.selected_image];
@@ -76,7 +75,8 @@ void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& sta
   overlay_.clear();
   if (state.show_points)
     for (size_t i = 0; i < snap.sfm_points.size(); ++i) {
-      const auto& c = i < snap.sfm_colors.size() ? snap.sfm_colors[i] : Eigen::Matrix<unsigned char, 3, 1>(200, 200, 200);
+      const auto& c =
+          i < snap.sfm_colors.size() ? snap.sfm_colors[i] : Eigen::Matrix<unsigned char, 3, 1>(200, 200, 200);
       overlay_.point(snap.sfm_points[i].cast<double>(), Eigen::Vector4f(c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1));
     }
   const double size = 0.04 * nav_.scale();
@@ -133,8 +133,10 @@ GLuint Viewport::render(const train::Snapshot& snap, const StudioState& state, i
     // and upward in small steps, so it does not oscillate.
     smoothed_ms_ = smoothed_ms_ <= 0 ? last_render_ms_ : 0.75 * smoothed_ms_ + 0.25 * last_render_ms_;
     const double over = smoothed_ms_ / adaptive_budget_ms_;
-    if (over > 1.2) scale_ *= std::clamp(std::sqrt(1.0 / over), 0.6, 0.95);
-    else if (over < 0.5) scale_ *= 1.08;
+    if (over > 1.2)
+      scale_ *= std::clamp(std::sqrt(1.0 / over), 0.6, 0.95);
+    else if (over < 0.5)
+      scale_ *= 1.08;
     scale_ = std::clamp(scale_, 0.25, 1.0);
   }
   return display_.texture();
@@ -179,7 +181,8 @@ void Viewport::draw_widget(const train::Snapshot& snap, StudioState& state) {
   // GL textures start at the bottom row; a reduced-resolution render is shown stretched.
   const float shown_w = scale_ < 1.0 ? std::max(avail.x, 8.0f) : float(display_.width());
   const float shown_h = scale_ < 1.0 ? std::max(avail.y, 8.0f) : float(display_.height());
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(shown_w, shown_h), ImVec2(0, 1), ImVec2(1, 0));
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(shown_w, shown_h), ImVec2(0, 1),
+               ImVec2(1, 0));
   remember_item_rect(state, "viewport");
   ImGuiIO& io = ImGui::GetIO();
   const ImVec2 origin = ImGui::GetItemRectMin();
@@ -191,9 +194,10 @@ void Viewport::draw_widget(const train::Snapshot& snap, StudioState& state) {
   }
   if (box_active_) {
     const Eigen::Vector2f to = mouse.cwiseMax(Eigen::Vector2f::Zero()).cwiseMin(Eigen::Vector2f(shown_w, shown_h));
-    ImGui::GetWindowDrawList()->AddRect(ImVec2(origin.x + std::min(box_from_.x(), to.x()), origin.y + std::min(box_from_.y(), to.y())),
-                                        ImVec2(origin.x + std::max(box_from_.x(), to.x()), origin.y + std::max(box_from_.y(), to.y())),
-                                        IM_COL32(255, 200, 40, 255), 0.0f, 0, 1.5f);
+    ImGui::GetWindowDrawList()->AddRect(
+        ImVec2(origin.x + std::min(box_from_.x(), to.x()), origin.y + std::min(box_from_.y(), to.y())),
+        ImVec2(origin.x + std::max(box_from_.x(), to.x()), origin.y + std::max(box_from_.y(), to.y())),
+        IM_COL32(255, 200, 40, 255), 0.0f, 0, 1.5f);
     if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       box_active_ = false;
       if (snap.gaussians) finish_box_select(snap, state, box_from_, to, shown_w, shown_h, io.KeyCtrl);

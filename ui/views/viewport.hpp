@@ -62,7 +62,7 @@ class Viewport {
   double adaptive_budget_ms_ = 0;
   double scale_ = 1.0, smoothed_ms_ = 0;
   int requested_w_ = 8, requested_h_ = 8;  // widget size of the last render() (before scaling)
-  bool box_active_ = false;  // a Shift-drag box selection is in progress
+  bool box_active_ = false;                // a Shift-drag box selection is in progress
   Eigen::Vector2f box_from_ = Eigen::Vector2f::Zero();
 };
 

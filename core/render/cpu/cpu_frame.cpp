@@ -20,8 +20,8 @@ namespace {
 // Stable LSD radix sort of ids by a positive float key (bit patterns sort like the values).
 // The keys travel with the ids (key << 32 | id), so every pass streams instead of looking the
 // key up at random.
-void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint64_t>& a,
-                       std::vector<uint64_t>& b, const std::vector<uint32_t>& key_of_id) {
+void radix_sort_by_key(std::vector<uint32_t>& ids, std::vector<uint64_t>& a, std::vector<uint64_t>& b,
+                       const std::vector<uint32_t>& key_of_id) {
   a.resize(ids.size()), b.resize(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) a[k] = uint64_t(key_of_id[ids[k]]) << 32 | ids[k];
   constexpr int kBits = 11, kBuckets = 1 << kBits;
@@ -39,8 +39,8 @@ using TileSpan = CpuFrame::TileSpan;
 
 }  // namespace
 
-void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt, int threads,
-                 bool avx512, CpuFrame& f) {
+void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt, int threads, bool avx512,
+                 CpuFrame& f) {
   const std::size_t n = g.size();
   f.camera = cam;
   f.options = opt;
@@ -81,8 +81,10 @@ void build_frame(const Gaussians& g, const Camera& cam, const RenderOptions& opt
     const std::size_t i0 = blk * kProjectLanes;
     const int count = int(std::min<std::size_t>(kProjectLanes, n - i0));
     ProjectLanes pl;
-    if (avx512) project_block_avx512(pin, i0, count, pl);
-    else project_block_avx2(pin, i0, count, pl);
+    if (avx512)
+      project_block_avx512(pin, i0, count, pl);
+    else
+      project_block_avx2(pin, i0, count, pl);
     {  // What backward reads (projection_backward's inputs), as whole lane rows.
       BackwardSaved& sv = f.saved[blk];
       auto row = [](float* dst, const float* src) { std::memcpy(dst, src, sizeof(float) * kProjectLanes); };

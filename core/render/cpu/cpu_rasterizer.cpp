@@ -66,8 +66,8 @@ void check_inputs(const Gaussians& g, const Camera& cam, const RenderOptions& op
   if (opt.sh_degree < 0 || opt.sh_degree > 3) throw Error("render: sh_degree must be 0..3");
   if (cam.width <= 0 || cam.height <= 0) throw Error("render: camera has no pixels");
   const std::size_t n = g.size();
-  if (g.means.size() != 3 * n || g.quats.size() != 4 * n || g.log_scales.size() != 3 * n ||
-      g.sh0.size() != 3 * n || g.sh_rest.size() != std::size_t(kShRestCoeffs) * 3 * n)
+  if (g.means.size() != 3 * n || g.quats.size() != 4 * n || g.log_scales.size() != 3 * n || g.sh0.size() != 3 * n ||
+      g.sh_rest.size() != std::size_t(kShRestCoeffs) * 3 * n)
     throw Error("render: Gaussian arrays have inconsistent sizes");
 }
 
@@ -91,14 +91,15 @@ void rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512, Render& ou
   out.width = w, out.height = h;
   out.color.resize(3 * np), out.alpha.resize(np), out.depth.resize(np);
   f->t_final.resize(np), f->n_contrib.resize(np);
-  cpu::TileImages img{w, out.color.data(), out.alpha.data(), out.depth.data(), f->t_final.data(),
-                      f->n_contrib.data()};
+  cpu::TileImages img{w, out.color.data(), out.alpha.data(), out.depth.data(), f->t_final.data(), f->n_contrib.data()};
   const int n_tiles = f->tiles_x * f->tiles_y;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int t = 0; t < n_tiles; ++t) {
     const cpu::TileJob job = tile_job(*f, t);
-    if (avx512) cpu::forward_tile_avx512(job, img);
-    else cpu::forward_tile_avx2(job, img);
+    if (avx512)
+      cpu::forward_tile_avx512(job, img);
+    else
+      cpu::forward_tile_avx2(job, img);
   }
   out.state = std::move(f);
 }
@@ -149,9 +150,8 @@ void CpuRasterizer::forward_batch_into(const Gaussians& g, std::span<const Camer
   }
 }
 
-BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
-                                       const RenderOptions& opt, const Render& fwd,
-                                       const RenderGradIn& gin, GaussianGrads& grads,
+BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
+                                       const Render& fwd, const RenderGradIn& gin, GaussianGrads& grads,
                                        ScreenStats* stats) {
   const auto* f = dynamic_cast<const CpuFrame*>(fwd.state.get());
   if (!f) throw Error("render: backward needs the state of a CpuRasterizer forward");
@@ -164,7 +164,10 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
   std::vector<float>& slots = slots_;
   std::vector<double>& tile_bg = tile_bg_;
   // The kernels only read the images through these pointers.
-  cpu::TileImages img{w, nullptr, nullptr, const_cast<float*>(fwd.depth.data()),
+  cpu::TileImages img{w,
+                      nullptr,
+                      nullptr,
+                      const_cast<float*>(fwd.depth.data()),
                       const_cast<float*>(f->t_final.data()),
                       const_cast<int32_t*>(f->n_contrib.data())};
   const cpu::TileGradIn tgin{gin.d_color, gin.d_alpha, gin.d_depth, fwd.depth.data()};
@@ -173,8 +176,10 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
     const cpu::TileJob job = tile_job(*f, t);
     // Each Gaussian's slots are written next to each other, so the reduction below streams.
     cpu::TileGradOut out{slots.data(), f->list_to_g.data() + f->tile_offsets[t], {}};
-    if (avx512_) cpu::backward_tile_avx512(job, img, tgin, out);
-    else cpu::backward_tile_avx2(job, img, tgin, out);
+    if (avx512_)
+      cpu::backward_tile_avx512(job, img, tgin, out);
+    else
+      cpu::backward_tile_avx2(job, img, tgin, out);
     for (int ch = 0; ch < 3; ++ch) tile_bg[3 * t + ch] = out.d_bg[ch];
   }
 
@@ -200,8 +205,7 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
   const bool avx512 = avx512_;
   constexpr std::size_t kBlock = 1024;  // a multiple of kProjectLanes
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
-  std::vector<Eigen::Matrix<double, 6, 1>> block_pose(n_blocks,
-                                                      Eigen::Matrix<double, 6, 1>::Zero());
+  std::vector<Eigen::Matrix<double, 6, 1>> block_pose(n_blocks, Eigen::Matrix<double, 6, 1>::Zero());
   // Per 16 consecutive Gaussians: sum each one's slots, gather its parameters into SIMD lanes,
   // run the lane-parallel projection backward on what forward saved, scatter the gradients.
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
@@ -246,8 +250,10 @@ BackwardResult CpuRasterizer::backward(const Gaussians& g, const Camera& cam,
       }
       if (!active) continue;
       const cpu::BackwardSaved& sv = f->saved[i0 / cpu::kProjectLanes];
-      if (avx512) cpu::project_backward_block_avx512(pu, sv, lanes);
-      else cpu::project_backward_block_avx2(pu, sv, lanes);
+      if (avx512)
+        cpu::project_backward_block_avx512(pu, sv, lanes);
+      else
+        cpu::project_backward_block_avx2(pu, sv, lanes);
       for (uint32_t bits = active; bits != 0; bits &= bits - 1) {
         const int l = __builtin_ctz(bits);
         const std::size_t i = i0 + std::size_t(l);

@@ -21,9 +21,8 @@ class CpuRasterizer final : public Rasterizer {
                                     const RenderOptions& opt) override;
   void forward_batch_into(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt,
                           std::vector<Render>& out) override;
-  BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
-                          const Render& fwd, const RenderGradIn& grad_in, GaussianGrads& grads,
-                          ScreenStats* stats = nullptr) override;
+  BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt, const Render& fwd,
+                          const RenderGradIn& grad_in, GaussianGrads& grads, ScreenStats* stats = nullptr) override;
 
   std::string kernels() const override { return avx512_ ? "avx512" : "avx2"; }
 

@@ -140,10 +140,12 @@ void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved
   // World covariance gradient Gw = R^T Gc R, then gM = (Gw + Gw^T) rot diag(scale).
   F T1[3][3];  // Gc R
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) T1[r][k] = V::fmadd(Gc[r][0], R(0, k), V::fmadd(Gc[r][1], R(1, k), V::mul(Gc[r][2], R(2, k))));
+    for (int k = 0; k < 3; ++k)
+      T1[r][k] = V::fmadd(Gc[r][0], R(0, k), V::fmadd(Gc[r][1], R(1, k), V::mul(Gc[r][2], R(2, k))));
   F Gw[3][3];
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) Gw[r][k] = V::fmadd(R(0, r), T1[0][k], V::fmadd(R(1, r), T1[1][k], V::mul(R(2, r), T1[2][k])));
+    for (int k = 0; k < 3; ++k)
+      Gw[r][k] = V::fmadd(R(0, r), T1[0][k], V::fmadd(R(1, r), T1[1][k], V::mul(R(2, r), T1[2][k])));
   F sc3[3], rot[3][3];
   for (int k = 0; k < 3; ++k) sc3[k] = ld(sv.scale[k]);
   for (int r = 0; r < 3; ++r)
@@ -167,17 +169,19 @@ void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved
   qw = V::mul(qw, iqn), qx = V::mul(qx, iqn), qy = V::mul(qy, iqn), qz = V::mul(qz, iqn);
   const F m2 = c(-2);
   F vq[4];
-  vq[0] = V::mul(two, V::fmadd(qx, V::sub(G[2][1], G[1][2]), V::fmadd(qy, V::sub(G[0][2], G[2][0]),
-                                                                     V::mul(qz, V::sub(G[1][0], G[0][1])))));
+  vq[0] = V::mul(two, V::fmadd(qx, V::sub(G[2][1], G[1][2]),
+                               V::fmadd(qy, V::sub(G[0][2], G[2][0]), V::mul(qz, V::sub(G[1][0], G[0][1])))));
   vq[1] = V::mul(two, V::fmadd(V::mul(m2, qx), V::add(G[1][1], G[2][2]),
                                V::fmadd(qy, V::add(G[1][0], G[0][1]),
                                         V::fmadd(qz, V::add(G[2][0], G[0][2]), V::mul(qw, V::sub(G[2][1], G[1][2]))))));
   vq[2] = V::mul(two, V::fmadd(qx, V::add(G[1][0], G[0][1]),
                                V::fmadd(V::mul(m2, qy), V::add(G[0][0], G[2][2]),
                                         V::fmadd(qz, V::add(G[2][1], G[1][2]), V::mul(qw, V::sub(G[0][2], G[2][0]))))));
-  vq[3] = V::mul(two, V::fmadd(qx, V::add(G[2][0], G[0][2]),
-                               V::fmadd(qy, V::add(G[2][1], G[1][2]),
-                                        V::fmadd(V::mul(m2, qz), V::add(G[0][0], G[1][1]), V::mul(qw, V::sub(G[1][0], G[0][1]))))));
+  vq[3] = V::mul(
+      two,
+      V::fmadd(qx, V::add(G[2][0], G[0][2]),
+               V::fmadd(qy, V::add(G[2][1], G[1][2]),
+                        V::fmadd(V::mul(m2, qz), V::add(G[0][0], G[1][1]), V::mul(qw, V::sub(G[1][0], G[0][1]))))));
   const F qh[4] = {qw, qx, qy, qz};
   const F vdot = V::fmadd(vq[0], qh[0], V::fmadd(vq[1], qh[1], V::fmadd(vq[2], qh[2], V::mul(vq[3], qh[3]))));
   for (int k = 0; k < 4; ++k) st(b.g_quat[k], V::mul(V::fnmadd(vdot, qh[k], vq[k]), iqn));
@@ -186,8 +190,12 @@ void project_backward_lanes(const ProjectBackwardUniform& u, const BackwardSaved
 
   // Pose: rho = gp + R gdir; phi = p x gp + vee(B - B^T), B = Gc Sc - Sc Gc. Inactive lanes
   // (garbage inputs) are masked out of the sum.
-  auto X = [&](int r, int k) { return V::fmadd(Gc[r][0], S[0][k], V::fmadd(Gc[r][1], S[1][k], V::mul(Gc[r][2], S[2][k]))); };
-  auto Y = [&](int r, int k) { return V::fmadd(S[r][0], Gc[0][k], V::fmadd(S[r][1], Gc[1][k], V::mul(S[r][2], Gc[2][k]))); };
+  auto X = [&](int r, int k) {
+    return V::fmadd(Gc[r][0], S[0][k], V::fmadd(Gc[r][1], S[1][k], V::mul(Gc[r][2], S[2][k])));
+  };
+  auto Y = [&](int r, int k) {
+    return V::fmadd(S[r][0], Gc[0][k], V::fmadd(S[r][1], Gc[1][k], V::mul(S[r][2], Gc[2][k])));
+  };
   auto Bm = [&](int r, int k) { return V::sub(X(r, k), Y(r, k)); };
   F pose[6];
   for (int r = 0; r < 3; ++r)

@@ -56,9 +56,11 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
   F rc[9];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      rc[3 * r + c] = V::mul(V::fmadd(R(r, 0), rot[c], V::fmadd(R(r, 1), rot[3 + c], V::mul(R(r, 2), rot[6 + c]))), sc[c]);
+      rc[3 * r + c] =
+          V::mul(V::fmadd(R(r, 0), rot[c], V::fmadd(R(r, 1), rot[3 + c], V::mul(R(r, 2), rot[6 + c]))), sc[c]);
   auto dot3 = [&](int r0, int r1) {
-    return V::fmadd(rc[3 * r0], rc[3 * r1], V::fmadd(rc[3 * r0 + 1], rc[3 * r1 + 1], V::mul(rc[3 * r0 + 2], rc[3 * r1 + 2])));
+    return V::fmadd(rc[3 * r0], rc[3 * r1],
+                    V::fmadd(rc[3 * r0 + 1], rc[3 * r1 + 1], V::mul(rc[3 * r0 + 2], rc[3 * r1 + 2])));
   };
   const F cxx = dot3(0, 0), cxy = dot3(0, 1), cxz = dot3(0, 2), cyy = dot3(1, 1), cyz = dot3(1, 2), czz = dot3(2, 2);
 
@@ -110,7 +112,8 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
   const int n_coeffs = (in.sh_degree + 1) * (in.sh_degree + 1);
   if (n_coeffs > 1) {
     F basis[16];
-    basis[1] = V::mul(V::set1(-sh_c(splat::kC1)), y), basis[2] = V::mul(V::set1(sh_c(splat::kC1)), z), basis[3] = V::mul(V::set1(-sh_c(splat::kC1)), x);
+    basis[1] = V::mul(V::set1(-sh_c(splat::kC1)), y), basis[2] = V::mul(V::set1(sh_c(splat::kC1)), z),
+    basis[3] = V::mul(V::set1(-sh_c(splat::kC1)), x);
     if (in.sh_degree >= 2) {
       const F xx = V::mul(x, x), yy = V::mul(y, y), zz = V::mul(z, z);
       const F xy = V::mul(x, y), yzv = V::mul(y, z), xzv = V::mul(x, z);
@@ -141,8 +144,7 @@ void project_lanes(const ProjectIn& in, std::size_t i0, int count, int lane0, Pr
       for (int k = 0; k < n_rest; ++k) shr[k][l] = row[k];
     }
     for (int k = 1; k < n_coeffs; ++k)
-      for (int ch = 0; ch < 3; ++ch)
-        col[ch] = V::fmadd(V::load(shr[3 * (k - 1) + ch]), basis[k], col[ch]);
+      for (int ch = 0; ch < 3; ++ch) col[ch] = V::fmadd(V::load(shr[3 * (k - 1) + ch]), basis[k], col[ch]);
   }
   const F half = V::set1(0.5f);
 

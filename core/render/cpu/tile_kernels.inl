@@ -69,8 +69,7 @@ void forward_tile_impl(const TileJob& job, const TileImages& img) {
   bool done[kChunks];
   int n_done = 0;
   F pxs[kCpr];
-  for (int c = 0; c < kCpr; ++c)
-    pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
+  for (int c = 0; c < kCpr; ++c) pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
   for (int ci = 0; ci < kChunks; ++ci) {
     const int row = ci / kCpr, col0 = (ci % kCpr) * L;
     const int valid = row < job.h ? (job.w - col0 < 0 ? 0 : (job.w - col0 > L ? L : job.w - col0)) : 0;
@@ -151,8 +150,7 @@ void forward_tile_impl(const TileJob& job, const TileImages& img) {
 // and its moments in dx, dy; d sigma = -o u turns them into the mean and conic gradients at the
 // end. kDepth is false when no depth gradient comes in (the trainer's case).
 template <class V, bool kDepth>
-void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGradIn& gin,
-                        TileGradOut& out) {
+void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGradIn& gin, TileGradOut& out) {
   using F = typename V::F;
   using M = typename V::M;
   constexpr int L = V::L, kCpr = 16 / L, kChunks = 256 / L;
@@ -199,8 +197,7 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
     chunk_last[ci] = mxl;
   }
   F pxs[kCpr];
-  for (int c = 0; c < kCpr; ++c)
-    pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
+  for (int c = 0; c < kCpr; ++c) pxs[c] = V::add(V::lane_offsets(), V::set1(float(job.x0 + c * L) + 0.5f));
   const F max_alpha = V::set1(kMaxAlphaF), min_alpha = V::set1(kMinAlphaF);
   const F one = V::set1(1.f), zero = V::zero();
   for (int k = job.count - 1; k >= k_max; --k)
@@ -233,8 +230,7 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
         const F vis = V::exp_neg(sigma);
         const F ov = V::mul(op, vis);
         const F alpha = V::min(max_alpha, ov);
-        const M m = V::and_(V::lt(kv, V::load(last + o)),
-                            V::and_(V::ge(sigma, zero), V::ge(alpha, min_alpha)));
+        const M m = V::and_(V::lt(kv, V::load(last + o)), V::and_(V::ge(sigma, zero), V::ge(alpha, min_alpha)));
         if (!V::any(m)) continue;
         const F inv = V::div(one, V::sub(one, alpha));
         const F t_old = V::load(t_buf + o);
@@ -280,8 +276,9 @@ void backward_tile_impl(const TileJob& job, const TileImages& img, const TileGra
 }
 
 template <class V>
-void backward_tile_dispatch(const TileJob& job, const TileImages& img, const TileGradIn& gin,
-                            TileGradOut& out) {
-  if (gin.d_depth) backward_tile_impl<V, true>(job, img, gin, out);
-  else backward_tile_impl<V, false>(job, img, gin, out);
+void backward_tile_dispatch(const TileJob& job, const TileImages& img, const TileGradIn& gin, TileGradOut& out) {
+  if (gin.d_depth)
+    backward_tile_impl<V, true>(job, img, gin, out);
+  else
+    backward_tile_impl<V, false>(job, img, gin, out);
 }

@@ -37,22 +37,18 @@ struct Avx2 {
   static F madd_m(F acc, M m, F x) { return _mm256_add_ps(acc, _mm256_and_ps(m, x)); }
   static F fnmadd(F a, F b, F c) { return _mm256_fnmadd_ps(a, b, c); }  // c - a b
   static F maskz_mul(M m, F a, F b) { return _mm256_and_ps(m, _mm256_mul_ps(a, b)); }
-  static void mask_store(float* p, M m, F v) {
-    _mm256_store_ps(p, _mm256_blendv_ps(_mm256_load_ps(p), v, m));
-  }
+  static void mask_store(float* p, M m, F v) { _mm256_store_ps(p, _mm256_blendv_ps(_mm256_load_ps(p), v, m)); }
   // Sums of eight vectors at once (out[j] = sum of v[j]'s lanes), a horizontal-add tree.
   static void reduce8_256(const __m256* y, float* out) {
     const __m256 t0 = _mm256_hadd_ps(y[0], y[1]), t1 = _mm256_hadd_ps(y[2], y[3]);
     const __m256 t2 = _mm256_hadd_ps(y[4], y[5]), t3 = _mm256_hadd_ps(y[6], y[7]);
     const __m256 u0 = _mm256_hadd_ps(t0, t1), u1 = _mm256_hadd_ps(t2, t3);
-    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20),
-                                       _mm256_permute2f128_ps(u0, u1, 0x31)));
+    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20), _mm256_permute2f128_ps(u0, u1, 0x31)));
   }
   static void reduce8(const F* v, float* out) { reduce8_256(v, out); }
   static F lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
   static M first_lanes(int n) {
-    return _mm256_castsi256_ps(
-        _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+    return _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
   }
   static float reduce(F v) {
     __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
@@ -63,8 +59,8 @@ struct Avx2 {
   // exp(-s) for s >= 0 (clamped at exp(-87)); relative error about 2e-7.
   static F exp_neg(F s) {
     const F x = _mm256_max_ps(_mm256_sub_ps(_mm256_setzero_ps(), s), _mm256_set1_ps(-87.f));
-    const F n = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504f)),
-                                _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    const F n =
+        _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504f)), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
     F f = _mm256_fnmadd_ps(n, _mm256_set1_ps(0.693359375f), x);
     f = _mm256_fnmadd_ps(n, _mm256_set1_ps(-2.12194440e-4f), f);
     F p = _mm256_set1_ps(1.f / 720.f);
@@ -91,11 +87,8 @@ void project_backward_block_avx2(const ProjectBackwardUniform& u, const Backward
 void project_block_avx2(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx2>(in, i0, count, out);
 }
-void forward_tile_avx2(const TileJob& job, const TileImages& img) {
-  forward_tile_impl<Avx2>(job, img);
-}
-void backward_tile_avx2(const TileJob& job, const TileImages& img, const TileGradIn& gin,
-                        TileGradOut& out) {
+void forward_tile_avx2(const TileJob& job, const TileImages& img) { forward_tile_impl<Avx2>(job, img); }
+void backward_tile_avx2(const TileJob& job, const TileImages& img, const TileGradIn& gin, TileGradOut& out) {
   backward_tile_dispatch<Avx2>(job, img, gin, out);
 }
 

@@ -52,18 +52,14 @@ struct Avx512 {
     const __m256 t0 = _mm256_hadd_ps(y[0], y[1]), t1 = _mm256_hadd_ps(y[2], y[3]);
     const __m256 t2 = _mm256_hadd_ps(y[4], y[5]), t3 = _mm256_hadd_ps(y[6], y[7]);
     const __m256 u0 = _mm256_hadd_ps(t0, t1), u1 = _mm256_hadd_ps(t2, t3);
-    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20),
-                                       _mm256_permute2f128_ps(u0, u1, 0x31)));
+    _mm256_store_ps(out, _mm256_add_ps(_mm256_permute2f128_ps(u0, u1, 0x20), _mm256_permute2f128_ps(u0, u1, 0x31)));
   }
   static void reduce8(const F* v, float* out) {
     __m256 y[8];
-    for (int j = 0; j < 8; ++j)
-      y[j] = _mm256_add_ps(_mm512_castps512_ps256(v[j]), _mm512_extractf32x8_ps(v[j], 1));
+    for (int j = 0; j < 8; ++j) y[j] = _mm256_add_ps(_mm512_castps512_ps256(v[j]), _mm512_extractf32x8_ps(v[j], 1));
     reduce8_256(y, out);
   }
-  static F lane_offsets() {
-    return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  }
+  static F lane_offsets() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
   static M first_lanes(int n) { return n >= 16 ? M(0xffff) : M((1u << n) - 1u); }
   static float reduce(F v) { return _mm512_reduce_add_ps(v); }
   static F exp_neg(F s) {
@@ -95,11 +91,8 @@ void project_backward_block_avx512(const ProjectBackwardUniform& u, const Backwa
 void project_block_avx512(const ProjectIn& in, std::size_t i0, int count, ProjectLanes& out) {
   project_block_impl<Avx512>(in, i0, count, out);
 }
-void forward_tile_avx512(const TileJob& job, const TileImages& img) {
-  forward_tile_impl<Avx512>(job, img);
-}
-void backward_tile_avx512(const TileJob& job, const TileImages& img, const TileGradIn& gin,
-                          TileGradOut& out) {
+void forward_tile_avx512(const TileJob& job, const TileImages& img) { forward_tile_impl<Avx512>(job, img); }
+void backward_tile_avx512(const TileJob& job, const TileImages& img, const TileGradIn& gin, TileGradOut& out) {
   backward_tile_dispatch<Avx512>(job, img, gin, out);
 }
 

@@ -35,8 +35,7 @@ Scene prepare(const Gaussians& g, const Camera& camera, const RenderOptions& opt
     s.color[i] = splat::sh_color_raw<double>(g, i, opt.sh_degree, s.cam.center).cwiseMax(0.0);
     s.order.push_back(int(i));
   }
-  std::stable_sort(s.order.begin(), s.order.end(),
-                   [&](int a, int b) { return s.proj[a].p.z() < s.proj[b].p.z(); });
+  std::stable_sort(s.order.begin(), s.order.end(), [&](int a, int b) { return s.proj[a].p.z() < s.proj[b].p.z(); });
   return s;
 }
 
@@ -60,8 +59,7 @@ PixelResult composite(const Scene& s, int x, int y) {
   const double px = x + 0.5, py = y + 0.5;
   for (int id : s.order) {
     const auto& p = s.proj[id];
-    if (tx < p.tile_min[0] || tx >= p.tile_max[0] || ty < p.tile_min[1] || ty >= p.tile_max[1])
-      continue;
+    if (tx < p.tile_min[0] || tx >= p.tile_max[0] || ty < p.tile_min[1] || ty >= p.tile_max[1]) continue;
     const double dx = p.mean2d[0] - px, dy = p.mean2d[1] - py;
     const double sigma = 0.5 * (p.conic[0] * dx * dx + p.conic[2] * dy * dy) + p.conic[1] * dx * dy;
     if (sigma < 0) continue;
@@ -80,8 +78,7 @@ PixelResult composite(const Scene& s, int x, int y) {
 
 }  // namespace
 
-ReferenceRasterizer::ImagesD ReferenceRasterizer::forward_double(const Gaussians& g,
-                                                                 const Camera& cam,
+ReferenceRasterizer::ImagesD ReferenceRasterizer::forward_double(const Gaussians& g, const Camera& cam,
                                                                  const RenderOptions& opt) const {
   const Scene s = prepare(g, cam, opt);
   ImagesD out;
@@ -91,16 +88,14 @@ ReferenceRasterizer::ImagesD ReferenceRasterizer::forward_double(const Gaussians
     for (int x = 0; x < cam.width; ++x) {
       const PixelResult r = composite(s, x, y);
       const std::size_t pix = std::size_t(y) * cam.width + x;
-      for (int ch = 0; ch < 3; ++ch)
-        out.color[3 * pix + ch] = r.color[ch] + r.T * double(opt.background[ch]);
+      for (int ch = 0; ch < 3; ++ch) out.color[3 * pix + ch] = r.color[ch] + r.T * double(opt.background[ch]);
       out.alpha[pix] = 1 - r.T;
       out.depth[pix] = r.depth_sum / std::max(1 - r.T, splat::kMinDepthAlpha);
     }
   return out;
 }
 
-Render ReferenceRasterizer::forward(const Gaussians& g, const Camera& cam,
-                                    const RenderOptions& opt) {
+Render ReferenceRasterizer::forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
   const ImagesD d = forward_double(g, cam, opt);
   Render out;
   out.width = cam.width, out.height = cam.height;
@@ -110,9 +105,8 @@ Render ReferenceRasterizer::forward(const Gaussians& g, const Camera& cam,
   return out;
 }
 
-BackwardResult ReferenceRasterizer::backward(const Gaussians& g, const Camera& cam,
-                                             const RenderOptions& opt, const Render& fwd,
-                                             const RenderGradIn& gin, GaussianGrads& grads,
+BackwardResult ReferenceRasterizer::backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
+                                             const Render& fwd, const RenderGradIn& gin, GaussianGrads& grads,
                                              ScreenStats* stats) {
   if (grads.size() != g.size()) throw Error("render: gradient buffer has the wrong size");
   const Scene s = prepare(g, cam, opt);
@@ -126,8 +120,7 @@ BackwardResult ReferenceRasterizer::backward(const Gaussians& g, const Camera& c
       const std::size_t pix = std::size_t(y) * cam.width + x;
       const PixelResult r = composite(s, x, y);
       V3<double> gc = V3<double>::Zero();
-      if (gin.d_color) gc = V3<double>(gin.d_color[3 * pix], gin.d_color[3 * pix + 1],
-                                       gin.d_color[3 * pix + 2]);
+      if (gin.d_color) gc = V3<double>(gin.d_color[3 * pix], gin.d_color[3 * pix + 1], gin.d_color[3 * pix + 2]);
       const double ga = gin.d_alpha ? gin.d_alpha[pix] : 0.0;
       const double gd = gin.d_depth ? gin.d_depth[pix] : 0.0;
       const double a_out = 1 - r.T;
@@ -146,8 +139,8 @@ BackwardResult ReferenceRasterizer::backward(const Gaussians& g, const Camera& c
         for (int ch = 0; ch < 3; ++ch) q.color[ch] += w * gc[ch];
         q.depth += w * g_n;
         const double one_m = 1 - it->alpha;
-        const double d_alpha = (col * it->T - behind / one_m).dot(gc) +
-                               (z * it->T - behind_z / one_m) * g_n + r.T / one_m * g_a;
+        const double d_alpha =
+            (col * it->T - behind / one_m).dot(gc) + (z * it->T - behind_z / one_m) * g_n + r.T / one_m * g_a;
         behind += col * w;
         behind_z += z * w;
         if (p.opacity * it->vis > splat::kMaxAlpha) continue;  // clamped: no gradient
@@ -168,8 +161,7 @@ BackwardResult ReferenceRasterizer::backward(const Gaussians& g, const Camera& c
     stats->max_radius.assign(n, 0.0f);
   }
   for (int id : s.order) {
-    res.d_pose += splat::projection_backward<double>(g, id, s.cam, s.proj[id], opt.sh_degree,
-                                                     sg[id], grads);
+    res.d_pose += splat::projection_backward<double>(g, id, s.cam, s.proj[id], opt.sh_degree, sg[id], grads);
     if (stats) {
       stats->mean2d_grad_norm[id] += float(std::hypot(sg[id].mean2d[0], sg[id].mean2d[1]));
       stats->visible_count[id] += 1;

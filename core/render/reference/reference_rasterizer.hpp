@@ -15,9 +15,8 @@ class ReferenceRasterizer final : public Rasterizer {
   ImagesD forward_double(const Gaussians& g, const Camera& cam, const RenderOptions& opt) const;
 
   Render forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) override;
-  BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,
-                          const Render& fwd, const RenderGradIn& grad_in, GaussianGrads& grads,
-                          ScreenStats* stats = nullptr) override;
+  BackwardResult backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt, const Render& fwd,
+                          const RenderGradIn& grad_in, GaussianGrads& grads, ScreenStats* stats = nullptr) override;
 };
 
 }  // namespace prism3d::render

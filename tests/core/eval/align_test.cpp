@@ -71,9 +71,12 @@ TEST(Align, NoisyPointsAreLeastSquaresOptimal) {
   for (int k = 0; k < 7; ++k) {
     Similarity3 p = s;
     const double h = 1e-4;
-    if (k < 3) p.t(k) += h;
-    else if (k < 6) p.R = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k - 3)).toRotationMatrix() * p.R;
-    else p.scale *= 1 + h;
+    if (k < 3)
+      p.t(k) += h;
+    else if (k < 6)
+      p.R = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k - 3)).toRotationMatrix() * p.R;
+    else
+      p.scale *= 1 + h;
     EXPECT_GT(cost(p), best) << k;
     EXPECT_LE(cost(s), cost(truth) + 1e-12);
   }

@@ -18,8 +18,7 @@ std::vector<float> random_image(int w, int h, unsigned seed) {
 }
 
 // Direct 121-tap definition, independent of the separable implementation.
-double naive_ssim(int w, int h, const std::vector<float>& a, const std::vector<float>& b,
-                  bool valid) {
+double naive_ssim(int w, int h, const std::vector<float>& a, const std::vector<float>& b, bool valid) {
   double g[11], sum = 0;
   for (int k = 0; k < 11; ++k) sum += g[k] = std::exp(-(k - 5.0) * (k - 5.0) / (2 * 1.5 * 1.5));
   for (double& v : g) v /= sum;
@@ -82,10 +81,8 @@ TEST(ImageMetrics, SsimMatchesDirectWindowSum) {
   const auto a = random_image(w, h, 2);
   auto b = random_image(w, h, 3);
   for (std::size_t i = 0; i < b.size(); ++i) b[i] = 0.5f * b[i] + 0.5f * a[i];
-  EXPECT_NEAR(ssim(w, h, a.data(), b.data(), 3, SsimBorder::kZeroSame),
-              naive_ssim(w, h, a, b, false), 1e-12);
-  EXPECT_NEAR(ssim(w, h, a.data(), b.data(), 3, SsimBorder::kValid), naive_ssim(w, h, a, b, true),
-              1e-12);
+  EXPECT_NEAR(ssim(w, h, a.data(), b.data(), 3, SsimBorder::kZeroSame), naive_ssim(w, h, a, b, false), 1e-12);
+  EXPECT_NEAR(ssim(w, h, a.data(), b.data(), 3, SsimBorder::kValid), naive_ssim(w, h, a, b, true), 1e-12);
   EXPECT_NEAR(ssim(w, h, a.data(), b.data()), ssim(w, h, b.data(), a.data()), 1e-14);
 }
 

@@ -42,7 +42,8 @@ TEST(PoseError, RotationErrorDegrees) {
   const Eigen::Matrix3d B = A * Eigen::AngleAxisd(0.25, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
   EXPECT_NEAR(rotation_error_deg(A, B), 0.25 * 180 / M_PI, 1e-10);
   EXPECT_LT(rotation_error_deg(A, A), 1e-12);  // no NaN from round-off above 1
-  EXPECT_NEAR(rotation_error_deg(A, A * Eigen::AngleAxisd(1e-9, Eigen::Vector3d::UnitX()).toRotationMatrix()), 1e-9 * 180 / M_PI, 1e-15);
+  EXPECT_NEAR(rotation_error_deg(A, A * Eigen::AngleAxisd(1e-9, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+              1e-9 * 180 / M_PI, 1e-15);
   const Eigen::Matrix3d C = A * Eigen::AngleAxisd(M_PI, Eigen::Vector3d(0, 0, 1)).toRotationMatrix();
   EXPECT_NEAR(rotation_error_deg(A, C), 180.0, 1e-6);
 }
@@ -159,7 +160,8 @@ TEST(PoseError, BothDirectionsPicksTheReversedExposures) {
   EXPECT_EQ(r.ape.count, 60u);
   // Forward only would be worse.
   std::vector<Eigen::Matrix4d> fe, fg;
-  for (int i = 0; i < 12; ++i) fe.insert(fe.end(), est[i].begin(), est[i].end()), fg.insert(fg.end(), gt[i].begin(), gt[i].end());
+  for (int i = 0; i < 12; ++i)
+    fe.insert(fe.end(), est[i].begin(), est[i].end()), fg.insert(fg.end(), gt[i].begin(), gt[i].end());
   EXPECT_GT(compute_ape(fe, fg).translation.rmse, 0.01);
   // Global choice: all reversed together.
   for (auto& e : est) std::reverse(e.begin(), e.end());
@@ -192,7 +194,8 @@ TEST(MeanPose, ChordalMeanOfRotationsAboutOneAxis) {
     s += std::sin(angles[i]), c += std::cos(angles[i]);
   }
   const Eigen::Matrix4d m = mean_pose(poses);
-  const Eigen::Matrix3d expect = Eigen::AngleAxisd(std::atan2(s, c), Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d expect =
+      Eigen::AngleAxisd(std::atan2(s, c), Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
   EXPECT_LT(rotation_error_deg(m.topLeftCorner<3, 3>(), expect), 1e-9);
   EXPECT_LT((m.topRightCorner<3, 1>() - Eigen::Vector3d(1, 2, -1)).norm(), 1e-12);
   const double det = m.topLeftCorner<3, 3>().determinant();

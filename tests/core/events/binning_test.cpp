@@ -56,8 +56,8 @@ TEST(Bin, CountsPerBinAndOutsideEventsIgnored) {
   s.height = 2;
   // (t, x, y, p): before, inside at the edges, inside, after the exposure [1, 2] with 4 bins.
   const std::vector<std::tuple<double, int, int, int>> ev = {
-      {0.5, 0, 0, 1}, {1.0, 0, 0, 1}, {1.1, 0, 0, 1}, {1.24, 0, 0, -1}, {1.25, 2, 1, 1},
-      {1.6, 2, 1, -1}, {1.6, 2, 1, -1}, {1.99, 1, 0, 1}, {2.0, 1, 0, 1}, {2.5, 1, 0, 1}};
+      {0.5, 0, 0, 1},  {1.0, 0, 0, 1},  {1.1, 0, 0, 1},  {1.24, 0, 0, -1}, {1.25, 2, 1, 1},
+      {1.6, 2, 1, -1}, {1.6, 2, 1, -1}, {1.99, 1, 0, 1}, {2.0, 1, 0, 1},   {2.5, 1, 0, 1}};
   for (const auto& [t, x, y, p] : ev) {
     s.t.push_back(t);
     s.x.push_back(x);
@@ -76,9 +76,9 @@ TEST(Bin, CountsPerBinAndOutsideEventsIgnored) {
 
   const PixelEvents pe = gather_pixel_events(s, 1.0, 2.0, 3, 2);
   EXPECT_EQ(pe.count(), 8u);
-  EXPECT_EQ(pe.offsets[1] - pe.offsets[0], 3u);      // pixel (0,0)
-  EXPECT_EQ(pe.offsets[6] - pe.offsets[5], 3u);      // pixel (2,1)
-  EXPECT_DOUBLE_EQ(pe.t[pe.offsets[5]], 1.25);      // time order kept within a pixel
+  EXPECT_EQ(pe.offsets[1] - pe.offsets[0], 3u);  // pixel (0,0)
+  EXPECT_EQ(pe.offsets[6] - pe.offsets[5], 3u);  // pixel (2,1)
+  EXPECT_DOUBLE_EQ(pe.t[pe.offsets[5]], 1.25);   // time order kept within a pixel
   const EventBins b2 = bin_events(pe, 4);
   EXPECT_EQ(b2.counts, b.counts);
 }

@@ -168,9 +168,8 @@ TEST(ContrastSearch, EstimatesTheSimulatedThreshold) {
       opt.method = method;
       const auto r = deblur_image(s.blurry, s.events, s.exposure, opt);
       const double p_blur = psnr(s.blurry, s.sharp), p_edi = psnr(r.image, s.sharp);
-      std::printf("seed %u %s: c = %.4f (true %.2f), energy %.4f, events %zu, PSNR blurry %.2f -> EDI %.2f dB\n",
-                  seed, method == EdiMethod::kExact ? "exact " : "binned", r.c, c_true, r.energy, r.events,
-                  p_blur, p_edi);
+      std::printf("seed %u %s: c = %.4f (true %.2f), energy %.4f, events %zu, PSNR blurry %.2f -> EDI %.2f dB\n", seed,
+                  method == EdiMethod::kExact ? "exact " : "binned", r.c, c_true, r.energy, r.events, p_blur, p_edi);
       EXPECT_NEAR(r.c, c_true, 0.08);
       sum_c += r.c;
       ++n_c;

@@ -70,7 +70,7 @@ TEST(EdiScene, DeblursEveryImageInOrder) {
   EXPECT_EQ(r.images[1].image.data, b.data);  // sharp frame returned as is
   // Pixel (2,2) got two ON events early: at t_ref it is brighter than the blurry value.
   EXPECT_GT(r.images[0].image.pixel(2, 2)[1], a.pixel(2, 2)[1] + 0.005f);
-  EXPECT_GT(r.images[0].image.pixel(5, 1)[1], a.pixel(5, 1)[1]);  // OFF after t_ref: brighter at t_ref
+  EXPECT_GT(r.images[0].image.pixel(5, 1)[1], a.pixel(5, 1)[1]);          // OFF after t_ref: brighter at t_ref
   EXPECT_NEAR(r.images[0].image.pixel(0, 0)[1], a.pixel(0, 0)[1], 1e-6);  // no events
 
   // The HDF5 file gives the same images.
@@ -80,7 +80,8 @@ TEST(EdiScene, DeblursEveryImageInOrder) {
   io::write_events_h5(root / "events" / "events.h5", ev);
   const EdiResult r2 = deblur_scene_with_events(root, opt);
   ASSERT_EQ(r2.images.size(), 2u);
-  for (std::size_t i = 0; i < a.data.size(); ++i) ASSERT_NEAR(r2.images[0].image.data[i], r.images[0].image.data[i], 1e-4);
+  for (std::size_t i = 0; i < a.data.size(); ++i)
+    ASSERT_NEAR(r2.images[0].image.data[i], r.images[0].image.data[i], 1e-4);
 }
 
 TEST(EdiScene, SharedThresholdIsTheMedianOfTheEstimates) {

@@ -84,9 +84,9 @@ double latent_binned(const PixelSim& w, double t0, double t1, double c, int bins
 // A family of smooth latent curves (log-intensity swings of up to ~1.6 over the exposure).
 std::vector<std::function<double(double)>> curves() {
   return {
-      [](double t) { return 0.1 + 0.8 * t; },                                   // brightening ramp
-      [](double t) { return 0.8 * std::exp(-2.0 * t); },                         // darkening
-      [](double t) { return 0.3 * std::exp(0.8 * std::sin(6.0 * t + 0.4)); },   // oscillation
+      [](double t) { return 0.1 + 0.8 * t; },                                     // brightening ramp
+      [](double t) { return 0.8 * std::exp(-2.0 * t); },                          // darkening
+      [](double t) { return 0.3 * std::exp(0.8 * std::sin(6.0 * t + 0.4)); },     // oscillation
       [](double t) { return 0.2 + 0.6 / (1.0 + std::exp(-20.0 * (t - 0.45))); },  // passing edge
       [](double t) { return 0.7 - 0.6 / (1.0 + std::exp(-30.0 * (t - 0.7))); },   // edge after t_ref
   };

@@ -18,8 +18,7 @@ std::vector<float> frame_at(int w, int h, double t) {
   std::vector<float> f(static_cast<size_t>(w) * h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      f[y * w + x] = static_cast<float>(-2.0 + 1.5 * std::sin(6.0 * t + 0.7 * x + 0.3 * y) +
-                                        0.8 * t * (x - 3));
+      f[y * w + x] = static_cast<float>(-2.0 + 1.5 * std::sin(6.0 * t + 0.7 * x + 0.3 * y) + 0.8 * t * (x - 3));
   return f;
 }
 

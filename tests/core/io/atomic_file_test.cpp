@@ -35,16 +35,18 @@ TEST(AtomicFile, WritesAndReplacesWithoutLeftovers) {
 TEST(AtomicFile, FailingWriterKeepsTheOldFile) {
   ScratchDir dir;
   write_file_atomic(dir / "a.txt", "old");
-  EXPECT_THROW(write_file_atomic(dir / "a.txt", [](std::ostream& o) {
-                 o << "partial";
-                 throw Error("writer failed");
-               }),
+  EXPECT_THROW(write_file_atomic(dir / "a.txt",
+                                 [](std::ostream& o) {
+                                   o << "partial";
+                                   throw Error("writer failed");
+                                 }),
                Error);
   EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
-  EXPECT_THROW(write_file_atomic_via(dir / "a.txt", [](const fs::path& tmp) {
-                 test::write_text(tmp, "partial");
-                 throw Error("library failed");
-               }),
+  EXPECT_THROW(write_file_atomic_via(dir / "a.txt",
+                                     [](const fs::path& tmp) {
+                                       test::write_text(tmp, "partial");
+                                       throw Error("library failed");
+                                     }),
                Error);
   EXPECT_EQ(test::read_text(dir / "a.txt"), "old");
   EXPECT_EQ(count_entries(dir.path()), 1u);
@@ -62,7 +64,8 @@ TEST(AtomicFile, UnwritableDirectoryIsAnErrorNamingThePath) {
 }
 
 TEST(AtomicFile, ReadOnlyDirectoryKeepsTheOldFile) {
-  if (::geteuid() == 0) GTEST_SKIP() << "running as root: permissions are not enforced (covered by the regular-file parent test)";
+  if (::geteuid() == 0)
+    GTEST_SKIP() << "running as root: permissions are not enforced (covered by the regular-file parent test)";
   ScratchDir dir;
   fs::create_directories(dir / "ro");
   write_file_atomic(dir / "ro" / "a.txt", "old");
@@ -93,9 +96,9 @@ TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemoved) {
                                        dir / "sparse" / (".images.bin.tmp." + dead + ".7")};
   const std::vector<fs::path> kept = {dir / (".log.csv.tmp." + live + ".3"),  // a live writer
                                       dir / "checkpoint.p3d",
-                                      dir / (".notes.tmp." + dead),           // no counter
-                                      dir / (".x.tmp.12a.0"),                 // not a PID
-                                      dir / ("plain.tmp." + dead + ".0")};    // not hidden
+                                      dir / (".notes.tmp." + dead),         // no counter
+                                      dir / (".x.tmp.12a.0"),               // not a PID
+                                      dir / ("plain.tmp." + dead + ".0")};  // not hidden
   for (const auto& p : stale) write_file_atomic(p, "torn");
   for (const auto& p : kept) write_file_atomic(p, "keep");
   EXPECT_EQ(remove_stale_temp_files(dir.path()), 2);

@@ -16,7 +16,8 @@ using test::ScratchDir;
 const char* kColmap = "/usr/bin/colmap";
 
 int run_colmap(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string("QT_QPA_PLATFORM=offscreen ") + kColmap + " " + args + " > '" + log.string() + "' 2>&1";
+  const std::string cmd =
+      std::string("QT_QPA_PLATFORM=offscreen ") + kColmap + " " + args + " > '" + log.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -52,10 +53,14 @@ TEST_F(ColmapInterop, ModelsConvertedByColmapReadBackIdentically) {
   fs::create_directories(dir / "colmap_bin");
   const fs::path log = dir / "convert.log";
   ASSERT_EQ(run_colmap("model_converter --input_path " + (dir / "ours_bin").string() + " --output_path " +
-                           (dir / "colmap_txt").string() + " --output_type TXT", log), 0)
+                           (dir / "colmap_txt").string() + " --output_type TXT",
+                       log),
+            0)
       << test::read_text(log);
   ASSERT_EQ(run_colmap("model_converter --input_path " + (dir / "ours_txt").string() + " --output_path " +
-                           (dir / "colmap_bin").string() + " --output_type BIN", log), 0)
+                           (dir / "colmap_bin").string() + " --output_type BIN",
+                       log),
+            0)
       << test::read_text(log);
   // Binary is bit-exact. COLMAP 3.8 writes text with 17 significant digits (measured: the text
   // round trip is exact here too),

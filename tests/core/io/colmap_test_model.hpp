@@ -15,11 +15,13 @@ inline ColmapModel make_test_model(bool all_models = true) {
   for (int c = 0; c < n_cams; ++c) {
     math::CameraIntrinsics cam;
     cam.camera_id = static_cast<std::uint32_t>(c + 1);
-    cam.model = all_models ? math::kCameraModels[c].model : (c == 0 ? math::CameraModel::kPinhole : math::CameraModel::kSimpleRadial);
+    cam.model = all_models ? math::kCameraModels[c].model
+                           : (c == 0 ? math::CameraModel::kPinhole : math::CameraModel::kSimpleRadial);
     cam.width = 64 + c;
     cam.height = 48 + c;
     const int np = math::camera_model_info(cam.model).num_params;
-    for (int k = 0; k < np; ++k) cam.params.push_back(k < 2 ? 50.0 + c + 0.1234567890123 * k : (k < 4 ? 24.5 + k : 0.001 * (k + 1) / 3.0));
+    for (int k = 0; k < np; ++k)
+      cam.params.push_back(k < 2 ? 50.0 + c + 0.1234567890123 * k : (k < 4 ? 24.5 + k : 0.001 * (k + 1) / 3.0));
     m.cameras[cam.camera_id] = cam;
   }
   const int n_images = 4;
@@ -27,7 +29,8 @@ inline ColmapModel make_test_model(bool all_models = true) {
     ColmapImage im;
     im.image_id = static_cast<std::uint32_t>(10 + i);
     const double a = 0.1 * (i + 1);
-    im.qvec = Eigen::Vector4d(std::cos(a), std::sin(a) / std::sqrt(3.0), std::sin(a) / std::sqrt(3.0), std::sin(a) / std::sqrt(3.0));
+    im.qvec = Eigen::Vector4d(std::cos(a), std::sin(a) / std::sqrt(3.0), std::sin(a) / std::sqrt(3.0),
+                              std::sin(a) / std::sqrt(3.0));
     im.tvec = Eigen::Vector3d(0.1 * i, -0.2 / 3.0, 1.0 + i / 7.0);
     im.camera_id = static_cast<std::uint32_t>(1 + i % n_cams);
     im.name = "img_" + std::to_string(i) + ".png";
@@ -43,7 +46,8 @@ inline ColmapModel make_test_model(bool all_models = true) {
     pt.xyz = Eigen::Vector3d(p / 3.0, -p * 0.7, 4.0 + p);
     pt.rgb = {static_cast<std::uint8_t>(10 * p), 200, static_cast<std::uint8_t>(255 - p)};
     pt.error = 0.5 + p / 9.0;
-    for (int i = 0; i < n_images; ++i) pt.track.push_back({static_cast<std::uint32_t>(10 + i), static_cast<std::uint32_t>(p)});
+    for (int i = 0; i < n_images; ++i)
+      pt.track.push_back({static_cast<std::uint32_t>(10 + i), static_cast<std::uint32_t>(p)});
     m.points[pt.point3d_id] = std::move(pt);
   }
   return m;
@@ -60,7 +64,9 @@ inline void expect_models_equal(const ColmapModel& a, const ColmapModel& b, doub
     EXPECT_EQ(ca.width, cb.width);
     EXPECT_EQ(ca.height, cb.height);
     ASSERT_EQ(ca.params.size(), cb.params.size());
-    for (size_t k = 0; k < ca.params.size(); ++k) EXPECT_TRUE(near(ca.params[k], cb.params[k])) << "camera " << id << " param " << k << ": " << ca.params[k] << " vs " << cb.params[k];
+    for (size_t k = 0; k < ca.params.size(); ++k)
+      EXPECT_TRUE(near(ca.params[k], cb.params[k]))
+          << "camera " << id << " param " << k << ": " << ca.params[k] << " vs " << cb.params[k];
   }
   ASSERT_EQ(a.images.size(), b.images.size());
   for (const auto& [id, ia] : a.images) {
@@ -73,7 +79,8 @@ inline void expect_models_equal(const ColmapModel& a, const ColmapModel& b, doub
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(near(ia.tvec[k], ib.tvec[k])) << "image " << id << " t" << k;
     ASSERT_EQ(ia.xys.size(), ib.xys.size());
     for (size_t k = 0; k < ia.xys.size(); ++k) {
-      EXPECT_TRUE(near(ia.xys[k].x(), ib.xys[k].x()) && near(ia.xys[k].y(), ib.xys[k].y())) << "image " << id << " point2D " << k;
+      EXPECT_TRUE(near(ia.xys[k].x(), ib.xys[k].x()) && near(ia.xys[k].y(), ib.xys[k].y()))
+          << "image " << id << " point2D " << k;
       EXPECT_EQ(ia.point3d_ids[k], ib.point3d_ids[k]);
     }
   }

@@ -91,8 +91,8 @@ TEST(Events, TxtErrorsNameLineAndEvent) {
 
 // Writes a DSEC-style file by hand: uint32 t with t_offset, int8 polarity, given sizes.
 void write_dsec(const fs::path& path, const std::vector<std::uint32_t>& t, std::int64_t t_offset,
-                const std::vector<std::uint16_t>& x, const std::vector<std::uint16_t>& y, const std::vector<std::int8_t>& p,
-                int width) {
+                const std::vector<std::uint16_t>& x, const std::vector<std::uint16_t>& y,
+                const std::vector<std::int8_t>& p, int width) {
   hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   hid_t g = H5Gcreate2(f, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   auto put = [&](hid_t loc, const char* name, hid_t ft, hid_t mt, const void* data, hsize_t n) {

@@ -21,8 +21,7 @@ class ScratchDir {
     std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "io";
     for (char& c : name)
       if (c == '/') c = '_';
-    path_ = std::filesystem::temp_directory_path() /
-            ("prism3d_io_" + name + "_" + std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() / ("prism3d_io_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -57,7 +56,8 @@ inline std::string expect_error(const std::function<void()>& fn, std::initialize
     fn();
   } catch (const prism3d::Error& e) {
     const std::string msg = e.what();
-    for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "message: " << msg << "\nmissing: " << f;
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << "message: " << msg << "\nmissing: " << f;
     return msg;
   } catch (const std::exception& e) {
     ADD_FAILURE() << "expected prism3d::Error, got std::exception: " << e.what();

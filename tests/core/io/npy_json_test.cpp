@@ -144,8 +144,7 @@ TEST(Json, MalformedInputNamesLineAndColumn) {
       {"{\"a\":1,\"a\":2}", "duplicate key 'a'"},
       {"[] []", "expected end of input"},
   };
-  for (const auto& c : cases)
-    test::expect_error([&] { parse_json(c.text, "cfg.json"); }, {"cfg.json:", c.fragment});
+  for (const auto& c : cases) test::expect_error([&] { parse_json(c.text, "cfg.json"); }, {"cfg.json:", c.fragment});
   std::string deep(1000, '[');
   test::expect_error([&] { parse_json(deep); }, {"nesting deeper"});
 }

@@ -93,11 +93,12 @@ TEST(Ply, AsciiDegreeOneWithoutNormals) {
 TEST(Ply, BinaryDegreeZeroWithDoubleAndExtraProperties) {
   ScratchDir dir;
   // A foreign property (uchar red) and a double x must be handled by type.
-  std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty float y\n"
-                  "property float z\nproperty uchar red\nproperty float f_dc_0\nproperty float f_dc_1\n"
-                  "property float f_dc_2\nproperty float opacity\nproperty float scale_0\nproperty float scale_1\n"
-                  "property float scale_2\nproperty float rot_0\nproperty float rot_1\nproperty float rot_2\n"
-                  "property float rot_3\nend_header\n";
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty float f_dc_0\nproperty float f_dc_1\n"
+      "property float f_dc_2\nproperty float opacity\nproperty float scale_0\nproperty float scale_1\n"
+      "property float scale_2\nproperty float rot_0\nproperty float rot_1\nproperty float rot_2\n"
+      "property float rot_3\nend_header\n";
   const double x = 1.25;
   h.append(reinterpret_cast<const char*>(&x), 8);
   const float f[2] = {2, 3};
@@ -145,7 +146,9 @@ TEST(Ply, CorruptFilesAreRejected) {
   check(header("ascii", 1, 5, true) + "0\n", {"5 f_rest properties"});
   check(header("ascii", 2, 0, true) + "1 1 1 1\n", {"bad.ply:", "vertex 0", "expected 17 values, got 4"});
   check(header("ascii", 1, 0, true) + "1 2 3 0 0 0 1 1 1 nan 0 0 0 1 0 0 0\n", {"vertex 0", "non-finite"});
-  check(header("ascii", 3, 0, true) + "1 2 3 0 0 0 1 1 1 0 0 0 0 1 0 0 0\n1 2 3 0 0 0 1 1 1 0 0 0 0 1 0 0 0\n" + std::string(40, ' '), {"expected 3 vertices, got 2"});
+  check(header("ascii", 3, 0, true) + "1 2 3 0 0 0 1 1 1 0 0 0 0 1 0 0 0\n1 2 3 0 0 0 1 1 1 0 0 0 0 1 0 0 0\n" +
+            std::string(40, ' '),
+        {"expected 3 vertices, got 2"});
   test::expect_error([&] { read_gaussian_ply(dir / "none.ply"); }, {"none.ply", "not found"});
 }
 

@@ -89,8 +89,11 @@ TEST(ReliabilityRegression, NpyShapeTuples) {
 TEST(ReliabilityRegression, LlffWrongShapeMessageShowsTheShape) {
   ScratchDir dir;
   write_npy(dir / "poses_bounds.npy", {3, 5}, std::vector<double>(15, 1.0));
-  test::expect_error([&] { read_llff_poses(dir.path(), {"a.png", "b.png", "c.png"}, 8, 6); },
-                     {"poses_bounds.npy", "got (3, 5)"});
+  test::expect_error(
+      [&] {
+        read_llff_poses(dir.path(), {"a.png", "b.png", "c.png"}, 8, 6);
+      },
+      {"poses_bounds.npy", "got (3, 5)"});
 }
 
 TEST(ReliabilityRegression, EventsH5TimeOffsetOverflowIsAnError) {

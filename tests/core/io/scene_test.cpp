@@ -54,7 +54,9 @@ TEST(Scene, FullSceneFolder) {
   write_exposures(s / "events" / "exposures.txt", {{"a.png", 0, 0.1}, {"b.png", 0.2, 0.3}});
   write_images(s / "gt" / "sharp", {"a.png", "b.png"});
   write_colmap_model_text(model_for({"a.png", "b.png", "c.jpg"}), s / "gt" / "sparse");
-  test::write_text(s / "gt" / "subframes.txt", "# NAME u tx ty tz qx qy qz qw\na.png 1 0 0 0 0 0 0 1\na.png 0 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n");
+  test::write_text(s / "gt" / "subframes.txt",
+                   "# NAME u tx ty tz qx qy qz qw\na.png 1 0 0 0 0 0 0 1\na.png 0 1 2 3 0 0 0.7071067811865476 "
+                   "0.7071067811865476\n");
   write_images(s / "gt" / "test" / "images", {"t0.png"});
   write_colmap_model_text(model_for({"t0.png"}), s / "gt" / "test" / "sparse");
   test::write_text(s / "scene.json", R"({"name": "toy", "blur_level": "high", "exposure_s": 0.05, "licence": "CC0"})");
@@ -75,7 +77,7 @@ TEST(Scene, FullSceneFolder) {
   EXPECT_EQ(f.gt->model_dir, s / "gt" / "sparse");
   ASSERT_EQ(f.gt->subframes.at("a.png").size(), 2u);
   const auto& sub = f.gt->subframes.at("a.png");
-  EXPECT_EQ(sub[0].u, 0.0);  // sorted by u
+  EXPECT_EQ(sub[0].u, 0.0);                    // sorted by u
   EXPECT_NEAR(sub[0].c2w(0, 1), -1.0, 1e-12);  // 90° about z, scalar-last quaternion
   EXPECT_EQ(sub[0].c2w(2, 3), 3.0);
   EXPECT_EQ(f.gt->test_images.size(), 1u);

@@ -100,8 +100,8 @@ TEST(Camera, MatchesOpenCVProjectPoints) {
   // OPENCV_FISHEYE against cv::fisheye.
   const auto fe = make_cam(CameraModel::kOpenCVFisheye, {300, 305, 320, 240, 0.05, -0.01, 0.002, -0.001});
   std::vector<cv::Point2d> out;
-  cv::fisheye::projectPoints(pts, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Matx33d(300, 0, 320, 0, 305, 240, 0, 0, 1),
-                             cv::Vec4d(0.05, -0.01, 0.002, -0.001));
+  cv::fisheye::projectPoints(pts, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
+                             cv::Matx33d(300, 0, 320, 0, 305, 240, 0, 0, 1), cv::Vec4d(0.05, -0.01, 0.002, -0.001));
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector2d px = project(fe, Eigen::Vector3d(pts[i].x, pts[i].y, pts[i].z));
     EXPECT_NEAR(px(0), out[i].x, 1e-9);
@@ -173,8 +173,10 @@ TEST(Camera, JetProjectionDerivativesMatchFiniteDifferences) {
       const double h = 1e-6 * std::max(1.0, std::abs(cam.params[i]));
       cp.params[i] += h;
       cm.params[i] -= h;
-      const Eigen::Vector2d fd = (project(cp, Eigen::Vector3d(0.3, -0.2, 1.4)) - project(cm, Eigen::Vector3d(0.3, -0.2, 1.4))) / (2 * h);
-      EXPECT_NEAR(px(0).v[i], fd(0), 1e-5 * std::max(1.0, std::abs(fd(0)))) << camera_model_info(cam.model).name << " " << i;
+      const Eigen::Vector2d fd =
+          (project(cp, Eigen::Vector3d(0.3, -0.2, 1.4)) - project(cm, Eigen::Vector3d(0.3, -0.2, 1.4))) / (2 * h);
+      EXPECT_NEAR(px(0).v[i], fd(0), 1e-5 * std::max(1.0, std::abs(fd(0))))
+          << camera_model_info(cam.model).name << " " << i;
       EXPECT_NEAR(px(1).v[i], fd(1), 1e-5 * std::max(1.0, std::abs(fd(1))));
     }
   }

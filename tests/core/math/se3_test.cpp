@@ -22,8 +22,8 @@ Eigen::Vector3d random_axis(std::mt19937& rng) {
   return a.normalized();
 }
 
-const double kAngles[] = {0.0, 1e-12, 1e-8, 1e-5, 1e-3, 0.05, 0.0999, 0.1001, 0.5, 1.0, 2.0, 3.0,
-                          kPi - 1e-3, kPi - 1e-5, kPi - 1e-7, kPi - 1e-9};
+const double kAngles[] = {0.0, 1e-12, 1e-8, 1e-5, 1e-3,       0.05,       0.0999,     0.1001,
+                          0.5, 1.0,   2.0,  3.0,  kPi - 1e-3, kPi - 1e-5, kPi - 1e-7, kPi - 1e-9};
 
 TEST(So3, ExpLogRoundTripAllAngles) {
   std::mt19937 rng(1);
@@ -94,7 +94,8 @@ TEST(So3, HatVee) {
 }
 
 // Central differences of a map R³/R⁶ → R³/R⁶.
-template <int N, class F> Eigen::Matrix<double, N, N> central_diff(F f, double h = 1e-6) {
+template <int N, class F>
+Eigen::Matrix<double, N, N> central_diff(F f, double h = 1e-6) {
   Eigen::Matrix<double, N, N> J;
   for (int i = 0; i < N; ++i) {
     Eigen::Matrix<double, N, 1> e = Eigen::Matrix<double, N, 1>::Zero();
@@ -127,9 +128,9 @@ TEST(So3, JacobiansMatchFiniteDifferences) {
     EXPECT_LT(DerivReport::get().record("so3 J_r vs FD", so3_right_jacobian<double>(phi), fd_r), tol) << theta;
     EXPECT_LT(DerivReport::get().record("so3 J_l^-1 vs FD", so3_left_jacobian_inv<double>(phi), fd_li), tol);
     EXPECT_LT(DerivReport::get().record("so3 J_r^-1 vs FD", so3_right_jacobian_inv<double>(phi), fd_ri), tol);
-    EXPECT_LT((so3_left_jacobian<double>(phi) * so3_left_jacobian_inv<double>(phi) - Eigen::Matrix3d::Identity())
-                  .norm(),
-              1e-13);
+    EXPECT_LT(
+        (so3_left_jacobian<double>(phi) * so3_left_jacobian_inv<double>(phi) - Eigen::Matrix3d::Identity()).norm(),
+        1e-13);
   }
 }
 
@@ -142,10 +143,10 @@ TEST(Se3, JacobiansMatchFiniteDifferencesAndJet) {
     xi << n(rng), n(rng), n(rng), theta * random_axis(rng);
     const Eigen::Matrix4d T = se3_exp<double>(xi);
     const Eigen::Matrix4d Ti = se3_inverse<double>(T);
-    const auto fd_l =
-        central_diff<6>([&](const Vector6d& d) { return se3_log<double>(Eigen::Matrix4d(se3_exp<double>((xi + d).eval()) * Ti)); });
-    const auto fd_r =
-        central_diff<6>([&](const Vector6d& d) { return se3_log<double>(Eigen::Matrix4d(Ti * se3_exp<double>((xi + d).eval()))); });
+    const auto fd_l = central_diff<6>(
+        [&](const Vector6d& d) { return se3_log<double>(Eigen::Matrix4d(se3_exp<double>((xi + d).eval()) * Ti)); });
+    const auto fd_r = central_diff<6>(
+        [&](const Vector6d& d) { return se3_log<double>(Eigen::Matrix4d(Ti * se3_exp<double>((xi + d).eval()))); });
     const auto fd_li =
         central_diff<6>([&](const Vector6d& d) { return se3_log<double>(Eigen::Matrix4d(se3_exp<double>(d) * T)); });
     const auto fd_ri =

@@ -33,12 +33,14 @@ const double kMagnitudes[] = {1e-5, 1e-2, 0.3};
 const double kTimes[] = {0.0, 0.13, 0.5, 0.77, 1.0};
 
 // ∂ε/∂params with ε the right perturbation of T_wc(u), from forward-mode Jets (exact).
-template <int N> PoseJacobian jet_jacobian(const Trajectory& traj, std::string_view kind, double u) {
+template <int N>
+PoseJacobian jet_jacobian(const Trajectory& traj, std::string_view kind, double u) {
   using Jet = ceres::Jet<double, N>;
   const int P = traj.num_params();
   std::vector<Jet> p(P);
   for (int i = 0; i < P; ++i) p[i] = Jet(traj.params()[i], i);
-  const Mat4<Jet> TJ = trajectory_pose<Jet>(kind, traj.reference_pose(), p.data(), traj.num_knots(), u, traj.recentre());
+  const Mat4<Jet> TJ =
+      trajectory_pose<Jet>(kind, traj.reference_pose(), p.data(), traj.num_knots(), u, traj.recentre());
   Eigen::Matrix4d T;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T(r, c) = TJ(r, c).a;
@@ -87,22 +89,24 @@ TEST(Trajectory, AnalyticJacobianMatchesJetAndFiniteDifferences) {
       for (bool recentre : {false, true}) {
         auto traj = make_trajectory(c.kind, c.control_points, random_pose(rng), recentre);
         traj->init_random(rng, mag);
-        const std::string tag = c.kind + std::to_string(c.control_points) + " mag " + std::to_string(mag) +
-                                (recentre ? " recentre" : "");
+        const std::string tag =
+            c.kind + std::to_string(c.control_points) + " mag " + std::to_string(mag) + (recentre ? " recentre" : "");
         for (double u : kTimes) {
           const PoseJacobian J = traj->pose_jacobian(u);
           ASSERT_EQ(J.cols(), traj->num_params());
           const PoseJacobian Jj = jet_jacobian_any(*traj, c.kind, u);
           const PoseJacobian Jf = fd_jacobian(*traj, u);
-          EXPECT_LT(DerivReport::get().record("trajectory " + c.kind + " vs Jet", J, Jj, 1e-3), 1e-10) << tag << " u " << u;
-          EXPECT_LT(DerivReport::get().record("trajectory " + c.kind + " vs FD", J, Jf, 1e-3), 1e-6) << tag << " u " << u;
+          EXPECT_LT(DerivReport::get().record("trajectory " + c.kind + " vs Jet", J, Jj, 1e-3), 1e-10)
+              << tag << " u " << u;
+          EXPECT_LT(DerivReport::get().record("trajectory " + c.kind + " vs FD", J, Jf, 1e-3), 1e-6)
+              << tag << " u " << u;
           if (Jj.cwiseAbs().maxCoeff() >= 0.1) {  // plain relative error where the Jacobian is not ~0
             DerivReport::get().record("trajectory " + c.kind + " vs Jet (|J|>=0.1)", J, Jj);
             DerivReport::get().record("trajectory " + c.kind + " vs FD (|J|>=0.1)", J, Jf);
           }
           // The Jet path evaluates the same templates as pose().
           EXPECT_LT((traj->pose(u) - trajectory_pose<double>(c.kind, traj->reference_pose(), traj->params().data(),
-                                                              traj->num_knots(), u, recentre))
+                                                             traj->num_knots(), u, recentre))
                         .norm(),
                     1e-14);
         }
@@ -186,7 +190,8 @@ TEST(Trajectory, LinearEndPointsAndSplineMidpoint) {
   EXPECT_LT((lin->pose(1.0) - T0 * knot_exp(*lin, 1)).norm(), 1e-13);
   // Translation is a lerp of the knot translations.
   const Eigen::Matrix4d D = se3_inverse<double>(T0) * lin->pose(0.25);
-  const Eigen::Vector3d t_expect = 0.75 * knot_exp(*lin, 0).topRightCorner<3, 1>() + 0.25 * knot_exp(*lin, 1).topRightCorner<3, 1>();
+  const Eigen::Vector3d t_expect =
+      0.75 * knot_exp(*lin, 0).topRightCorner<3, 1>() + 0.25 * knot_exp(*lin, 1).topRightCorner<3, 1>();
   EXPECT_LT((D.topRightCorner<3, 1>() - t_expect).norm(), 1e-12);
   for (double u : {0.0, 0.4, 1.0}) {
     const auto tw = cubic_bspline_translation_weights(u);

@@ -25,7 +25,9 @@ CameraIntrinsics make_cam(CameraModel m, std::vector<double> params, std::uint64
 }
 
 // A smooth pattern defined on viewing rays, so both cameras see the same scene.
-float pattern(double u, double v) { return static_cast<float>(0.5 + 0.25 * std::sin(5 * u) + 0.2 * std::cos(4 * v + 0.3)); }
+float pattern(double u, double v) {
+  return static_cast<float>(0.5 + 0.25 * std::sin(5 * u) + 0.2 * std::cos(4 * v + 0.3));
+}
 
 std::vector<CameraIntrinsics> distorted_models() {
   return {
@@ -128,7 +130,8 @@ TEST(RenderCamera, FromPinholeAndQuaternion) {
   EXPECT_EQ(s.fy, 100);
   EXPECT_EQ(s.cx, 80);
   EXPECT_THROW(to_render_camera(make_cam(CameraModel::kSimpleRadial, {100, 80, 60, 0.1}), q, t), Error);
-  EXPECT_THROW(to_render_camera(make_cam(CameraModel::kPinhole, {100, 110, 80, 61}), Eigen::Vector4d::Zero(), t), Error);
+  EXPECT_THROW(to_render_camera(make_cam(CameraModel::kPinhole, {100, 110, 80, 61}), Eigen::Vector4d::Zero(), t),
+               Error);
 }
 
 }  // namespace

@@ -16,8 +16,7 @@ struct Result {
   BackwardResult b;
 };
 
-Result render_and_backward(CpuRasterizer& rast, const Gaussians& g, const Camera& cam,
-                           const RenderOptions& opt) {
+Result render_and_backward(CpuRasterizer& rast, const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
   std::mt19937 rng(11);
   const test::Upstream up = test::random_upstream(rng, cam.width, cam.height);
   Result o;

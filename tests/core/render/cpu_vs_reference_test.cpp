@@ -57,9 +57,12 @@ TEST_P(CpuVsReference, ForwardAndGradientsMatch) {
   const BackwardResult br = ref.backward(g, cam, opt, rr, up.in(), gr, &sr);
   const BackwardResult bf = fast.backward(g, cam, opt, rf, up.in(), gf, &sf);
   const std::pair<const char*, std::vector<float> Gaussians::*> groups[] = {
-      {"means", &Gaussians::means},         {"quats", &Gaussians::quats},
-      {"log_scales", &Gaussians::log_scales}, {"opacity_logits", &Gaussians::opacity_logits},
-      {"sh0", &Gaussians::sh0},             {"sh_rest", &Gaussians::sh_rest}};
+      {"means", &Gaussians::means},
+      {"quats", &Gaussians::quats},
+      {"log_scales", &Gaussians::log_scales},
+      {"opacity_logits", &Gaussians::opacity_logits},
+      {"sh0", &Gaussians::sh0},
+      {"sh_rest", &Gaussians::sh_rest}};
   double worst = 0;
   for (const auto& [name, member] : groups) {
     const double e = test::rel_err(gf.*member, gr.*member);
@@ -78,15 +81,14 @@ TEST_P(CpuVsReference, ForwardAndGradientsMatch) {
   EXPECT_EQ(sf.max_radius, sr.max_radius);
   const double e_stats = test::rel_err(sf.mean2d_grad_norm, sr.mean2d_grad_norm);
   EXPECT_LE(e_stats, 1e-3);
-  std::printf("  n=%d deg=%d %s: fwd col %.2g alpha %.2g depth %.2g | grads worst %.2g bg %.2g "
-              "pose %.2g stats %.2g\n",
-              n, degree, isa == CpuIsa::kAvx512 ? "avx512" : "avx2", e_col, e_alpha, e_depth,
-              worst, e_bg, e_pose, e_stats);
+  std::printf(
+      "  n=%d deg=%d %s: fwd col %.2g alpha %.2g depth %.2g | grads worst %.2g bg %.2g "
+      "pose %.2g stats %.2g\n",
+      n, degree, isa == CpuIsa::kAvx512 ? "avx512" : "avx2", e_col, e_alpha, e_depth, worst, e_bg, e_pose, e_stats);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CpuVsReference,
-                         ::testing::Combine(::testing::Values(51, 200, 499),
-                                            ::testing::Values(0, 1, 3),
+                         ::testing::Combine(::testing::Values(51, 200, 499), ::testing::Values(0, 1, 3),
                                             ::testing::Values(CpuIsa::kAvx2, CpuIsa::kAvx512)));
 
 // The trainer passes only dL/dcolor (no alpha or depth gradient), which takes the kernels'
@@ -110,8 +112,8 @@ TEST(CpuVsReferenceColourOnly, GradientsMatch) {
     gr.set_zero(), gf.set_zero();
     const BackwardResult br = ref.backward(g, cam, opt, rr, in, gr);
     const BackwardResult bf = fast.backward(g, cam, opt, rf, in, gf);
-    for (auto member : {&Gaussians::means, &Gaussians::quats, &Gaussians::log_scales,
-                        &Gaussians::opacity_logits, &Gaussians::sh0, &Gaussians::sh_rest})
+    for (auto member : {&Gaussians::means, &Gaussians::quats, &Gaussians::log_scales, &Gaussians::opacity_logits,
+                        &Gaussians::sh0, &Gaussians::sh_rest})
       EXPECT_LE(test::rel_err(gf.*member, gr.*member), 1e-3);
     std::vector<float> pf(6), pr(6);
     for (int k = 0; k < 6; ++k) pf[k] = float(bf.d_pose[k]), pr[k] = float(br.d_pose[k]);

@@ -60,8 +60,7 @@ SmoothCase make_smooth_case(unsigned seed, const RenderOptions& opt) {
     sc.g.opacity_logits[i] = test::logit(0.25 + 0.35 * u(rng));
     for (int k = 0; k < 3; ++k) sc.g.sh0[3 * i + k] = float(u(rng) - 0.5);
     if (i == 1) sc.g.sh0[3 * i + 2] = -3.0f;  // blue clamped to zero for this Gaussian
-    for (int k = 0; k < kShRestCoeffs * 3; ++k)
-      sc.g.sh_rest[kShRestCoeffs * 3 * i + k] = float(0.3 * (u(rng) - 0.5));
+    for (int k = 0; k < kShRestCoeffs * 3; ++k) sc.g.sh_rest[kShRestCoeffs * 3 * i + k] = float(0.3 * (u(rng) - 0.5));
   }
   return sc;
 }
@@ -69,8 +68,7 @@ SmoothCase make_smooth_case(unsigned seed, const RenderOptions& opt) {
 double loss(const ReferenceRasterizer::ImagesD& im, const test::Upstream& w) {
   double l = 0;
   for (std::size_t i = 0; i < im.color.size(); ++i) l += im.color[i] * w.d_color[i];
-  for (std::size_t i = 0; i < im.alpha.size(); ++i)
-    l += im.alpha[i] * w.d_alpha[i] + im.depth[i] * w.d_depth[i];
+  for (std::size_t i = 0; i < im.alpha.size(); ++i) l += im.alpha[i] * w.d_alpha[i] + im.depth[i] * w.d_depth[i];
   return l;
 }
 
@@ -156,8 +154,8 @@ TEST_P(ReferenceFd, AllParameterGroupsAndPose) {
       an[k] = float(br.d_pose[k]);
     }
     const double e = test::rel_err(an, fd);
-    std::printf("  degree %d %-15s rel err %.3g  (fd rho %.4g %.4g %.4g phi %.4g %.4g %.4g)\n",
-                opt.sh_degree, "pose", e, fd[0], fd[1], fd[2], fd[3], fd[4], fd[5]);
+    std::printf("  degree %d %-15s rel err %.3g  (fd rho %.4g %.4g %.4g phi %.4g %.4g %.4g)\n", opt.sh_degree, "pose",
+                e, fd[0], fd[1], fd[2], fd[3], fd[4], fd[5]);
     EXPECT_LT(e, 2e-4);
   }
 }
@@ -177,8 +175,7 @@ TEST(ReferenceFd, PoseGradientNeedsCovarianceAndShTerms) {
   GaussianGrads grads;
   grads.resize(sc.g.size());
   grads.set_zero();
-  const BackwardResult br = ref.backward(sc.g, sc.cam, opt, ref.forward(sc.g, sc.cam, opt),
-                                         up.in(), grads);
+  const BackwardResult br = ref.backward(sc.g, sc.cam, opt, ref.forward(sc.g, sc.cam, opt), up.in(), grads);
   // Legacy: rho = R sum dL/dmu, phi = sum p x (R dL/dmu).
   Eigen::Matrix<double, 6, 1> legacy = Eigen::Matrix<double, 6, 1>::Zero();
   for (std::size_t i = 0; i < sc.g.size(); ++i) {

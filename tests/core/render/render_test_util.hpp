@@ -17,8 +17,7 @@ inline Eigen::Matrix3d so3_exp(const Eigen::Vector3d& w) {
   Eigen::Matrix3d k;
   k << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
   if (th < 1e-12) return Eigen::Matrix3d::Identity() + k;
-  return Eigen::Matrix3d::Identity() + std::sin(th) / th * k +
-         (1 - std::cos(th)) / (th * th) * k * k;
+  return Eigen::Matrix3d::Identity() + std::sin(th) / th * k + (1 - std::cos(th)) / (th * th) * k * k;
 }
 
 // V <- Exp(delta) V for a delta that is pure translation or pure rotation (exact for those).
@@ -30,8 +29,7 @@ inline Camera perturb_left(const Camera& c, const Eigen::Matrix<double, 6, 1>& d
   return o;
 }
 
-inline Camera make_camera(int w, int h, double f, const Eigen::Vector3d& rot_vec,
-                          const Eigen::Vector3d& t) {
+inline Camera make_camera(int w, int h, double f, const Eigen::Vector3d& rot_vec, const Eigen::Vector3d& t) {
   Camera c;
   c.width = w, c.height = h, c.fx = f, c.fy = f * 1.05, c.cx = 0.5 * w + 0.7, c.cy = 0.5 * h - 0.4;
   c.R = so3_exp(rot_vec);
@@ -57,13 +55,13 @@ inline Gaussians random_scene(std::mt19937& rng, const Camera& c, int n) {
   for (int i = 0; i < n; ++i) {
     const int kind = i % 10;
     double z = 1.0 + 5.0 * u(rng);
-    if (kind == 0) z = -0.5 - u(rng);       // behind
+    if (kind == 0) z = -0.5 - u(rng);          // behind
     if (kind == 1) z = 0.005 + 0.02 * u(rng);  // around the near plane
     double x = (2 * u(rng) - 1) * 1.2 * tanx * z, y = (2 * u(rng) - 1) * 1.2 * tany * z;
     if (kind == 2) x = (u(rng) < 0.5 ? -1 : 1) * tanx * z * (0.9 + 0.2 * u(rng));  // border
     place(g, i, c, {x, y, z});
     double ls = std::log(0.01 + 0.15 * u(rng));
-    if (kind == 3) ls = std::log(0.0005);      // very small (eps2d dominates)
+    if (kind == 3) ls = std::log(0.0005);        // very small (eps2d dominates)
     if (kind == 4) ls = std::log(0.6 + u(rng));  // very large
     for (int k = 0; k < 3; ++k) g.log_scales[3 * i + k] = float(ls + 0.6 * (u(rng) - 0.5));
     for (int k = 0; k < 4; ++k) g.quats[4 * i + k] = float(2 * u(rng) - 1);

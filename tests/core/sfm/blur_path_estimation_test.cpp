@@ -27,7 +27,8 @@ double path_error(const BlurPath& a, const BlurPath& b) {
 TEST(BlurPathEstimation, RecoversTheCurvedPathsOfFourViews) {
   test::SyntheticRoom room;
   cv::Mat big = test::to_grey(room.render({test::sweep_views(1)[0]}, 280, 190, 190, 1));
-  const std::vector<BlurPath> truth = {test::curved(14, 15, 6), test::curved(10, 100, -7), test::curved(16, 60, 8), test::curved(12, 150, 5)};
+  const std::vector<BlurPath> truth = {test::curved(14, 15, 6), test::curved(10, 100, -7), test::curved(16, 60, 8),
+                                       test::curved(12, 150, 5)};
   std::vector<cv::Mat> views;
   for (int i = 0; i < 4; ++i) {
     // Crops 8 px apart: the exposure-mean images of views of one plane.

@@ -35,7 +35,8 @@ Sequence make_sequence(bool blurred) {
   test::SyntheticRoom room;
   s.views = test::sweep_views(kViews);
   for (int k = 0; k < kViews; ++k) {
-    const auto exposure = blurred ? test::blurred_exposure(s.views[k], 0.25, 7) : std::vector<test::PinholeView>{s.views[k]};
+    const auto exposure =
+        blurred ? test::blurred_exposure(s.views[k], 0.25, 7) : std::vector<test::PinholeView>{s.views[k]};
     s.images.push_back(room.render(exposure, kW, kH, kFocal, blurred ? 2 : 3));
     s.names.push_back("img_" + std::to_string(k) + ".png");
   }

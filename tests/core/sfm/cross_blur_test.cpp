@@ -30,7 +30,7 @@ TEST(CrossBlur, PathKernelPutsEqualMassAtEachDisplacement) {
   EXPECT_NEAR(out.at<float>(32, 36), 1.0 / 3, 1e-5);
   // Half the scale halves the displacements; sub-pixel ones are split bilinearly.
   const cv::Mat half = blur_along(delta, path, 0.5);
-  EXPECT_NEAR(half.at<float>(31, 33), 1.0 / 3, 1e-5);  // (3, 1)
+  EXPECT_NEAR(half.at<float>(31, 33), 1.0 / 3, 1e-5);                           // (3, 1)
   EXPECT_NEAR(half.at<float>(29, 30) + half.at<float>(30, 30), 1.0 / 3, 1e-5);  // (0, -0.5)
   EXPECT_TRUE(cv::countNonZero(blur_along(delta, {}) != delta) == 0);
 }
@@ -43,8 +43,7 @@ TEST(CrossBlur, EachViewBlurredAlongTheOthersPathGivesBothTheSameBlur) {
   const cv::Mat a = blur_along(sharp, pa), b = blur_along(sharp, pb);
   const cv::Rect inner(20, 20, 160, 110);  // away from the replicated borders
   const double before = cv::norm(a(inner), b(inner), cv::NORM_L1) / inner.area();
-  const double after =
-      cv::norm(blur_along(a, pb)(inner), blur_along(b, pa)(inner), cv::NORM_L1) / inner.area();
+  const double after = cv::norm(blur_along(a, pb)(inner), blur_along(b, pa)(inner), cv::NORM_L1) / inner.area();
   EXPECT_GT(before, 2.0);  // grey levels
   EXPECT_LT(after, 0.01 * before);
 }

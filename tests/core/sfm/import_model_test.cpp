@@ -117,18 +117,18 @@ TEST(ImportModel, FitsModelAndPointsToImagesAndInitializeImports) {
 
 // JPEG bytes: SOI, APP1 "Exif" with a little-endian TIFF: IFD0 -> ExifIFD -> 0xA405 = 28 mm.
 std::vector<unsigned char> jpeg_with_focal35(unsigned mm) {
-  std::vector<unsigned char> tiff = {'I', 'I', 42, 0, 8, 0, 0, 0,
-                                     1, 0,  // IFD0: 1 entry
-                                     0x69, 0x87, 4, 0, 1, 0, 0, 0, 26, 0, 0, 0,  // ExifIFD at 26
-                                     0, 0, 0, 0,
-                                     1, 0,  // Exif IFD: 1 entry
-                                     0x05, 0xA4, 3, 0, 1, 0, 0, 0, static_cast<unsigned char>(mm), 0, 0, 0,
-                                     0, 0, 0, 0};
+  std::vector<unsigned char> tiff = {'I',  'I',  42, 0, 8, 0, 0, 0, 1,
+                                     0,  // IFD0: 1 entry
+                                     0x69, 0x87, 4,  0, 1, 0, 0, 0, 26,
+                                     0,    0,    0,            // ExifIFD at 26
+                                     0,    0,    0,  0, 1, 0,  // Exif IFD: 1 entry
+                                     0x05, 0xA4, 3,  0, 1, 0, 0, 0, static_cast<unsigned char>(mm),
+                                     0,    0,    0,  0, 0, 0, 0};
   std::vector<unsigned char> app = {'E', 'x', 'i', 'f', 0, 0};
   app.insert(app.end(), tiff.begin(), tiff.end());
   const size_t len = app.size() + 2;
-  std::vector<unsigned char> out = {0xFF, 0xD8, 0xFF, 0xE1, static_cast<unsigned char>(len >> 8),
-                                    static_cast<unsigned char>(len & 0xFF)};
+  std::vector<unsigned char> out = {
+      0xFF, 0xD8, 0xFF, 0xE1, static_cast<unsigned char>(len >> 8), static_cast<unsigned char>(len & 0xFF)};
   out.insert(out.end(), app.begin(), app.end());
   out.insert(out.end(), {0xFF, 0xDA, 0, 2});
   return out;

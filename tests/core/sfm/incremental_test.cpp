@@ -26,10 +26,10 @@ void corrupt_view(SfmState& s, int image, double fraction, unsigned seed) {
 }
 
 double relative_rotation_error_deg(const SfmState& est, const SfmState& gt, int a, int b) {
-  const Eigen::Matrix3d Re = math::so3_exp<double>(est.poses[b].rotation) *
-                             math::so3_exp<double>(est.poses[a].rotation).transpose();
-  const Eigen::Matrix3d Rg = math::so3_exp<double>(gt.poses[b].rotation) *
-                             math::so3_exp<double>(gt.poses[a].rotation).transpose();
+  const Eigen::Matrix3d Re =
+      math::so3_exp<double>(est.poses[b].rotation) * math::so3_exp<double>(est.poses[a].rotation).transpose();
+  const Eigen::Matrix3d Rg =
+      math::so3_exp<double>(gt.poses[b].rotation) * math::so3_exp<double>(gt.poses[a].rotation).transpose();
   return eval::rotation_error_deg(Re, Rg);
 }
 

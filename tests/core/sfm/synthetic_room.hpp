@@ -37,7 +37,8 @@ struct PinholeView {
 };
 
 inline double hash01(int x, int y, std::uint32_t seed) {
-  std::uint32_t h = static_cast<std::uint32_t>(x) * 374761393u + static_cast<std::uint32_t>(y) * 668265263u + seed * 2246822519u;
+  std::uint32_t h =
+      static_cast<std::uint32_t>(x) * 374761393u + static_cast<std::uint32_t>(y) * 668265263u + seed * 2246822519u;
   h = (h ^ (h >> 13)) * 1274126177u;
   h ^= h >> 16;
   return (h & 0xFFFFFF) / double(0xFFFFFF);
@@ -70,15 +71,16 @@ class SyntheticRoom {
     auto add = [&](Eigen::Vector3d p, Eigen::Vector3d n, Eigen::Vector3d u, Eigen::Vector3d tint, std::uint32_t seed) {
       planes_.push_back({p, n.normalized(), u.normalized(), n.cross(u).normalized(), tint, seed});
     };
-    add({0, 0, 6}, {0, 0, -1}, {1, 0, 0}, {1.0, 0.9, 0.8}, 11);   // back wall
-    add({0, 1.5, 0}, {0, -1, 0}, {1, 0, 0}, {0.7, 0.9, 1.0}, 23); // floor (y down)
-    add({0, -1.5, 0}, {0, 1, 0}, {1, 0, 0}, {0.9, 1.0, 0.7}, 37); // ceiling
-    add({-3, 0, 0}, {1, 0, 0}, {0, 0, 1}, {1.0, 0.7, 0.8}, 41);   // left
-    add({3, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0.8, 0.8, 1.0}, 53);   // right
+    add({0, 0, 6}, {0, 0, -1}, {1, 0, 0}, {1.0, 0.9, 0.8}, 11);    // back wall
+    add({0, 1.5, 0}, {0, -1, 0}, {1, 0, 0}, {0.7, 0.9, 1.0}, 23);  // floor (y down)
+    add({0, -1.5, 0}, {0, 1, 0}, {1, 0, 0}, {0.9, 1.0, 0.7}, 37);  // ceiling
+    add({-3, 0, 0}, {1, 0, 0}, {0, 0, 1}, {1.0, 0.7, 0.8}, 41);    // left
+    add({3, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0.8, 0.8, 1.0}, 53);    // right
   }
 
   // Nearest surface point along the ray, and the plane hit.
-  std::optional<std::pair<Eigen::Vector3d, int>> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
+  std::optional<std::pair<Eigen::Vector3d, int>> intersect(const Eigen::Vector3d& origin,
+                                                           const Eigen::Vector3d& dir) const {
     double best = 1e30;
     int hit = -1;
     for (int i = 0; i < static_cast<int>(planes_.size()); ++i) {

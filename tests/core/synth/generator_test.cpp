@@ -82,8 +82,7 @@ TEST(Synth, FolderLayoutIsComplete) {
     for (const char* rel :
          {"images/view_000.png", "images/view_002.png", "gt/sharp/view_001.png", "gt/sparse/cameras.txt",
           "gt/sparse/images.txt", "gt/sparse/points3D.txt", "gt/subframes.txt", "gt/test/images/test_000.png",
-          "gt/test/sparse/images.txt", "scene.json", "events/events.txt", "events/events.h5",
-          "events/exposures.txt"})
+          "gt/test/sparse/images.txt", "scene.json", "events/events.txt", "events/events.h5", "events/exposures.txt"})
       EXPECT_TRUE(fs::exists(f / rel)) << f / rel;
     const std::string json = slurp(f / "scene.json");
     EXPECT_NE(json.find("\"blur_level\": " + std::to_string(L)), std::string::npos) << json;
@@ -137,7 +136,8 @@ TEST(Synth, BlurIsTheLinearMeanOfTheGroundTruthSubframes) {
   const auto got = prism3d::io::read_image(f / "images" / "view_001.png");
   // Averaging in sRGB instead would differ by far more than this on textured edges.
   double worst = 0, srgb_mean_err = 0;
-  for (size_t i = 0; i < got.data.size(); ++i) worst = std::max(worst, double(std::fabs(got.data[i] - expected.data[i])));
+  for (size_t i = 0; i < got.data.size(); ++i)
+    worst = std::max(worst, double(std::fabs(got.data[i] - expected.data[i])));
   EXPECT_LT(worst, 1.5 / 255.0);
   const auto srgb = [&] {
     std::vector<prism3d::io::Image> s;

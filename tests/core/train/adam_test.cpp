@@ -136,8 +136,7 @@ TEST(GaussianAdam, GroupsScaleAndStepTogether) {
   render::GaussianGrads grads;
   grads.resize(3);
   grads.set_zero();
-  for (auto* v : {&grads.means, &grads.quats, &grads.log_scales, &grads.opacity_logits,
-                  &grads.sh0, &grads.sh_rest})
+  for (auto* v : {&grads.means, &grads.quats, &grads.log_scales, &grads.opacity_logits, &grads.sh0, &grads.sh_rest})
     for (auto& x : *v) x = 1.0f;
   opt.step(g, grads);
   // First Adam step with eps ~ 0 moves every parameter by exactly -lr.

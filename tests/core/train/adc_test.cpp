@@ -148,7 +148,8 @@ TEST(AdcStrategy, OpacityResetCapsOpacityAndClearsItsMoments) {
   GaussianAdam opt(4, GaussianLearningRates{}, 1.0f);
   render::GaussianGrads grads;
   grads.resize(4);
-  for (auto* v : {&grads.means, &grads.opacity_logits}) for (auto& x : *v) x = 1.0f;
+  for (auto* v : {&grads.means, &grads.opacity_logits})
+    for (auto& x : *v) x = 1.0f;
   opt.step(s.g, grads);
   AdcOptions o;
   o.refine_every = 7;  // keep the refine step out of this iteration

@@ -125,9 +125,7 @@ TEST(TrainDataset, DistortedCameraImagesAreUndistorted) {
   const int w = 80, h = 60;
   const double f = 70, cx = 40, cy = 30, k = 0.25;
   // The scene as the ideal pinhole sees it, in COLMAP pixel coordinates (centres at +0.5).
-  auto ideal = [](double x, double y, int c) {
-    return 0.5 + 0.4 * std::sin(0.3 * x + 0.7 * c) * std::cos(0.2 * y);
-  };
+  auto ideal = [](double x, double y, int c) { return 0.5 + 0.4 * std::sin(0.3 * x + 0.7 * c) * std::cos(0.2 * y); };
   io::Image distorted;
   distorted.width = w, distorted.height = h;
   distorted.data.resize(static_cast<size_t>(w) * h * 3);

@@ -10,8 +10,7 @@ namespace prism3d::train {
 namespace {
 
 // The loss in double, written from the definition, for finite differences.
-double reference_loss(int w, int h, const std::vector<double>& x, const std::vector<double>& y,
-                      double lambda) {
+double reference_loss(int w, int h, const std::vector<double>& x, const std::vector<double>& y, double lambda) {
   double l1 = 0;
   for (std::size_t i = 0; i < x.size(); ++i) l1 += std::fabs(x[i] - y[i]);
   l1 /= double(x.size());

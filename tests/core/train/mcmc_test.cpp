@@ -33,16 +33,14 @@ render::Gaussians make_gaussians(const std::vector<float>& opacities, unsigned s
 void warm_up(GaussianAdam& opt, render::Gaussians g) {
   render::GaussianGrads grads;
   grads.resize(g.size());
-  for (auto* v : {&grads.means, &grads.quats, &grads.log_scales, &grads.opacity_logits,
-                  &grads.sh0, &grads.sh_rest})
+  for (auto* v : {&grads.means, &grads.quats, &grads.log_scales, &grads.opacity_logits, &grads.sh0, &grads.sh_rest})
     for (auto& x : *v) x = 0.5f;
   opt.step(g, grads);
 }
 
 bool row_equal(const render::Gaussians& g, std::size_t a, std::size_t b, bool with_opacity_scale) {
   for (int k = 0; k < 3; ++k)
-    if (g.means[a * 3 + k] != g.means[b * 3 + k] || g.sh0[a * 3 + k] != g.sh0[b * 3 + k])
-      return false;
+    if (g.means[a * 3 + k] != g.means[b * 3 + k] || g.sh0[a * 3 + k] != g.sh0[b * 3 + k]) return false;
   for (int k = 0; k < 4; ++k)
     if (g.quats[a * 4 + k] != g.quats[b * 4 + k]) return false;
   for (int k = 0; k < 45; ++k)

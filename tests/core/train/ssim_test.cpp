@@ -89,8 +89,7 @@ TEST(FastSsim, FloatGradientMatchesDouble) {
   FastSsim<float>().compute(w, h, 3, xf.data(), yf.data(), gf.data(), 1.0f);
   double max_g = 0, worst = 0;
   for (double g : gd) max_g = std::max(max_g, std::fabs(g));
-  for (std::size_t i = 0; i < gd.size(); ++i)
-    worst = std::max(worst, std::fabs((double(gf[i]) - 1.0) - gd[i]));
+  for (std::size_t i = 0; i < gd.size(); ++i) worst = std::max(worst, std::fabs((double(gf[i]) - 1.0) - gd[i]));
   EXPECT_LT(worst / max_g, 1e-3);
 }
 
@@ -118,8 +117,7 @@ TEST(FastSsim, DISABLED_Timing512x384) {
     best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
     best_cpu = std::min(best_cpu, c1 - c0);
   }
-  std::printf("FastSsim<float> 512x384 forward+backward: best of 20 = %.2f ms wall, %.2f ms cpu\n",
-              best, best_cpu);
+  std::printf("FastSsim<float> 512x384 forward+backward: best of 20 = %.2f ms wall, %.2f ms cpu\n", best, best_cpu);
   SUCCEED();
 }
 

@@ -31,7 +31,8 @@ std::shared_ptr<const Snapshot> wait_until(Trainer& t, Pred done, int timeout_ms
 }
 
 std::shared_ptr<const Snapshot> wait_for(Trainer& t, TrainerState s, int timeout_ms = 60000) {
-  auto snap = wait_until(t, [s](const Snapshot& x) { return x.state == s; }, timeout_ms);
+  auto snap = wait_until(
+      t, [s](const Snapshot& x) { return x.state == s; }, timeout_ms);
   return snap->state == s ? snap : nullptr;
 }
 
@@ -92,7 +93,8 @@ TEST(Trainer, PauseAndResumeArePublishedAtOnce) {
   EXPECT_EQ(paused->settings.virtual_views, cfg.virtual_views);
   t.set_parameter("virtual_views", 5);
   t.set_parameter("no_such_setting", 1);  // ignored, the trainer goes on
-  const auto set = wait_until(t, [](const Snapshot& x) { return x.settings.virtual_views == 5; }, 10000);
+  const auto set = wait_until(
+      t, [](const Snapshot& x) { return x.settings.virtual_views == 5; }, 10000);
   ASSERT_EQ(set->settings.virtual_views, 5);
   EXPECT_EQ(set->state, TrainerState::kPaused);
   EXPECT_EQ(set->settings.traj, cfg.traj);
@@ -121,7 +123,8 @@ TEST(Trainer, UndoDeletePutsTheDeletedGaussiansBack) {
   // iteration ran in between: the undo is applied first, then one step).
   t.undo_delete();
   t.delete_gaussians({});
-  const auto undone = wait_until(t, [n](const Snapshot& x) { return x.gaussians->size() == n; }, 2100);
+  const auto undone = wait_until(
+      t, [n](const Snapshot& x) { return x.gaussians->size() == n; }, 2100);
   ASSERT_EQ(undone->gaussians->size(), n);
   EXPECT_EQ(undone->undo_depth, 0);
   EXPECT_EQ(undone->state, TrainerState::kPaused);

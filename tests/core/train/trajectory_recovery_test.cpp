@@ -52,8 +52,8 @@ Fit fit_trajectory(int iterations, int straight_warmup) {
   const Eigen::Matrix4d T0 = Eigen::Matrix4d::Identity();
   // True motion: sideways + a little roll, curved (Bézier knots with distinct values).
   auto truth = math::make_trajectory("bezier", 4, T0);
-  truth->params() = {-0.06, 0.01, 0, 0, 0, -0.01,  -0.02, 0.03, 0, 0, 0, 0.0,
-                     0.03,  0.02, 0, 0, 0, 0.01,   0.07,  -0.01, 0, 0, 0, 0.02};
+  truth->params() = {-0.06, 0.01, 0, 0, 0, -0.01, -0.02, 0.03,  0, 0, 0, 0.0,
+                     0.03,  0.02, 0, 0, 0, 0.01,  0.07,  -0.01, 0, 0, 0, 0.02};
   const int n = 9;
   auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   render::RenderOptions opt;
@@ -98,8 +98,8 @@ Fit fit_trajectory(int iterations, int straight_warmup) {
 
 TEST(TrajectoryRecovery, BezierSpreadsToExplainTheBlurOfAFixedScene) {
   const Fit f = fit_trajectory(200, 80);
-  std::printf("[traj-recovery] loss %.4f -> %.4f, span true %.4f learned %.4f, mid error %.4f\n",
-              f.first_loss, f.last_loss, f.span_true, f.span_learned, f.mid_error);
+  std::printf("[traj-recovery] loss %.4f -> %.4f, span true %.4f learned %.4f, mid error %.4f\n", f.first_loss,
+              f.last_loss, f.span_true, f.span_learned, f.mid_error);
   EXPECT_LT(f.last_loss, 0.35 * f.first_loss);
   EXPECT_GT(f.span_learned, 0.6 * f.span_true);
   EXPECT_LT(f.span_learned, 1.4 * f.span_true);
