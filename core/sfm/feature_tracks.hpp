@@ -2,7 +2,7 @@
 // Tracks from SIFT features matched between image pairs, the correspondence COLMAP uses. Flow
 // tracks cover the whole image but, under blur, every image's smear pulls them one way; a
 // feature's scale-space peak lies nearer the centre of its smear. Used beside the flow tracks
-// (initialize.cpp decides where), not instead of them: at heavy blur too few features survive
+// (builtin_stages.cpp decides where), not instead of them: at heavy blur too few features survive
 // to register every view.
 #include <opencv2/core.hpp>
 #include <utility>
