@@ -64,15 +64,7 @@ render::Gaussians resample(const render::Gaussians& src, std::size_t count, std:
 // A run's point_cloud.ply or the Gaussians of its checkpoint.p3d (a run still in progress).
 render::Gaussians load_gaussians(const std::filesystem::path& path) {
   if (path.extension() != ".p3d") return io::read_gaussian_ply(path).gaussians;
-  const train::CheckpointArchive ar = train::read_checkpoint(path);
-  render::Gaussians g;
-  g.resize(ar.get_f32("gaussians/opacity_logits").size());
-  g.means = ar.get_f32("gaussians/means"), g.quats = ar.get_f32("gaussians/quats");
-  g.log_scales = ar.get_f32("gaussians/log_scales"), g.opacity_logits = ar.get_f32("gaussians/opacity_logits");
-  g.sh0 = ar.get_f32("gaussians/sh0"), g.sh_rest = ar.get_f32("gaussians/sh_rest");
-  if (g.means.size() != 3 * g.size() || g.sh_rest.size() != std::size_t(render::kShRestCoeffs) * 3 * g.size())
-    throw Error(path.string() + ": Gaussian arrays of inconsistent sizes");
-  return g;
+  return train::checkpoint_gaussians(train::read_checkpoint(path), path);
 }
 
 double median(std::vector<double> v) {

@@ -1,6 +1,6 @@
 #pragma once
-// Rasterizers by name: the one place that knows which backends exist. Adding one (the Vulkan
-// backend of issue 12) is a value of Backend, its name, and one row of kBackends in the .cpp.
+// Rasterizers by name: the one place that knows which backends exist. Adding one (a GPU
+// backend) is a value of Backend, its name, and one row of kBackends in the .cpp.
 #include <memory>
 
 #include "core/common/enum_names.hpp"

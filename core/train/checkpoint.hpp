@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/render/gaussians.hpp"
+
 namespace prism3d::train {
 
 inline constexpr std::uint32_t kCheckpointVersion = 1;
@@ -26,6 +28,10 @@ struct CheckpointArchive {
 
 void write_checkpoint(const std::filesystem::path& path, const CheckpointArchive& archive);
 CheckpointArchive read_checkpoint(const std::filesystem::path& path);
+
+// The Gaussians of a trainer's checkpoint (entries gaussians/<array>); a wrong-sized entry is a
+// prism3d::Error naming `path` and the entry.
+render::Gaussians checkpoint_gaussians(const CheckpointArchive& archive, const std::filesystem::path& path);
 
 std::uint32_t crc32(const void* data, std::size_t size);
 

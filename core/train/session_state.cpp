@@ -153,6 +153,19 @@ void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
   write_checkpoint(path, a);
 }
 
+render::Gaussians checkpoint_gaussians(const CheckpointArchive& a, const std::filesystem::path& path) {
+  const size_t n = a.get_f32("gaussians/opacity_logits").size();
+  render::Gaussians g;
+  g.resize(n);
+  for (int i = 0; i < kGaussianParamCount; ++i) {
+    const auto& v = a.get_f32(std::string("gaussians/") + kGroupNames[i]);
+    if (v.size() != gaussian_array(g, i)->size())
+      throw Error(path.string() + ": entry gaussians/" + kGroupNames[i] + " has the wrong size");
+    *gaussian_array(g, i) = v;
+  }
+  return g;
+}
+
 void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   CheckpointArchive a = read_checkpoint(path);
   auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
@@ -164,16 +177,7 @@ void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
   if (static_cast<size_t>(state[2]) != trajectories_.size())
     fail("holds " + std::to_string(state[2]) + " trajectories but the scene has " +
          std::to_string(trajectories_.size()) + " training images");
-  const size_t n = a.get_f32("gaussians/opacity_logits").size();
-  render::Gaussians g;
-  g.resize(n);
-  for (int i = 0; i < kGaussianParamCount; ++i) {
-    const auto& v = a.get_f32(std::string("gaussians/") + kGroupNames[i]);
-    if (v.size() != gaussian_array(g, i)->size())
-      fail(std::string("entry gaussians/") + kGroupNames[i] + " has the wrong size");
-    *gaussian_array(g, i) = v;
-  }
-  gaussians_ = std::move(g);
+  gaussians_ = checkpoint_gaussians(a, path);
   init_common();
   for (int i = 0; i < kGaussianParamCount; ++i) {
     const std::string key = std::string("adam/") + kGroupNames[i];
