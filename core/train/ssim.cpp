@@ -1,6 +1,9 @@
 #include "core/train/ssim.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,23 +26,27 @@ std::vector<double> ssim_gaussian_taps() {
 }
 
 template <typename T>
-void FastSsim<T>::ensure_size(int width, int channels) {
+void FastSsim<T>::ensure_size(int width, int channels, int bands) {
   if (!taps_ready_) {
     const auto w = ssim_gaussian_taps();
     for (int k = 0; k < kSsimWindow; ++k) taps_[k] = static_cast<T>(w[k]);
     taps_ready_ = true;
   }
   const std::size_t row = std::size_t(width) * channels;
-  if (row == row_ && channels == channels_) return;
+  if (row != row_ || channels != channels_) bands_.clear();
   row_ = row;
   channels_ = channels;
   pad_ = std::size_t(kRadius) * channels;
-  in_pad_.assign(row + 2 * pad_, T(0));
-  g_pad_.assign(3 * (row + 2 * pad_), T(0));
-  ring_a_.assign(5 * kSsimWindow * row, T(0));
-  ring_b_.assign(3 * kSsimWindow * row, T(0));
-  v_.assign(5 * row, T(0));
-  col_sum_.assign(row, T(0));
+  while (int(bands_.size()) < bands) {
+    Band b;
+    b.in_pad.assign(row + 2 * pad_, T(0));
+    b.g_pad.assign(3 * (row + 2 * pad_), T(0));
+    b.ring_a.assign(5 * kSsimWindow * row, T(0));
+    b.ring_b.assign(3 * kSsimWindow * row, T(0));
+    b.v.assign(5 * row, T(0));
+    b.halo.assign(row, T(0));
+    bands_.push_back(std::move(b));
+  }
 }
 
 // out[j] = sum_k w_k src_k[j] over the 11 taps, written out so that the compiler keeps the
@@ -129,19 +136,19 @@ void ssim_map_row(std::size_t n, const T* __restrict mx, const T* __restrict my,
 }
 
 template <typename T>
-double FastSsim<T>::compute(int width, int height, int channels, const T* x, const T* y, T* d_x, T grad_scale) {
-  if (width <= 0 || height <= 0 || channels <= 0) throw std::invalid_argument("FastSsim: image size must be positive");
-  ensure_size(width, channels);
+void FastSsim<T>::run_band(Band& b, int q0, int q1, int height, const T* x, const T* y, T* d_x, T grad_scale, T inv_m) {
   const std::size_t row = row_, padw = row_ + 2 * pad_;
   const std::size_t ring_stride = std::size_t(kSsimWindow) * row;
-  std::fill(col_sum_.begin(), col_sum_.end(), T(0));
+  // Gradient rows [q0, q1) need map rows [q0 - 5, q1 + 5), which need input rows 5 further out.
+  const int p0 = d_x ? std::max(0, q0 - kRadius) : q0;
+  const int p1 = d_x ? std::min(height, q1 + kRadius) : q1;
 
   // Horizontal blurs of input row r's five moment rows into ring A.
   auto feed = [&](int r) {
     const std::size_t slot = std::size_t(r % kSsimWindow) * row;
     const T* __restrict xr = x + std::size_t(r) * row;
     const T* __restrict yr = y + std::size_t(r) * row;
-    T* __restrict p = in_pad_.data() + pad_;
+    T* __restrict p = b.in_pad.data() + pad_;
     for (int m = 0; m < 5; ++m) {
       switch (m) {
         case 0:
@@ -160,41 +167,68 @@ double FastSsim<T>::compute(int width, int height, int channels, const T* x, con
           for (std::size_t j = 0; j < row; ++j) p[j] = xr[j] * yr[j];
           break;
       }
-      hblur_row(in_pad_.data(), ring_a_.data() + m * ring_stride + slot);
+      hblur_row(b.in_pad.data(), b.ring_a.data() + m * ring_stride + slot);
     }
   };
 
   // dSSIM/dx for row q = G * g_mu + 2 x (G * g_xx) + y (G * g_xy): with zero padding the blur
   // matrix is symmetric, so the adjoint blur is the blur itself.
   auto emit_gradient = [&](int q) {
-    for (int m = 0; m < 3; ++m) vblur_row(ring_b_.data() + m * ring_stride, q, height, v_.data() + m * row);
-    const T* __restrict bmu = v_.data();
-    const T* __restrict bxx = v_.data() + row;
-    const T* __restrict bxy = v_.data() + 2 * row;
+    for (int m = 0; m < 3; ++m) vblur_row(b.ring_b.data() + m * ring_stride, q, height, b.v.data() + m * row);
+    const T* __restrict bmu = b.v.data();
+    const T* __restrict bxx = b.v.data() + row;
+    const T* __restrict bxy = b.v.data() + 2 * row;
     const T* __restrict xr = x + std::size_t(q) * row;
     const T* __restrict yr = y + std::size_t(q) * row;
     T* __restrict dr = d_x + std::size_t(q) * row;
     for (std::size_t j = 0; j < row; ++j) dr[j] += grad_scale * (bmu[j] + 2 * xr[j] * bxx[j] + yr[j] * bxy[j]);
   };
 
-  const T inv_m = T(1) / static_cast<T>(row * height);
-  int fed = 0;
-  for (int p = 0; p < height; ++p) {
+  int fed = std::max(0, p0 - kRadius);
+  for (int p = p0; p < p1; ++p) {
     while (fed <= std::min(height - 1, p + kRadius)) feed(fed++);
-    for (int m = 0; m < 5; ++m) vblur_row(ring_a_.data() + m * ring_stride, p, height, v_.data() + m * row);
-    ssim_map_row<T>(row, v_.data(), v_.data() + row, v_.data() + 2 * row, v_.data() + 3 * row, v_.data() + 4 * row,
-                    inv_m, col_sum_.data(), g_pad_.data() + pad_, g_pad_.data() + padw + pad_,
-                    g_pad_.data() + 2 * padw + pad_);
+    for (int m = 0; m < 5; ++m) vblur_row(b.ring_a.data() + m * ring_stride, p, height, b.v.data() + m * row);
+    T* map_row = map_.data() + std::size_t(p) * row;
+    // Halo rows are computed for their gradient only; the band that owns them stores them.
+    if (p < q0 || p >= q1) map_row = b.halo.data();
+    std::fill(map_row, map_row + row, T(0));
+    ssim_map_row<T>(row, b.v.data(), b.v.data() + row, b.v.data() + 2 * row, b.v.data() + 3 * row, b.v.data() + 4 * row,
+                    inv_m, map_row, b.g_pad.data() + pad_, b.g_pad.data() + padw + pad_,
+                    b.g_pad.data() + 2 * padw + pad_);
     if (!d_x) continue;
     const std::size_t slot = std::size_t(p % kSsimWindow) * row;
-    for (int m = 0; m < 3; ++m) hblur_row(g_pad_.data() + m * padw, ring_b_.data() + m * ring_stride + slot);
-    if (p >= kRadius) emit_gradient(p - kRadius);
+    for (int m = 0; m < 3; ++m) hblur_row(b.g_pad.data() + m * padw, b.ring_b.data() + m * ring_stride + slot);
+    const int q = p - kRadius;
+    if (q >= q0 && q < q1) emit_gradient(q);
   }
   if (d_x)
-    for (int q = std::max(0, height - kRadius); q < height; ++q) emit_gradient(q);
+    for (int q = std::max(q0, p1 - kRadius); q < q1; ++q) emit_gradient(q);
+}
 
+template <typename T>
+double FastSsim<T>::compute(int width, int height, int channels, const T* x, const T* y, T* d_x, T grad_scale) {
+  if (width <= 0 || height <= 0 || channels <= 0) throw std::invalid_argument("FastSsim: image size must be positive");
+  const int threads = threads_ > 0 ? threads_ : omp_get_max_threads();
+  const int n_bands = std::max(1, std::min(threads, height / 32));
+  ensure_size(width, channels, n_bands);
+  const std::size_t row = row_;
+  map_.resize(row * std::size_t(height));
+  const T inv_m = T(1) / static_cast<T>(row * height);
+#pragma omp parallel for num_threads(n_bands) schedule(static, 1) if (n_bands > 1)
+  for (int k = 0; k < n_bands; ++k) {
+    const int q0 = int(std::int64_t(height) * k / n_bands), q1 = int(std::int64_t(height) * (k + 1) / n_bands);
+    run_band(bands_[k], q0, q1, height, x, y, d_x, grad_scale, inv_m);
+  }
+  // Column sums in row order, as a single streaming pass accumulates them.
+  std::vector<T>& col_sum = col_sum_;
+  col_sum.assign(row, T(0));
+  for (int p = 0; p < height; ++p) {
+    const T* __restrict m = map_.data() + std::size_t(p) * row;
+    T* __restrict c = col_sum.data();
+    for (std::size_t j = 0; j < row; ++j) c[j] += m[j];
+  }
   double total = 0.0;
-  for (T v : col_sum_) total += static_cast<double>(v);
+  for (std::size_t j = 0; j < row; ++j) total += static_cast<double>(col_sum[j]);
   return total / static_cast<double>(row * height);
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/eval/image_metrics.hpp"
@@ -91,6 +92,30 @@ TEST(FastSsim, FloatGradientMatchesDouble) {
   for (double g : gd) max_g = std::max(max_g, std::fabs(g));
   for (std::size_t i = 0; i < gd.size(); ++i) worst = std::max(worst, std::fabs((double(gf[i]) - 1.0) - gd[i]));
   EXPECT_LT(worst / max_g, 1e-3);
+}
+
+// Row bands (threads) recompute their halo and sum the map in row order: every band count gives
+// the single pass's value and gradient bit for bit, at every band count and image height.
+TEST(FastSsim, BandsGiveTheSinglePassBitwise) {
+  for (const auto& [w, h] : {std::pair{37, 160}, std::pair{16, 70}, std::pair{9, 33}}) {
+    const auto x = random_image<float>(w, h, 11);
+    const auto y = random_image<float>(w, h, 12);
+    FastSsim<float> one;
+    one.set_threads(1);
+    std::vector<float> g1(x.size(), 0.5f);
+    const double v1 = one.compute(w, h, 3, x.data(), y.data(), g1.data(), -0.2f);
+    for (int threads : {2, 3, 5, 8}) {
+      FastSsim<float> many;
+      many.set_threads(threads);
+      std::vector<float> gn(x.size(), 0.5f);
+      const double vn = many.compute(w, h, 3, x.data(), y.data(), gn.data(), -0.2f);
+      EXPECT_EQ(v1, vn) << w << "x" << h << " threads " << threads;
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < g1.size(); ++i) differ += g1[i] != gn[i];
+      EXPECT_EQ(differ, 0u) << w << "x" << h << " threads " << threads;
+      EXPECT_EQ(many.compute(w, h, 3, x.data(), y.data()), v1) << "value only, threads " << threads;
+    }
+  }
 }
 
 // Timing at the training resolution; run with --gtest_also_run_disabled_tests.
