@@ -4,6 +4,7 @@ project(prism3d VERSION 0.1.0 LANGUAGES C CXX)
 
 option(PRISM3D_GUI "Build the studio (ui/ and GL contexts in app/)" ON)
 set(PRISM3D_CUDA "AUTO" CACHE STRING "Build CUDA kernels: AUTO (when a toolkit is found), ON, OFF")
+set(PRISM3D_VULKAN "AUTO" CACHE STRING "Build the Vulkan compute backend: AUTO (when the loader and glslc are found), ON, OFF")
 option(PRISM3D_TESTS "Build the tests" ON)
 option(PRISM3D_SANITIZE "Build with ASan + UBSan" OFF)
 

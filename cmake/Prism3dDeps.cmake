@@ -29,7 +29,20 @@ if(NOT PRISM3D_CUDA STREQUAL "OFF")
     message(FATAL_ERROR "PRISM3D_CUDA=ON but no CUDA compiler was found")
   endif()
 endif()
-message(STATUS "PRISM3D: GUI=${PRISM3D_GUI} CUDA=${PRISM3D_HAVE_CUDA}")
+
+# Vulkan compute (core/render/vulkan/): the loader and glslc, only when found (AUTO) or demanded
+# (ON). Without them the build has no Vulkan backend and `--backend vulkan` says so.
+set(PRISM3D_HAVE_VULKAN OFF)
+if(NOT PRISM3D_VULKAN STREQUAL "OFF")
+  find_package(Vulkan QUIET)
+  find_program(PRISM3D_GLSLC glslc)
+  if(Vulkan_FOUND AND PRISM3D_GLSLC)
+    set(PRISM3D_HAVE_VULKAN ON)
+  elseif(PRISM3D_VULKAN STREQUAL "ON")
+    message(FATAL_ERROR "PRISM3D_VULKAN=ON but the Vulkan loader (libvulkan-dev) or glslc was not found")
+  endif()
+endif()
+message(STATUS "PRISM3D: GUI=${PRISM3D_GUI} CUDA=${PRISM3D_HAVE_CUDA} VULKAN=${PRISM3D_HAVE_VULKAN}")
 
 # VTK (Debian's build renders through X only; synth runs under xvfb-run when there is no display).
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersSources

@@ -11,6 +11,7 @@ PKGS=(
   libimgui-dev python3-glad libglfw3-dev
   libvtk9-dev xvfb xauth xdotool
   libgtest-dev libgmock-dev libbenchmark-dev
+  libvulkan-dev glslc mesa-vulkan-drivers vulkan-tools
   colmap
 )
 missing=()

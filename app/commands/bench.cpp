@@ -142,6 +142,7 @@ int bench_raster(Args& a) {
   const int degree = a.get_int("sh-degree", 3);
   render::RasterizerOptions raster;
   raster.cpu_isa = a.get_choice("isa", render::CpuIsa::kAuto);
+  const render::Backend backend = render::resolve_backend(a.get_choice("backend", render::Backend::kCpu));
   a.finish();
   if (runs < 1) throw UsageError("--runs must be >= 1");
   for (const std::string& cnt : counts) {
@@ -155,7 +156,7 @@ int bench_raster(Args& a) {
       for (const std::string& th : threads_list) {
         const int threads = std::stoi(th);
         raster.threads = threads;
-        const auto rasterizer = render::make_rasterizer(render::Backend::kCpu, raster);
+        const auto rasterizer = render::make_rasterizer(backend, raster);
         render::Rasterizer& rast = *rasterizer;
         render::RenderOptions opt;
         opt.sh_degree = degree;
@@ -195,15 +196,15 @@ int bench_raster(Args& a) {
         rusage ru{};
         getrusage(RUSAGE_SELF, &ru);
         std::printf(
-            "{\"bench\":\"raster\",\"width\":%d,\"height\":%d,\"gaussians\":%d,\"threads\":%d,"
+            "{\"bench\":\"raster\",\"backend\":\"%s\",\"width\":%d,\"height\":%d,\"gaussians\":%d,\"threads\":%d,"
             "\"isa\":\"%s\",\"sh_degree\":%d,\"runs\":%d,\"forward_ms\":%.2f,\"backward_ms\":%.2f,"
             "\"forward_backward_ms\":%.2f,\"forward_backward_cpu_ms\":%.2f,"
             "\"forward_min_ms\":%.2f,\"forward_backward_min_ms\":%.2f,\"forward_backward_cpu_min_ms\":%.2f,"
             "\"batch_views\":%d,\"batch_ms_per_view\":%.2f,"
             "\"peak_rss_mb\":%.1f}\n",
-            w, h, n, threads, rast.kernels().c_str(), degree, runs, median(fwd), median(bwd_only), median(fwd_bwd),
-            median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd), minimum(cpu_fwd_bwd), batch_views, median(batch),
-            ru.ru_maxrss / 1024.0);
+            render::to_string(backend), w, h, n, threads, rast.kernels().c_str(), degree, runs, median(fwd),
+            median(bwd_only), median(fwd_bwd), median(cpu_fwd_bwd), minimum(fwd), minimum(fwd_bwd),
+            minimum(cpu_fwd_bwd), batch_views, median(batch), ru.ru_maxrss / 1024.0);
         std::fflush(stdout);
       }
     }
@@ -245,7 +246,7 @@ std::string bench_usage() {
   return "usage: prism3d bench raster [--sizes 256x192,512x384,1024x768]\n"
          "                            [--counts 4k,100k,300k] [--threads 2[,1]]\n"
          "                            [--runs 20] [--batch-views 15] [--sh-degree 3]\n"
-         "                            [--isa auto|avx2|avx512]\n"
+         "                            [--isa auto|avx2|avx512] [--backend cpu|vulkan|auto]\n"
          "  Renders a fixed seeded room-like scene; prints median forward,\n"
          "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
          "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"

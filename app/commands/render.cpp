@@ -98,7 +98,7 @@ int render_main(Args& a) {
 int render_command(Args& a) { return render_main(a); }
 std::string render_usage() {
   return "usage: prism3d render RUN|PLY --camera COLMAP_MODEL --out DIR [--size WxH]\n"
-         "                      [--sh-degree 3] [--threads N] [--backend cpu] [--quiet]\n"
+         "                      [--sh-degree 3] [--threads N] [--backend cpu|vulkan|auto] [--quiet]\n"
          "  Renders RUN/point_cloud.ply (or PLY) once per image of COLMAP_MODEL (cameras +\n"
          "  images, bin or txt; distorted cameras through their undistorted pinhole) and\n"
          "  writes DIR/<image name>.png. --size rescales the intrinsics.";
