@@ -251,7 +251,7 @@ std::string bench_usage() {
          "  forward+backward (wall and process CPU time) and forward_batch (per view)\n"
          "  times and peak RSS. On a shared machine set OMP_WAIT_POLICY=passive.\n"
          "usage: prism3d bench train SCENE [--views 15,5,1] [--downsample 2[,1]] [--iters 20]\n"
-         "                            [--warmup 3] [--init gt-oracle] [--threads N]\n"
+         "                            [--warmup 3] [--init gt-oracle] [--threads N] [--backend cpu|vulkan|auto]\n"
          "                            [--gaussians RUN/point_cloud.ply [--counts 5k,50k,200k]\n"
          "                             [--at-iteration 3000]]\n"
          "  Per configuration: median seconds per training iteration, the mean time of each\n"

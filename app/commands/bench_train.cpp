@@ -120,6 +120,7 @@ int bench_train(Args& a) {
   base.scene = scene;
   base.init = a.get_choice("init", train::InitSource::kGtOracle);
   base.threads = a.get_int("threads", 0);
+  base.backend = render::resolve_backend(a.get_choice("backend", render::Backend::kCpu));
   const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"), 1);
   const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"), 1);
   const auto from = a.get("gaussians");  // a trained model: point_cloud.ply or checkpoint.p3d
