@@ -135,12 +135,27 @@ void VulkanRasterizer::forward_view(const std::shared_ptr<Buffer>& gauss, std::s
     StagePush ps = base;
     ps.ref[6] = keys_hi->address, ps.ref[7] = keys_lo->address, ps.ref[8] = f->values->address;
     ps.n = uint32_t(sorted);
-    for (uint64_t k = 2; k <= sorted; k <<= 1)
-      for (uint64_t j = k >> 1; j > 0; j >>= 1) {
-        ps.u0 = uint32_t(k), ps.u1 = uint32_t(j);
-        rec_->dispatch_1d(Stage::kBitonicSort, ps, sorted);
-        rec_->barrier();
+    auto global_step = [&](uint64_t k, uint64_t j) {
+      ps.u0 = uint32_t(k), ps.u1 = uint32_t(j);
+      rec_->dispatch_1d(Stage::kBitonicSort, ps, sorted);
+      rec_->barrier();
+    };
+    // Blocks of 512: the steps with j <= 256 run in shared memory (bitonic_local.comp).
+    auto local_steps = [&](uint64_t k) {
+      ps.u0 = uint32_t(k);
+      rec_->dispatch_1d(Stage::kBitonicLocal, ps, sorted / 2);  // one 256-wide group per block
+      rec_->barrier();
+    };
+    if (sorted < 512) {
+      for (uint64_t k = 2; k <= sorted; k <<= 1)
+        for (uint64_t j = k >> 1; j > 0; j >>= 1) global_step(k, j);
+    } else {
+      local_steps(0);
+      for (uint64_t k = 1024; k <= sorted; k <<= 1) {
+        for (uint64_t j = k >> 1; j >= 512; j >>= 1) global_step(k, j);
+        local_steps(k);
       }
+    }
   }
   StagePush pr = base;
   pr.ref[5] = f->ranges->address, pr.ref[6] = keys_hi->address;

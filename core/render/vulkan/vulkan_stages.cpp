@@ -20,6 +20,7 @@ const StageCode kStageCode[kStageCount] = {
     {Stage::kProjectForward, "project_forward", spirv::kProjectForward},
     {Stage::kEmitKeys, "emit_keys", spirv::kEmitKeys},
     {Stage::kBitonicSort, "bitonic_sort", spirv::kBitonicSort},
+    {Stage::kBitonicLocal, "bitonic_local", spirv::kBitonicLocal},
     {Stage::kTileRanges, "tile_ranges", spirv::kTileRanges},
     {Stage::kRasterForward, "raster_forward", spirv::kRasterForward},
     {Stage::kRasterBackward, "raster_backward", spirv::kRasterBackward},

@@ -17,12 +17,13 @@ enum class Stage {
   kProjectForward,
   kEmitKeys,
   kBitonicSort,
+  kBitonicLocal,
   kTileRanges,
   kRasterForward,
   kRasterBackward,
   kProjectBackward,
 };
-inline constexpr int kStageCount = 7;
+inline constexpr int kStageCount = 8;
 
 // The push constants of every stage (common.glsl): 10 buffer addresses, then 8 uints.
 struct StagePush {

@@ -3,6 +3,7 @@
 // driver at all (VK_ICD_FILENAMES pointing at nothing), and the factory without the backend.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "core/render/rasterizer_factory.hpp"
 #ifdef PRISM3D_HAVE_VULKAN
 #include "core/render/vulkan/device_selection.hpp"
+#include "core/render/vulkan/vulkan_buffer.hpp"
 #include "core/render/vulkan/vulkan_device.hpp"
 #endif
 
@@ -97,6 +99,26 @@ TEST(VulkanDevice, NoDriverIsOneClearLine) {
   EXPECT_NE(msg.find("vulkan: no Vulkan driver found"), std::string::npos) << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos);
   EXPECT_TRUE(vulkan::Device::candidates().empty());
+}
+
+TEST(VulkanDevice, ExhaustedDeviceMemoryIsOneClearLine) {
+  std::shared_ptr<vulkan::Device> dev;
+  try {
+    dev = vulkan::Device::shared();
+  } catch (const Error& e) {
+    GTEST_SKIP() << "no Vulkan device here: " << e.what();
+  }
+  std::string msg;
+  try {
+    vulkan::Buffer b(*dev, VkDeviceSize(1) << 46);  // 64 TiB
+  } catch (const Error& e) {
+    msg = e.what();
+  }
+  const bool named = msg.find("out of device memory allocating 67108864 MiB") != std::string::npos ||
+                     msg.find("vkCreateBuffer failed") != std::string::npos;
+  EXPECT_TRUE(named) << msg;
+  std::printf("  %s\n", msg.c_str());
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
 }
 #endif
 
