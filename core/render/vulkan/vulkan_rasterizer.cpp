@@ -1,8 +1,9 @@
 // Forward and backward orchestration of the Vulkan rasterizer (stages in shaders/vulkan/).
 //
-// Forward per view takes two submissions: the projection (its per-Gaussian tile counts come back
-// and are prefix-summed here, which sizes the key buffers), then binning, the bitonic sort, the
-// tile ranges and the rasterization. Backward is one submission. Sums over pixels use float
+// Forward takes two submissions for all the views of a batch together: the projections (their
+// per-Gaussian tile counts come back and are prefix-summed here, which sizes the key buffers),
+// then binning, the bitonic sort, the tile ranges and the rasterization of each view. Backward is
+// one submission. Sums over pixels use float
 // atomics, so gradients vary in their last bits from run to run (the images do not).
 #include "core/render/vulkan/vulkan_rasterizer.hpp"
 
@@ -81,113 +82,137 @@ std::shared_ptr<Buffer> VulkanRasterizer::upload(const Gaussians& g) {
   return b;
 }
 
-void VulkanRasterizer::forward_view(const std::shared_ptr<Buffer>& gauss, std::size_t n, const Camera& cam,
-                                    const RenderOptions& opt, Render& out) {
-  auto f = std::make_shared<VulkanFrame>();
-  f->camera = cam;
-  f->options = opt;
-  f->n = n;
-  f->tiles_x = uint32_t((cam.width + splat::kTile - 1) / splat::kTile);
-  f->tiles_y = uint32_t((cam.height + splat::kTile - 1) / splat::kTile);
-  const std::size_t n_tiles = std::size_t(f->tiles_x) * f->tiles_y;
-  const std::size_t np = std::size_t(cam.width) * cam.height;
-  f->gauss = gauss;
-  f->params = pool_->get(32 * sizeof(float));
-  write_params(cam, opt, f->params->data<float>());
-  f->splats = pool_->get(kSplatFloats * n * sizeof(float));
-  std::shared_ptr<Buffer> rects = pool_->get(4 * n * sizeof(uint32_t));
-  std::shared_ptr<Buffer> counts = pool_->get(n * sizeof(uint32_t));
-  std::shared_ptr<Buffer> offsets = pool_->get(n * sizeof(uint32_t));
-  const StagePush base = base_push(*f);
+// The buffers of one view while it is being rendered (what outlives forward is in the frame).
+struct VulkanRasterizer::ViewWork {
+  std::shared_ptr<VulkanFrame> f;
+  std::shared_ptr<Buffer> rects, counts, offsets, keys_hi, keys_lo, color, alpha;
+};
 
-  StagePush pp = base;
-  pp.ref[2] = f->splats->address, pp.ref[3] = rects->address, pp.ref[4] = counts->address;
-  rec_->dispatch_1d(Stage::kProjectForward, pp, n);
+void VulkanRasterizer::forward_views(const std::shared_ptr<Buffer>& gauss, std::size_t n, std::span<const Camera> cams,
+                                     const RenderOptions& opt, std::vector<Render>& out) {
+  std::vector<ViewWork> views(cams.size());
+  // 1. Projection of every view, one submission.
+  for (std::size_t v = 0; v < cams.size(); ++v) {
+    const Camera& cam = cams[v];
+    ViewWork& w = views[v];
+    w.f = std::make_shared<VulkanFrame>();
+    VulkanFrame& f = *w.f;
+    f.camera = cam;
+    f.options = opt;
+    f.n = n;
+    f.tiles_x = uint32_t((cam.width + splat::kTile - 1) / splat::kTile);
+    f.tiles_y = uint32_t((cam.height + splat::kTile - 1) / splat::kTile);
+    f.gauss = gauss;
+    f.params = pool_->get(32 * sizeof(float));
+    write_params(cam, opt, f.params->data<float>());
+    f.splats = pool_->get(kSplatFloats * n * sizeof(float));
+    w.rects = pool_->get(4 * n * sizeof(uint32_t));
+    w.counts = pool_->get(n * sizeof(uint32_t));
+    w.offsets = pool_->get(n * sizeof(uint32_t));
+    StagePush pp = base_push(f);
+    pp.ref[2] = f.splats->address, pp.ref[3] = w.rects->address, pp.ref[4] = w.counts->address;
+    rec_->dispatch_1d(Stage::kProjectForward, pp, n);
+  }
   rec_->submit_and_wait();
 
-  // Exclusive prefix sum of the tile counts: each Gaussian's first key.
-  const uint32_t* cnt = counts->data<uint32_t>();
-  uint32_t* off = offsets->data<uint32_t>();
-  uint64_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    off[i] = uint32_t(total);
-    total += cnt[i];
-  }
-  if (total >= (uint64_t(1) << 31)) throw Error("render: more than 2^31 tile intersections for the Vulkan backend");
-  f->n_isect = uint32_t(total);
-  const uint64_t sorted = std::bit_ceil(std::max<uint64_t>(total, 1));
-  std::shared_ptr<Buffer> keys_hi = pool_->get(sorted * sizeof(uint32_t));
-  std::shared_ptr<Buffer> keys_lo = pool_->get(sorted * sizeof(uint32_t));
-  f->values = pool_->get(sorted * sizeof(uint32_t));
-  f->ranges = pool_->get(2 * n_tiles * sizeof(uint32_t));
-  rec_->fill(*keys_hi, 0xffffffffu);
-  rec_->fill(*keys_lo, 0xffffffffu);
-  rec_->fill(*f->values, 0xffffffffu);
-  rec_->fill(*f->ranges, 0u);
-  rec_->barrier();
-  StagePush pe = base;
-  pe.ref[2] = f->splats->address, pe.ref[3] = rects->address, pe.ref[4] = counts->address;
-  pe.ref[5] = offsets->address, pe.ref[6] = keys_hi->address, pe.ref[7] = keys_lo->address;
-  pe.ref[8] = f->values->address;
-  rec_->dispatch_1d(Stage::kEmitKeys, pe, n);
-  rec_->barrier();
-  if (total > 1) {
-    StagePush ps = base;
-    ps.ref[6] = keys_hi->address, ps.ref[7] = keys_lo->address, ps.ref[8] = f->values->address;
-    ps.n = uint32_t(sorted);
-    auto global_step = [&](uint64_t k, uint64_t j) {
-      ps.u0 = uint32_t(k), ps.u1 = uint32_t(j);
-      rec_->dispatch_1d(Stage::kBitonicSort, ps, sorted);
-      rec_->barrier();
-    };
-    // Blocks of 512: the steps with j <= 256 run in shared memory (bitonic_local.comp).
-    auto local_steps = [&](uint64_t k) {
-      ps.u0 = uint32_t(k);
-      rec_->dispatch_1d(Stage::kBitonicLocal, ps, sorted / 2);  // one 256-wide group per block
-      rec_->barrier();
-    };
-    if (sorted < 512) {
-      for (uint64_t k = 2; k <= sorted; k <<= 1)
-        for (uint64_t j = k >> 1; j > 0; j >>= 1) global_step(k, j);
-    } else {
-      local_steps(0);
-      for (uint64_t k = 1024; k <= sorted; k <<= 1) {
-        for (uint64_t j = k >> 1; j >= 512; j >>= 1) global_step(k, j);
-        local_steps(k);
+  // 2. Per view: the exclusive prefix sum of the tile counts (each Gaussian's first key) sizes the
+  // keys; then binning, sort, tile ranges and rasterization of every view, one submission.
+  for (ViewWork& w : views) {
+    VulkanFrame& f = *w.f;
+    const StagePush base = base_push(f);
+    const std::size_t n_tiles = std::size_t(f.tiles_x) * f.tiles_y;
+    const std::size_t np = std::size_t(f.camera.width) * f.camera.height;
+    const uint32_t* cnt = w.counts->data<uint32_t>();
+    uint32_t* off = w.offsets->data<uint32_t>();
+    uint64_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      off[i] = uint32_t(total);
+      total += cnt[i];
+    }
+    if (total >= (uint64_t(1) << 31)) throw Error("render: more than 2^31 tile intersections for the Vulkan backend");
+    f.n_isect = uint32_t(total);
+    const uint64_t sorted = std::bit_ceil(std::max<uint64_t>(total, 1));
+    w.keys_hi = pool_->get(sorted * sizeof(uint32_t));
+    w.keys_lo = pool_->get(sorted * sizeof(uint32_t));
+    f.values = pool_->get(sorted * sizeof(uint32_t));
+    f.ranges = pool_->get(2 * n_tiles * sizeof(uint32_t));
+    rec_->fill(*w.keys_hi, 0xffffffffu);
+    rec_->fill(*w.keys_lo, 0xffffffffu);
+    rec_->fill(*f.values, 0xffffffffu);
+    rec_->fill(*f.ranges, 0u);
+    rec_->barrier();
+    StagePush pe = base;
+    pe.ref[2] = f.splats->address, pe.ref[3] = w.rects->address, pe.ref[4] = w.counts->address;
+    pe.ref[5] = w.offsets->address, pe.ref[6] = w.keys_hi->address, pe.ref[7] = w.keys_lo->address;
+    pe.ref[8] = f.values->address;
+    rec_->dispatch_1d(Stage::kEmitKeys, pe, n);
+    rec_->barrier();
+    if (total > 1) {
+      StagePush ps = base;
+      ps.ref[6] = w.keys_hi->address, ps.ref[7] = w.keys_lo->address, ps.ref[8] = f.values->address;
+      ps.n = uint32_t(sorted);
+      auto global_step = [&](uint64_t k, uint64_t j) {
+        ps.u0 = uint32_t(k), ps.u1 = uint32_t(j);
+        rec_->dispatch_1d(Stage::kBitonicSort, ps, sorted);
+        rec_->barrier();
+      };
+      // Blocks of 512: the steps with j <= 256 run in shared memory (bitonic_local.comp).
+      auto local_steps = [&](uint64_t k) {
+        ps.u0 = uint32_t(k);
+        rec_->dispatch_1d(Stage::kBitonicLocal, ps, sorted / 2);  // one 256-wide group per block
+        rec_->barrier();
+      };
+      if (sorted < 512) {
+        for (uint64_t k = 2; k <= sorted; k <<= 1)
+          for (uint64_t j = k >> 1; j > 0; j >>= 1) global_step(k, j);
+      } else {
+        local_steps(0);
+        for (uint64_t k = 1024; k <= sorted; k <<= 1) {
+          for (uint64_t j = k >> 1; j >= 512; j >>= 1) global_step(k, j);
+          local_steps(k);
+        }
       }
     }
-  }
-  StagePush pr = base;
-  pr.ref[5] = f->ranges->address, pr.ref[6] = keys_hi->address;
-  pr.n = f->n_isect;
-  rec_->dispatch_1d(Stage::kTileRanges, pr, total);
-  rec_->barrier();
+    StagePush pr = base;
+    pr.ref[5] = f.ranges->address, pr.ref[6] = w.keys_hi->address;
+    pr.n = f.n_isect;
+    rec_->dispatch_1d(Stage::kTileRanges, pr, total);
+    rec_->barrier();
 
-  std::shared_ptr<Buffer> color = pool_->get(3 * np * sizeof(float));
-  std::shared_ptr<Buffer> alpha = pool_->get(np * sizeof(float));
-  f->depth = pool_->get(np * sizeof(float));
-  f->t_final = pool_->get(np * sizeof(float));
-  f->n_contrib = pool_->get(np * sizeof(uint32_t));
-  StagePush pf = base;
-  pf.ref[2] = f->splats->address, pf.ref[3] = f->values->address, pf.ref[4] = f->ranges->address;
-  pf.ref[5] = color->address, pf.ref[6] = alpha->address, pf.ref[7] = f->depth->address;
-  pf.ref[8] = f->t_final->address, pf.ref[9] = f->n_contrib->address;
-  rec_->dispatch(Stage::kRasterForward, pf, f->tiles_x, f->tiles_y);
+    w.color = pool_->get(3 * np * sizeof(float));
+    w.alpha = pool_->get(np * sizeof(float));
+    f.depth = pool_->get(np * sizeof(float));
+    f.t_final = pool_->get(np * sizeof(float));
+    f.n_contrib = pool_->get(np * sizeof(uint32_t));
+    StagePush pf = base;
+    pf.ref[2] = f.splats->address, pf.ref[3] = f.values->address, pf.ref[4] = f.ranges->address;
+    pf.ref[5] = w.color->address, pf.ref[6] = w.alpha->address, pf.ref[7] = f.depth->address;
+    pf.ref[8] = f.t_final->address, pf.ref[9] = f.n_contrib->address;
+    rec_->dispatch(Stage::kRasterForward, pf, f.tiles_x, f.tiles_y);
+    rec_->barrier();
+  }
   rec_->submit_and_wait();
 
-  out.width = cam.width, out.height = cam.height;
-  out.color.assign(color->data<float>(), color->data<float>() + 3 * np);
-  out.alpha.assign(alpha->data<float>(), alpha->data<float>() + np);
-  out.depth.assign(f->depth->data<float>(), f->depth->data<float>() + np);
-  f->t_final_host.assign(f->t_final->data<float>(), f->t_final->data<float>() + np);
-  out.state = std::move(f);
+  // 3. The images back to the host.
+  out.resize(cams.size());
+  for (std::size_t v = 0; v < cams.size(); ++v) {
+    ViewWork& w = views[v];
+    const std::size_t np = std::size_t(w.f->camera.width) * w.f->camera.height;
+    Render& r = out[v];
+    r.width = w.f->camera.width, r.height = w.f->camera.height;
+    r.color.assign(w.color->data<float>(), w.color->data<float>() + 3 * np);
+    r.alpha.assign(w.alpha->data<float>(), w.alpha->data<float>() + np);
+    r.depth.assign(w.f->depth->data<float>(), w.f->depth->data<float>() + np);
+    w.f->t_final_host.assign(w.f->t_final->data<float>(), w.f->t_final->data<float>() + np);
+    r.state = std::move(w.f);
+  }
 }
 
 Render VulkanRasterizer::forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
   check_inputs(g, cam, opt);
-  Render out;
-  forward_view(upload(g), g.size(), cam, opt, out);
-  return out;
+  std::vector<Render> out;
+  forward_views(upload(g), g.size(), std::span<const Camera>(&cam, 1), opt, out);
+  return std::move(out.front());
 }
 
 std::vector<Render> VulkanRasterizer::forward_batch(const Gaussians& g, std::span<const Camera> cams,
@@ -202,8 +227,7 @@ void VulkanRasterizer::forward_batch_into(const Gaussians& g, std::span<const Ca
   for (const Camera& c : cams) check_inputs(g, c, opt);
   out.resize(cams.size());
   for (Render& r : out) r.state.reset();
-  const std::shared_ptr<Buffer> gauss = upload(g);
-  for (std::size_t k = 0; k < cams.size(); ++k) forward_view(gauss, g.size(), cams[k], opt, out[k]);
+  forward_views(upload(g), g.size(), cams, opt, out);
 }
 
 BackwardResult VulkanRasterizer::backward(const Gaussians& g, const Camera& cam, const RenderOptions& opt,

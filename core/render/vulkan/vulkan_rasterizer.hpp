@@ -35,8 +35,9 @@ class VulkanRasterizer final : public Rasterizer {
 
  private:
   std::shared_ptr<Buffer> upload(const Gaussians& g);
-  void forward_view(const std::shared_ptr<Buffer>& gauss, std::size_t n, const Camera& cam, const RenderOptions& opt,
-                    Render& out);
+  struct ViewWork;
+  void forward_views(const std::shared_ptr<Buffer>& gauss, std::size_t n, std::span<const Camera> cams,
+                     const RenderOptions& opt, std::vector<Render>& out);
 
   std::shared_ptr<Device> dev_;
   std::unique_ptr<BufferPool> pool_;
