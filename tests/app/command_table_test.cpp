@@ -58,7 +58,7 @@ TEST(TrainOptions, TableDrivesParserHelpAndDefaults) {
   const std::string help = app::train_options_help();
   EXPECT_NE(help.find("--iters N             iterations (7000)\n"), std::string::npos) << help;
   EXPECT_NE(help.find("densification strategy: mcmc | adc (mcmc)"), std::string::npos) << help;
-  EXPECT_NE(help.find("--backend NAME        rasterizer: cpu (cpu)"), std::string::npos) << help;
+  EXPECT_NE(help.find("--backend NAME        rasterizer: cpu | vulkan | auto (cpu)"), std::string::npos) << help;
   train::TrainConfig d;
   d.iterations = 3000;
   EXPECT_NE(app::train_options_help(d).find("iterations (3000)"), std::string::npos);
@@ -78,7 +78,7 @@ TEST(TrainOptions, UnknownChoicesAndBadRangesAreUsageErrors) {
   EXPECT_EQ(message({"--init", "magic"}), "--init: unknown value 'magic' (builtin | colmap | import | gt-oracle)");
   EXPECT_EQ(message({"--traj", "wobbly"}), "--traj: unknown value 'wobbly' (bezier | spline | linear | static)");
   EXPECT_EQ(message({"--bg", "grey"}), "--bg: unknown value 'grey' (random | black | white)");
-  EXPECT_EQ(message({"--backend", "cuda"}), "--backend: unknown value 'cuda' (cpu)");
+  EXPECT_EQ(message({"--backend", "cuda"}), "--backend: unknown value 'cuda' (cpu | vulkan | auto)");
   EXPECT_EQ(message({"--iters", "many"}), "--iters: expects an integer, got 'many'");
   EXPECT_EQ(message({"--min-init-points", "-1"}), "--min-init-points must be >= 0 (0: use the SfM cloud as it is)");
   EXPECT_EQ(message({"--straight-warmup", "2"}), "--straight-warmup must be in [0, 1]");
