@@ -117,9 +117,20 @@ void main() {
       }
       if (subgroupAny(any_c)) {
         const uint base = kScreenGradFloats * s_id[j];
-        for (int s = 0; s < 10; ++s) {
-          const float v = subgroupAdd(c[s]);
-          if (subgroupElect() && v != 0.0) atomicAdd(pc.screen_grads.v[base + uint(s)], v);
+        const float v0 = subgroupAdd(c[0]), v1 = subgroupAdd(c[1]), v2 = subgroupAdd(c[2]), v3 = subgroupAdd(c[3]);
+        const float v4 = subgroupAdd(c[4]), v5 = subgroupAdd(c[5]), v6 = subgroupAdd(c[6]), v7 = subgroupAdd(c[7]);
+        const float v8 = subgroupAdd(c[8]), v9 = subgroupAdd(c[9]);
+        if (subgroupElect()) {
+          atomicAdd(pc.screen_grads.v[base], v0);
+          atomicAdd(pc.screen_grads.v[base + 1u], v1);
+          atomicAdd(pc.screen_grads.v[base + 2u], v2);
+          atomicAdd(pc.screen_grads.v[base + 3u], v3);
+          atomicAdd(pc.screen_grads.v[base + 4u], v4);
+          atomicAdd(pc.screen_grads.v[base + 5u], v5);
+          atomicAdd(pc.screen_grads.v[base + 6u], v6);
+          atomicAdd(pc.screen_grads.v[base + 7u], v7);
+          atomicAdd(pc.screen_grads.v[base + 8u], v8);
+          if (has_depth) atomicAdd(pc.screen_grads.v[base + 9u], v9);
         }
       }
     }
