@@ -60,6 +60,10 @@ struct ScreenStats {
   std::vector<float> max_radius;        // [N] max screen radius seen (pixels)
 };
 
+// Throws prism3d::Error with one line when an SH degree, the camera or the Gaussian arrays
+// cannot be rendered (every backend calls it first).
+void check_render_inputs(const Gaussians& g, const Camera& cam, const RenderOptions& opt);
+
 class Rasterizer {
  public:
   virtual ~Rasterizer() = default;

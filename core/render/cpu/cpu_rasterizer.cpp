@@ -62,15 +62,6 @@ std::shared_ptr<cpu::CpuFrame> acquire_frame(const std::shared_ptr<CpuRasterizer
   });
 }
 
-void check_inputs(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
-  if (opt.sh_degree < 0 || opt.sh_degree > 3) throw Error("render: sh_degree must be 0..3");
-  if (cam.width <= 0 || cam.height <= 0) throw Error("render: camera has no pixels");
-  const std::size_t n = g.size();
-  if (g.means.size() != 3 * n || g.quats.size() != 4 * n || g.log_scales.size() != 3 * n || g.sh0.size() != 3 * n ||
-      g.sh_rest.size() != std::size_t(kShRestCoeffs) * 3 * n)
-    throw Error("render: Gaussian arrays have inconsistent sizes");
-}
-
 cpu::TileJob tile_job(const CpuFrame& f, int t) {
   cpu::TileJob job;
   job.splats = f.splats.data();
@@ -107,7 +98,7 @@ void rasterize(std::shared_ptr<CpuFrame> f, int threads, bool avx512, Render& ou
 }  // namespace
 
 Render CpuRasterizer::forward(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
-  check_inputs(g, cam, opt);
+  check_render_inputs(g, cam, opt);
   auto f = acquire_frame(pool_);
   cpu::build_frame(g, cam, opt, threads_, avx512_, *f);
   Render out;
@@ -130,7 +121,7 @@ std::vector<Render> CpuRasterizer::forward_batch(const Gaussians& g, std::span<c
 
 void CpuRasterizer::forward_batch_into(const Gaussians& g, std::span<const Camera> cams, const RenderOptions& opt,
                                        std::vector<Render>& out) {
-  for (const Camera& c : cams) check_inputs(g, c, opt);
+  for (const Camera& c : cams) check_render_inputs(g, c, opt);
   out.resize(cams.size());
   for (Render& r : out) r.state.reset();  // back to the pool before it hands frames out again
   std::vector<std::shared_ptr<CpuFrame>> frames(cams.size());

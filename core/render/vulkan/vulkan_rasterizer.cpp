@@ -26,13 +26,8 @@ constexpr std::size_t kGaussFloats = 59;  // 3 + 4 + 3 + 1 + 3 + 45 per Gaussian
 constexpr uint32_t kSplatFloats = 12, kScreenGradFloats = 10;
 
 void check_inputs(const Gaussians& g, const Camera& cam, const RenderOptions& opt) {
-  if (opt.sh_degree < 0 || opt.sh_degree > 3) throw Error("render: sh_degree must be 0..3");
-  if (cam.width <= 0 || cam.height <= 0) throw Error("render: camera has no pixels");
-  const std::size_t n = g.size();
-  if (g.means.size() != 3 * n || g.quats.size() != 4 * n || g.log_scales.size() != 3 * n || g.sh0.size() != 3 * n ||
-      g.sh_rest.size() != std::size_t(kShRestCoeffs) * 3 * n)
-    throw Error("render: Gaussian arrays have inconsistent sizes");
-  if (n >= (std::size_t(1) << 26)) throw Error("render: the Vulkan backend takes fewer than 2^26 Gaussians");
+  check_render_inputs(g, cam, opt);
+  if (g.size() >= (std::size_t(1) << 26)) throw Error("render: the Vulkan backend takes fewer than 2^26 Gaussians");
 }
 
 // The frame parameters in common.glsl's order.

@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <random>
 #include <utility>
 #include <vector>
@@ -118,31 +118,29 @@ TEST(FastSsim, BandsGiveTheSinglePassBitwise) {
   }
 }
 
-// Timing at the training resolution; run with --gtest_also_run_disabled_tests.
-TEST(FastSsim, DISABLED_Timing512x384) {
-  const int w = 512, h = 384;
-  const auto x = random_image<float>(w, h, 1);
-  const auto y = random_image<float>(w, h, 2);
-  std::vector<float> g(x.size(), 0.0f);
-  FastSsim<float> s;
-  // Thread CPU time as well as wall time: on a shared, loaded machine the wall time mostly
-  // measures waiting for a core.
-  auto cpu_ms = [] {
-    timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-  };
-  double best = 1e30, best_cpu = 1e30;
-  for (int rep = 0; rep < 20; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = cpu_ms();
-    s.compute(w, h, 3, x.data(), y.data(), g.data(), -0.2f);
-    const double c1 = cpu_ms();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
-    best_cpu = std::min(best_cpu, c1 - c0);
+// Timing of one band against two (threads), interleaved so both see the same machine load;
+// run with --gtest_also_run_disabled_tests. Thread CPU time is not shown: the bands run on
+// other threads.
+TEST(FastSsim, DISABLED_TimingBands) {
+  for (const auto& [w, h] : {std::pair{240, 160}, std::pair{480, 320}, std::pair{512, 384}}) {
+    const auto x = random_image<float>(w, h, 1);
+    const auto y = random_image<float>(w, h, 2);
+    std::vector<float> g(x.size(), 0.0f);
+    FastSsim<float> s1, s2;
+    s1.set_threads(1);
+    s2.set_threads(2);
+    std::vector<double> t1, t2;
+    auto time = [&](FastSsim<float>& s) {
+      const auto t0 = std::chrono::steady_clock::now();
+      s.compute(w, h, 3, x.data(), y.data(), g.data(), -0.2f);
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    };
+    for (int rep = 0; rep < 41; ++rep) t1.push_back(time(s1)), t2.push_back(time(s2));
+    std::nth_element(t1.begin(), t1.begin() + 20, t1.end());
+    std::nth_element(t2.begin(), t2.begin() + 20, t2.end());
+    std::printf("FastSsim<float> %dx%d forward+backward, median of 41: 1 band %.2f ms, 2 bands %.2f ms (%.2fx)\n", w, h,
+                t1[20], t2[20], t1[20] / t2[20]);
   }
-  std::printf("FastSsim<float> 512x384 forward+backward: best of 20 = %.2f ms wall, %.2f ms cpu\n", best, best_cpu);
   SUCCEED();
 }
 
