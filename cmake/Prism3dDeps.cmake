@@ -1,7 +1,7 @@
 # Every dependency comes from Debian 12 packages (scripts/setup.sh installs them).
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d features2d optflow)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs video videoio calib3d features2d optflow)
 find_package(Ceres 2.1 REQUIRED QUIET)
 find_package(PkgConfig REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -1,11 +1,13 @@
 // `prism3d render RUN|PLY --camera COLMAP_MODEL --out DIR`: renders a Gaussian scene at every
-// image pose of a COLMAP model (novel views along a path, another resolution, a user's cameras).
+// image pose of a COLMAP model (novel views along a path, another resolution, a user's cameras);
+// `--path interpolate|orbit --frames N --out FILE.mp4`: a fly-through video (render_path.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "app/commands/commands.hpp"
+#include "app/commands/render_path.hpp"
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/colmap_model.hpp"
@@ -19,32 +21,6 @@ namespace prism3d::app {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scene_ply(const fs::path& in) {
-  if (fs::is_directory(in)) {
-    const fs::path p = in / "point_cloud.ply";
-    if (!fs::exists(p)) throw Error(in.string() + ": no point_cloud.ply (is it a finished run folder?)");
-    return p;
-  }
-  if (!fs::exists(in)) throw Error(in.string() + ": no such file or run folder");
-  return in;
-}
-
-// COLMAP stores intrinsics at the resolution the model was made at; --size rescales them.
-math::CameraIntrinsics scaled(math::CameraIntrinsics pinhole, int width, int height) {
-  if (width <= 0) return pinhole;
-  const double sx = static_cast<double>(width) / pinhole.width, sy = static_cast<double>(height) / pinhole.height;
-  auto& p = pinhole.params;
-  if (pinhole.model == math::CameraModel::kSimplePinhole) {
-    if (std::abs(sx - sy) > 1e-3) throw UsageError("--size changes the aspect ratio of a SIMPLE_PINHOLE camera");
-    p = {p[0] * sx, p[1] * sx, p[2] * sy};
-  } else {
-    p = {p[0] * sx, p[1] * sy, p[2] * sx, p[3] * sy};
-  }
-  pinhole.width = static_cast<std::uint64_t>(width);
-  pinhole.height = static_cast<std::uint64_t>(height);
-  return pinhole;
-}
-
 int render_main(Args& a) {
   const fs::path input = a.positional(0, "RUN or PLY");
   const std::string camera_dir = a.get_or("camera", "");
@@ -54,12 +30,38 @@ int render_main(Args& a) {
   const int threads = a.get_int("threads", 0);
   const render::Backend backend = a.get_choice("backend", render::Backend::kCpu);
   const bool quiet = a.flag("quiet");
-  a.finish();
-  if (camera_dir.empty() || out_dir.empty()) throw UsageError("--camera and --out are required");
-  if (sh_degree < 0 || sh_degree > 3) throw UsageError("--sh-degree must be 0..3");
+  const auto path = a.get("path");
+  const int frames = a.get_int("frames", 120);
+  const double fps = a.get_double("fps", 24);
   int width = 0, height = 0;
-  if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2)
+  if (!size.empty() && (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 2 || height < 2))
     throw UsageError("--size must be WxH, e.g. 640x480");
+  if (path) {
+    FlythroughOptions o;
+    o.input = input;
+    o.camera_dir = camera_dir;
+    o.path = a.get_choice("path", CameraPathKind::kInterpolate);
+    o.frames = frames;
+    o.fps = fps;
+    o.out = out_dir;
+    o.width = width, o.height = height;
+    o.sh_degree = sh_degree;
+    o.threads = threads;
+    o.backend = backend;
+    o.quiet = quiet;
+    a.finish();
+    if (out_dir.empty()) throw UsageError("--out FILE.mp4 (or a folder for PNG frames) is required");
+    const io::VideoResult r = render_flythrough(o);
+    if (!quiet && r.video)
+      std::printf("wrote %s (%d frames, %dx%d, %s, %.0f fps)\n", out_dir.c_str(), r.frames, r.width, r.height,
+                  r.codec.c_str(), fps);
+    else if (!quiet)
+      std::printf("wrote %d frames (%dx%d) to %s\n", r.frames, r.width, r.height, r.frames_dir.string().c_str());
+    return 0;
+  }
+  a.finish();
+  if (camera_dir.empty() || out_dir.empty()) throw UsageError("--camera and --out are required (or --path)");
+  if (sh_degree < 0 || sh_degree > 3) throw UsageError("--sh-degree must be 0..3");
 
   io::PlyGaussians ply = io::read_gaussian_ply(scene_ply(input));
   const io::ColmapModel model = io::read_colmap_model(camera_dir);
@@ -75,7 +77,7 @@ int render_main(Args& a) {
     if (cam_it == model.cameras.end())
       throw Error(camera_dir + ": image " + im.name + " refers to missing camera " + std::to_string(im.camera_id));
     // Distorted models are rendered through their undistorted pinhole (what 3DGS trains on).
-    const math::CameraIntrinsics pinhole = scaled(math::undistorted_pinhole(cam_it->second), width, height);
+    const math::CameraIntrinsics pinhole = scaled_intrinsics(math::undistorted_pinhole(cam_it->second), width, height);
     const render::Camera cam = math::to_render_camera(pinhole, im.qvec, im.tvec);
     render::Render r = rast->forward(ply.gaussians, cam, opt);
     io::Image img;
@@ -99,9 +101,18 @@ int render_command(Args& a) { return render_main(a); }
 std::string render_usage() {
   return "usage: prism3d render RUN|PLY --camera COLMAP_MODEL --out DIR [--size WxH]\n"
          "                      [--sh-degree 3] [--threads N] [--backend cpu] [--quiet]\n"
+         "       prism3d render RUN|PLY --path interpolate|orbit --out FILE.mp4|DIR [--frames 120]\n"
+         "                      [--fps 24] [--camera COLMAP_MODEL] [--size WxH] [...]\n"
          "  Renders RUN/point_cloud.ply (or PLY) once per image of COLMAP_MODEL (cameras +\n"
          "  images, bin or txt; distorted cameras through their undistorted pinhole) and\n"
-         "  writes DIR/<image name>.png. --size rescales the intrinsics.";
+         "  writes DIR/<image name>.png. --size rescales the intrinsics.\n"
+         "  --path: a fly-through of --frames frames. interpolate: a smooth constant-speed\n"
+         "  path through the views in name order (a run's optimised mid-exposure poses from\n"
+         "  trajectories.tum, else COLMAP_MODEL's); orbit: a circle around the scene centre,\n"
+         "  inside the cameras' hull when they are inside the scene (a room). Intrinsics from\n"
+         "  COLMAP_MODEL (default RUN/sparse). FILE.mp4 (.avi, .mkv, .mov): H.264 (avc1) or\n"
+         "  MPEG-4 (mp4v), size rounded down to even; if no codec opens, PNG frames go to\n"
+         "  FILE_frames/ (said on stderr). DIR: PNG frames frame_00000.png ...";
 }
 
 }  // namespace prism3d::app
