@@ -4,7 +4,9 @@
 #include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <cfloat>
+#include <cmath>
 
 #include "core/common/error.hpp"
 
@@ -26,6 +28,25 @@ ImGuiLayer::ImGuiLayer() {
 ImGuiLayer::~ImGuiLayer() {
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext();
+}
+
+void ImGuiLayer::set_scale(float scale) {
+  scale = std::clamp(std::isfinite(scale) ? scale : 1.0f, 0.5f, 4.0f);
+  if (scale == scale_) return;
+  scale_ = scale;
+  ImGuiIO& io = ImGui::GetIO();
+  const bool uploaded = io.Fonts->TexID != nullptr;
+  if (uploaded) ImGui_ImplOpenGL3_DestroyFontsTexture();
+  io.Fonts->Clear();
+  ImFontConfig font;
+  font.SizePixels = std::round(13.0f * scale);  // ImGui's default font, at the scaled size
+  io.Fonts->AddFontDefault(&font);
+  if (uploaded) ImGui_ImplOpenGL3_CreateFontsTexture();
+  ImGuiStyle& style = ImGui::GetStyle();
+  style = ImGuiStyle();
+  ImGui::StyleColorsDark(&style);
+  style.WindowRounding = 0.0f;
+  style.ScaleAllSizes(scale);
 }
 
 void ImGuiLayer::set_headless_input(int width, int height, float dt) {

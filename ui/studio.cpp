@@ -46,9 +46,10 @@ void Studio::frame() {
   const std::shared_ptr<const train::Snapshot> snap = source_->snapshot();
   handle_keys(*snap);
   const ImVec2 d = ImGui::GetIO().DisplaySize;
-  const float left = std::clamp(0.27f * d.x, 240.0f, 380.0f);
-  const float right = std::clamp(0.18f * d.x, 160.0f, 300.0f);
-  const float strip = std::clamp(0.30f * d.y, 150.0f, 320.0f);
+  const float s = ui_scale();  // HiDPI: the panels' limits grow with the font
+  const float left = std::min(std::clamp(0.27f * d.x, 240.0f * s, 380.0f * s), 0.45f * d.x);
+  const float right = std::min(std::clamp(0.18f * d.x, 160.0f * s, 300.0f * s), 0.3f * d.x);
+  const float strip = std::min(std::clamp(0.30f * d.y, 150.0f * s, 320.0f * s), 0.45f * d.y);
   const float centre = std::max(100.0f, d.x - left - right);
 
   place(0, 0, left, 0.42f * d.y);
@@ -78,13 +79,14 @@ void Studio::frame() {
 
   place(left + centre, 0, right, d.y);
   ImGui::Begin("Images", nullptr, kPanelFlags);
-  draw_loss_table(*snap, state_);
+  draw_loss_table(*snap, source_->view_scores(), state_);
   ImGui::End();
 }
 
 io::Image render_studio_image(std::shared_ptr<SceneSource> source, int width, int height, int frames,
-                              int selected_image, float u) {
+                              int selected_image, float u, float scale) {
   ImGuiLayer layer;
+  layer.set_scale(scale);
   Studio studio(std::move(source));
   studio.state().selected_image = selected_image;
   studio.state().u = u;

@@ -33,9 +33,10 @@ class Studio {
 };
 
 // Headless picture of the whole studio: `frames` ImGui frames (layout settles after the first)
-// rendered into an RGBA8 target of width x height in the current context.
+// rendered into an RGBA8 target of width x height in the current context, at a HiDPI `scale`
+// (ImGuiLayer::set_scale).
 io::Image render_studio_image(std::shared_ptr<SceneSource> source, int width, int height, int frames = 3,
-                              int selected_image = -1, float u = 0.5f);
+                              int selected_image = -1, float u = 0.5f, float scale = 1.0f);
 
 // Headless picture of the exposure panel alone (scrubber + image strip) for image
 // `selected_image` at u, filling width x height.

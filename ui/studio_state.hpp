@@ -45,6 +45,8 @@ struct StudioState {
   std::string tum_path = "trajectories.tum";
   std::string status;  // last message (export done, errors)
 
+  std::vector<int> image_order;  // the views in the order the Images panel listed them last frame
+
   bool refresh_strip = false;   // recompute the exposure strip on the next frame (then cleared)
   bool quit_requested = false;  // Escape: the window loop closes
   // Where the main controls were drawn last frame ("start", "pause", "step", "stop",

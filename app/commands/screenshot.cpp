@@ -42,6 +42,7 @@ int run_screenshot(Args& a) {
   const ui::RenderMode mode = a.get_choice("mode", ui::RenderMode::kColor);
   const bool quiet = a.flag("quiet");
   const int live = a.get_int("live-train", 0);
+  const double ui_scale = a.get_double("ui-scale", 1.0);
   train::TrainConfig tc;
   tc.iterations = 3000;
   tc.init = train::InitSource::kGtOracle;
@@ -52,6 +53,7 @@ int run_screenshot(Args& a) {
   if (u < 0 || u > 1) throw Error("--u: expected a value in [0,1]");
   if (live < 0) throw UsageError("--live-train: expected an iteration >= 1");
   if (live > 0 && panel != Panel::kStudio) throw UsageError("--live-train needs --panel studio");
+  if (ui_scale < 0.5 || ui_scale > 4) throw UsageError("--ui-scale: expected 0.5..4");
 
   auto context = create_offscreen_context(backend);
   context->make_current();
@@ -80,7 +82,7 @@ int run_screenshot(Args& a) {
     std::printf("frame time while training, viewport %dx%d: %s\n", cap.viewport_width, cap.viewport_height,
                 ui::describe(vp).c_str());
   } else if (panel == Panel::kStudio) {
-    img = ui::render_studio_image(source, w, h, 3, selected, float(u));
+    img = ui::render_studio_image(source, w, h, 3, selected, float(u), float(ui_scale));
   } else if (panel == Panel::kExposure) {
     img = ui::render_exposure_image(source, w, h, selected, float(u));
   } else {
@@ -100,10 +102,11 @@ int screenshot_command(Args& a) { return run_screenshot(a); }
 std::string screenshot_usage() {
   return "usage: prism3d screenshot RUN|SCENE|PLY --out PNG [--backend egl|osmesa|auto]\n"
          "         [--panel viewport|studio|exposure] [--size WxH] [--image NAME --u 0.5]\n"
-         "         [--mode colour|depth|alpha|centres] [--quiet]\n"
+         "         [--mode colour|depth|alpha|centres] [--ui-scale 1] [--quiet]\n"
          "         [--live-train ITER [train options, e.g. --iters N --init gt-oracle]]\n"
          "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
-         "  training view at exposure time u. studio: the whole UI (default 1280x800).\n"
+         "  training view at exposure time u. studio: the whole UI (default 1280x800;\n"
+         "  --ui-scale 2 draws it as a 200 % HiDPI screen would, e.g. with --size 2560x1600).\n"
          "  exposure: the exposure scrubber and image strip alone (input, re-blurred,\n"
          "  sharp at u, GT, error) of --image (default: the first view).\n"
          "  --live-train ITER (SCENE folder, --panel studio): trains on the scene while\n"

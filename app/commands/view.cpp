@@ -4,12 +4,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "app/commands/commands.hpp"
 #include "app/commands/init_options.hpp"
 #include "app/commands/train_options.hpp"
 #include "app/context/gl_context.hpp"
 #include "app/context/glfw_window.hpp"
+#include "app/context/window_settings.hpp"
 #include "app/context/open_scene.hpp"
 #include "core/common/error.hpp"
 #include "core/io/image.hpp"
@@ -67,16 +69,21 @@ class StateLog {
 };
 
 struct WindowOptions {
-  int width = 1280, height = 800, frames = 0;
+  std::optional<WindowSize> size;  // --size; otherwise the remembered size fitted to the screen
+  float ui_scale = 0;              // --ui-scale; 0: the window's content scale
+  int frames = 0;
   std::string screenshot, state_log;
   bool start = false, frame_stats = false;
   double viewport_budget_ms = 40;
 };
 
 int run_window(const std::string& in, const train::TrainConfig& tc, const WindowOptions& o) {
-  GlfwWindow window("PRISM3D Studio", o.width, o.height);
+  // Without --size: the size the studio had when it was last closed, fitted to this screen.
+  const std::filesystem::path settings = o.size ? std::filesystem::path() : studio_settings_path();
+  GlfwWindow window("PRISM3D Studio", o.size, read_window_size(settings));
   auto source = open_scene_source(in, &tc);
   ui::ImGuiLayer layer;
+  layer.set_scale(o.ui_scale > 0 ? o.ui_scale : window.content_scale());
   window.init_imgui();
   ui::Studio studio(source);
   StateLog log(o.state_log);
@@ -133,11 +140,18 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
     if (frame_ms.empty()) {
       std::printf("frame stats: no frames were drawn while training ran (press Start or pass --start)\n");
     } else {
-      std::printf("frame time while training, window %dx%d: %s\n", o.width, o.height,
+      std::printf("frame time while training, window %dx%d: %s\n", window.size().width, window.size().height,
                   ui::describe(ui::summarize_frame_times(frame_ms)).c_str());
       std::printf("frame time while training, viewport %dx%d: %s; %zu..%zu Gaussians; resolution scale >= %.2f\n",
                   studio.viewport().width(), studio.viewport().height(),
                   ui::describe(ui::summarize_frame_times(viewport_ms)).c_str(), gaussians_lo, gaussians_hi, scale_lo);
+    }
+  }
+  if (!settings.empty()) {
+    try {
+      write_window_size(settings, window.size());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "studio: the window size is not remembered: %s\n", e.what());
     }
   }
   window.shutdown_imgui();
@@ -147,12 +161,15 @@ int run_window(const std::string& in, const train::TrainConfig& tc, const Window
 int run_view(Args& a) {
   const std::string in = a.positionals().empty() ? "" : a.positional(0, "SCENE, RUN or PLY");
   Backend backend = a.get_choice("backend", Backend::kAuto);
-  const auto [w, h] = parse_size(a.get_or("size", "1280x800"));
+  const auto size_text = a.get("size");
+  const auto [w, h] = parse_size(size_text.value_or("1280x800"));
   const int frames = a.get_int("frames", 0);
   const std::string shot = a.get_or("screenshot", "");
+  const double ui_scale = a.get_double("ui-scale", 0);
+  if (ui_scale < 0 || ui_scale > 4) throw UsageError("--ui-scale: expected 0 (the screen's) or 0.5..4");
   WindowOptions wo;
-  wo.width = w;
-  wo.height = h;
+  if (size_text) wo.size = WindowSize{w, h};
+  wo.ui_scale = float(ui_scale);
   wo.frames = frames;
   wo.screenshot = shot;
   wo.state_log = a.get_or("state-log", "");
@@ -180,7 +197,7 @@ int run_view(Args& a) {
   auto source = open_scene_source(in, &tc);
   const int n = frames > 0 ? frames : 3;
   const auto t0 = std::chrono::steady_clock::now();
-  const io::Image img = ui::render_studio_image(source, w, h, n);
+  const io::Image img = ui::render_studio_image(source, w, h, n, -1, 0.5f, ui_scale > 0 ? float(ui_scale) : 1.0f);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("studio: %d headless frames on %s in %.2f s\n", n, context->description().c_str(), s);
   if (!shot.empty()) io::write_image(shot, img);
@@ -192,9 +209,15 @@ int run_view(Args& a) {
 int view_command(Args& a) { return run_view(a); }
 std::string view_usage() {
   return "usage: prism3d view [SCENE|RUN|PLY] [--backend window|egl|osmesa|auto] [--size WxH]\n"
-         "         [--frames N] [--screenshot PNG] [--start] [--frame-stats] [--state-log FILE]\n"
+         "         [--ui-scale S] [--frames N] [--screenshot PNG] [--start] [--frame-stats]\n"
+         "         [--state-log FILE]\n"
          "         [train and init options for a SCENE folder, e.g. --init gt-oracle --iters N, --events]\n"
-         "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set.\n"
+         "  window: a GLFW window (GL 3.3 core); auto picks it when DISPLAY is set. Without\n"
+         "  --size it opens at the size it had when last closed ($XDG_CONFIG_HOME/prism3d/\n"
+         "  studio.json, else ~/.config/prism3d/), first 1280x800 times the screen's content\n"
+         "  scale, shrunk to fit the monitor's work area; --size is used as given and not\n"
+         "  remembered. --ui-scale: text and panel size (default: the window's content\n"
+         "  scale, 2 on a 200 % HiDPI screen; headless: 1).\n"
          "  --frames N closes after N frames (with --screenshot: saves the last one).\n"
          "  --start starts training at once; --frame-stats prints frame times (median,\n"
          "  p95) measured while training ran; --state-log FILE logs state changes and\n"

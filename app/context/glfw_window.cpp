@@ -6,6 +6,8 @@
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "app/context/gl_context.hpp"
@@ -22,9 +24,25 @@ void on_glfw_error(int code, const char* text) {
 
 }  // namespace
 
-GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
+GlfwWindow::GlfwWindow(const std::string& title, std::optional<WindowSize> exact,
+                       std::optional<WindowSize> remembered) {
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw Error("window: cannot initialise GLFW (" + g_last_glfw_error + ")");
+  GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+  if (monitor) glfwGetMonitorWorkarea(monitor, &work_area_.x, &work_area_.y, &work_area_.width, &work_area_.height);
+  WindowSize size;
+  if (exact) {
+    size = *exact;
+  } else {
+    float sx = 1, sy = 1;
+    if (monitor) glfwGetMonitorContentScale(monitor, &sx, &sy);
+    const float scale = std::clamp(std::max(sx, sy), 1.0f, 4.0f);
+    const WindowSize want = remembered ? *remembered
+                                       : WindowSize{int(std::lround(kDefaultWindowSize.width * scale)),
+                                                    int(std::lround(kDefaultWindowSize.height * scale))};
+    size = fit_window_size(want, work_area_);
+  }
+  const int width = size.width, height = size.height;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -35,6 +53,9 @@ GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
     glfwTerminate();
     throw Error("window: cannot open a GL 3.3 core window (" + why + ")");
   }
+  if (!exact && work_area_.width > 0)  // centred in the work area (window managers may override)
+    glfwSetWindowPos(window_, work_area_.x + std::max(0, (work_area_.width - width) / 2),
+                     work_area_.y + std::max(0, (work_area_.height - height) / 2));
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) {
@@ -104,6 +125,24 @@ int GlfwWindow::framebuffer_height() const {
   return h;
 }
 
-std::string GlfwWindow::description() const { return "window (" + current_gl_description() + ")"; }
+WindowSize GlfwWindow::size() const {
+  WindowSize s;
+  glfwGetWindowSize(window_, &s.width, &s.height);
+  return s;
+}
+
+float GlfwWindow::content_scale() const {
+  float sx = 1, sy = 1;
+  glfwGetWindowContentScale(window_, &sx, &sy);
+  return std::max(sx, sy);
+}
+
+std::string GlfwWindow::description() const {
+  const WindowSize s = size();
+  char line[160];
+  std::snprintf(line, sizeof line, "window %dx%d (work area %dx%d, content scale %.2f, ", s.width, s.height,
+                work_area_.width, work_area_.height, content_scale());
+  return line + current_gl_description() + ")";
+}
 
 }  // namespace prism3d::app

@@ -73,7 +73,7 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
   const auto h_scale = histogram(scale, -4, 1, 32);
   // ImGui 1.86's PlotEx takes the frame size literally (no "negative = fill" rule as for other
   // widgets), so a negative width drew nothing: give it the width that is left for the label.
-  const ImVec2 hist_size(plot_width(100.0f), 40);
+  const ImVec2 hist_size(plot_width(100.0f), 40 * ui_scale());
   ImGui::PlotHistogram("opacity", h_opac.data(), 32, 0, "0 .. 1", 0, FLT_MAX, hist_size);
   ImGui::SliderFloat("opacity <", &state.select_max_opacity, 0.0f, 1.0f, "%.3f");
   ImGui::PlotHistogram("log10 scale", h_scale.data(), 32, 0, "-4 .. 1", 0, FLT_MAX, hist_size);

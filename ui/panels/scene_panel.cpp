@@ -27,7 +27,7 @@ void draw_scene_panel(const train::Snapshot& snap, StudioState& state, Viewport&
   viewport.nav().mode = nav ? NavCamera::Mode::kFly : NavCamera::Mode::kOrbit;
   if (ImGui::Button("Frame scene") && snap.gaussians) {
     state.look_through = false;
-    viewport.nav().frame(snap.gaussians->means);
+    viewport.frame_scene(snap);
   }
   ImGui::SameLine();
   ImGui::BeginDisabled(state.selected_image < 0);

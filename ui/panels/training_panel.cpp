@@ -13,7 +13,11 @@ void remember_item_rect(StudioState& state, const char* name) {
   state.widget_rects[name] = WidgetRect{a.x, a.y, b.x - a.x, b.y - a.y};
 }
 
-float plot_width(float label_room) { return std::max(40.0f, ImGui::GetContentRegionAvail().x - label_room); }
+float ui_scale() { return ImGui::GetFontSize() / 13.0f; }
+
+float plot_width(float label_room) {
+  return std::max(40.0f * ui_scale(), ImGui::GetContentRegionAvail().x - label_room * ui_scale());
+}
 
 namespace {
 
@@ -88,7 +92,7 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
     push(count, double(p.gaussians));
     push(speed, p.iters_per_second);
   }
-  const ImVec2 size(plot_width(80.0f), 48);  // PlotLines takes the size literally (see plot_width)
+  const ImVec2 size(plot_width(80.0f), 48 * ui_scale());  // PlotLines takes the size literally (see plot_width)
   char label[64];
   std::snprintf(label, sizeof label, "%.4f", loss.back());
   ImGui::PlotLines("loss", loss.data(), int(loss.size()), 0, label, FLT_MAX, FLT_MAX, size);

@@ -10,6 +10,7 @@
 #include "core/render/gaussians.hpp"
 #include "core/train/snapshot.hpp"
 #include "core/train/train_config.hpp"
+#include "ui/scene/view_scores.hpp"
 
 namespace prism3d::ui {
 
@@ -22,6 +23,9 @@ class SceneSource {
   virtual bool trainable() const { return false; }
   // The scene folder (for the blurry inputs images/ and gt/sharp/), empty when unknown.
   virtual std::filesystem::path scene_dir() const { return {}; }
+
+  // Per-view deblurred PSNR / SSIM by image name, once a run has them (metrics.json); else empty.
+  virtual std::map<std::string, ViewScore> view_scores() const { return {}; }
 
   // Training commands (no-ops for a static scene).
   virtual void start() {}
@@ -46,7 +50,8 @@ std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degr
                                                 std::vector<train::ImageTrajectory> trajectories = {},
                                                 render::Camera intrinsics = {});
 
-// A 3DGS PLY, or a run folder (point_cloud.ply; trajectories.tum and sparse/ when present).
+// A 3DGS PLY, or a run folder (point_cloud.ply; trajectories.tum, sparse/ and metrics.json when
+// present; a broken metrics.json only loses the scores).
 // Throws prism3d::Error naming the path when it is neither.
 std::shared_ptr<SceneSource> open_static_source(const std::filesystem::path& path);
 

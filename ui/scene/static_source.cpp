@@ -1,5 +1,6 @@
 #include <Eigen/Geometry>
 #include <atomic>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -30,6 +31,8 @@ class StaticSource final : public SceneSource {
   std::string label() const override { return label_; }
   fs::path scene_dir() const override { return scene_dir_; }
   void set_scene_dir(fs::path dir) { scene_dir_ = std::move(dir); }
+  std::map<std::string, ViewScore> view_scores() const override { return scores_; }
+  void set_view_scores(std::map<std::string, ViewScore> scores) { scores_ = std::move(scores); }
 
   void delete_gaussians(std::vector<int> indices) override {
     std::lock_guard lock(mutex_);
@@ -67,6 +70,7 @@ class StaticSource final : public SceneSource {
   std::shared_ptr<const train::Snapshot> snap_;
   std::string label_;
   fs::path scene_dir_;
+  std::map<std::string, ViewScore> scores_;
 };
 
 // The scene a run was trained on (RUN/config.json "scene"), so the strip can show its blurry
@@ -180,6 +184,11 @@ std::shared_ptr<SceneSource> open_static_source(const fs::path& path) {
     }
     auto src = make_static_source(std::move(pg.gaussians), pg.sh_degree, path.string(), std::move(trajectories), intr);
     static_cast<StaticSource&>(*src).set_scene_dir(scene_of_run(path));
+    try {
+      static_cast<StaticSource&>(*src).set_view_scores(read_view_scores(path / "metrics.json"));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "studio: %s (the Images panel shows no scores)\n", e.what());
+    }
     // SfM points go into the one snapshot before anyone can see it.
     auto snap = std::const_pointer_cast<train::Snapshot>(src->snapshot());
     snap->sfm_points = std::move(points);

@@ -1,4 +1,6 @@
 // The live scene source: a train::Trainer driven by commands and observed through snapshots.
+#include <mutex>
+
 #include "core/train/trainer.hpp"
 #include "ui/scene/scene_source.hpp"
 
@@ -8,7 +10,7 @@ namespace {
 class TrainerSource final : public SceneSource {
  public:
   explicit TrainerSource(train::TrainConfig config)
-      : label_(config.scene), trainer_(std::make_unique<train::Trainer>(std::move(config))) {}
+      : label_(config.scene), out_(config.out), trainer_(std::make_unique<train::Trainer>(std::move(config))) {}
 
   std::shared_ptr<const train::Snapshot> snapshot() const override { return trainer_->snapshot(); }
   std::string label() const override { return label_; }
@@ -26,9 +28,25 @@ class TrainerSource final : public SceneSource {
   void undo_delete() override { trainer_->undo_delete(); }
   void set_parameter(const std::string& name, double value) override { trainer_->set_parameter(name, value); }
   void reset_trajectory(int image_index) override { trainer_->reset_trajectory(image_index); }
+  // A completed run with outputs has written its metrics.json: read once.
+  std::map<std::string, ViewScore> view_scores() const override {
+    std::lock_guard lock(scores_mutex_);
+    if (!scores_read_ && !out_.empty() && snapshot()->state == train::TrainerState::kCompleted) {
+      scores_read_ = true;
+      try {
+        scores_ = read_view_scores(out_ / "metrics.json");
+      } catch (const std::exception&) {
+      }
+    }
+    return scores_;
+  }
 
  private:
   std::string label_;
+  std::filesystem::path out_;
+  mutable std::mutex scores_mutex_;
+  mutable bool scores_read_ = false;
+  mutable std::map<std::string, ViewScore> scores_;
   std::unique_ptr<train::Trainer> trainer_;
 };
 

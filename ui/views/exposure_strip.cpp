@@ -110,7 +110,7 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
   if (ImGui::Button(state.playing ? "Pause##scrub" : "Play##scrub")) state.playing = !state.playing;
   remember_item_rect(state, "play");
   ImGui::SameLine();
-  const float slider_width = std::max(80.0f, ImGui::GetContentRegionAvail().x - 140.0f);
+  const float slider_width = std::max(80.0f * ui_scale(), ImGui::GetContentRegionAvail().x - 140.0f * ui_scale());
   ImGui::SetNextItemWidth(slider_width);
   ImGui::SliderFloat("u (exposure time)", &state.u, 0.0f, 1.0f, "%.3f");
   remember_item_rect(state, "u_slider");
@@ -143,7 +143,8 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
   static const char* kTitles[5] = {"input", "re-blurred", "sharp at u", "GT sharp", "error"};
   const float avail = ImGui::GetContentRegionAvail().x;
   const float rows_left = ImGui::GetContentRegionAvail().y - 2.5f * ImGui::GetTextLineHeightWithSpacing();
-  const float cell = std::max(40.0f, std::min((avail - 4 * ImGui::GetStyle().ItemSpacing.x) / 5.0f, rows_left / 0.75f));
+  const float cell =
+      std::max(40.0f * ui_scale(), std::min((avail - 4 * ImGui::GetStyle().ItemSpacing.x) / 5.0f, rows_left / 0.75f));
   for (int i = 0; i < 5; ++i) {
     if (i) ImGui::SameLine();
     ImGui::BeginGroup();

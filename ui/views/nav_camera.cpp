@@ -6,11 +6,20 @@
 
 namespace prism3d::ui {
 
+Eigen::Vector3d NavCamera::forward() const {
+  return std::cos(pitch_) * (std::sin(yaw_) * right0_ + std::cos(yaw_) * fwd0_) + std::sin(pitch_) * down_;
+}
+
+void NavCamera::set_forward(const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d f = dir.normalized();
+  pitch_ = std::asin(std::clamp(f.dot(down_), -1.0, 1.0));
+  yaw_ = std::atan2(f.dot(right0_), f.dot(fwd0_));
+}
+
 Eigen::Matrix3d NavCamera::rotation_wc() const {
-  const Eigen::Vector3d f(std::cos(pitch_) * std::sin(yaw_), std::sin(pitch_), std::cos(pitch_) * std::cos(yaw_));
-  const Eigen::Vector3d down(0, 1, 0);
-  Eigen::Vector3d x = down.cross(f);
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d f = forward();
+  Eigen::Vector3d x = down_.cross(f);
+  if (x.norm() < 1e-9) x = right0_;
   x.normalize();
   const Eigen::Vector3d y = f.cross(x);
   Eigen::Matrix3d R;
@@ -47,10 +56,26 @@ void NavCamera::frame(const std::vector<float>& means) {
 }
 
 void NavCamera::set_pose(const Eigen::Matrix4d& T_wc) {
-  const Eigen::Vector3d f = T_wc.block<3, 1>(0, 2).normalized();
-  pitch_ = std::asin(std::clamp(f.y(), -1.0, 1.0));
-  yaw_ = std::atan2(f.x(), f.z());
-  target_ = T_wc.block<3, 1>(0, 3) + distance_ * f;
+  set_forward(T_wc.block<3, 1>(0, 2));
+  target_ = T_wc.block<3, 1>(0, 3) + distance_ * forward();
+}
+
+void NavCamera::look_through(const Eigen::Matrix4d& T_wc, double distance) {
+  distance_ = std::max(distance, 1e-6);
+  set_pose(T_wc);
+}
+
+void NavCamera::face(const Eigen::Vector3d& f) { set_forward(f); }
+
+void NavCamera::set_up(const Eigen::Vector3d& up) {
+  if (up.norm() < 1e-9) return;
+  const Eigen::Vector3d f = forward();
+  down_ = -up.normalized();
+  // yaw 0 along the current view (levelled), so nothing jumps.
+  Eigen::Vector3d level = f - f.dot(down_) * down_;
+  fwd0_ = level.norm() > 1e-6 ? level.normalized() : Eigen::Vector3d(down_.unitOrthogonal());
+  right0_ = down_.cross(fwd0_);
+  set_forward(f);
 }
 
 void NavCamera::orbit(float dx, float dy) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/math/camera_path.hpp"
 #include "ui/headless.hpp"
 #include "ui/panels/panels.hpp"
 #include "ui/render/projection.hpp"
@@ -26,9 +27,51 @@ bool inside(const CropBox& b, const float* m) {
          m[2] <= b.max.z();
 }
 
+std::vector<Eigen::Matrix4d> view_poses(const train::Snapshot& snap) {
+  std::vector<Eigen::Matrix4d> poses;
+  for (const auto& tr : snap.trajectories) poses.push_back(tr.init_pose);
+  return poses;
+}
+
 }  // namespace
 
 Viewport::Viewport() = default;
+
+void Viewport::open_view(const train::Snapshot& snap) {
+  if (snap.gaussians) nav_.frame(snap.gaussians->means);
+  if (snap.trajectories.empty()) return;
+  const auto poses = view_poses(snap);
+  const auto means = snap.gaussians ? std::span<const float>(snap.gaussians->means) : std::span<const float>();
+  const math::CameraRig rig = math::analyse_cameras(poses, means);
+  nav_.set_up(rig.up);
+  // Through the first view at mid-exposure (what its deblurred image shows), with its field of
+  // view, orbiting the point ahead of it nearest the rig's centre.
+  const auto& first = snap.trajectories[0];
+  const Eigen::Matrix4d T = first.virtual_poses.empty() ? first.init_pose : pose_at(first, 0.5);
+  if (snap.intrinsics.fy > 0 && snap.intrinsics.height > 0)
+    nav_.vertical_fov_deg = float(2.0 * std::atan(0.5 * snap.intrinsics.height / snap.intrinsics.fy) * 180.0 / M_PI);
+  const double ahead = (rig.centre - T.block<3, 1>(0, 3)).dot(T.block<3, 1>(0, 2));
+  nav_.look_through(T, ahead > 1e-3 * nav_.scale() ? ahead : 0.5 * nav_.scale());
+}
+
+void Viewport::frame_scene(const train::Snapshot& snap) {
+  if (!snap.gaussians) return;
+  nav_.frame(snap.gaussians->means);
+  if (snap.trajectories.empty()) return;
+  const auto poses = view_poses(snap);
+  const math::CameraRig rig = math::analyse_cameras(poses, snap.gaussians->means);
+  nav_.set_up(rig.up);
+  const Eigen::Vector3d f0 = poses[0].block<3, 1>(0, 2);
+  if (rig.layout == math::CameraLayout::kInside) {
+    // A room seen from outside is its walls' backs and the floaters beyond them: stand at the
+    // cameras' centre instead, looking the way the first view looks, turning about a point near.
+    const Eigen::Vector3d level = f0 - f0.dot(rig.up) * rig.up;
+    const Eigen::Vector3d dir = level.norm() > 1e-6 ? level.normalized() : f0;
+    nav_.look_through(math::look_at_pose(rig.centre, rig.centre + dir, rig.up), 0.25 * rig.camera_radius);
+  } else {
+    nav_.face(f0);  // from outside, from the side the first view saw
+  }
+}
 
 void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
   if (snap.gaussians && snap.gaussians_version != uploaded_version_) {
@@ -36,12 +79,7 @@ void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
     uploaded_version_ = snap.gaussians_version;
     mask_key_ = ~0ull;
     if (!framed_) {
-      nav_.frame(snap.gaussians->means);
-      if (!snap.trajectories.empty()) {
-        // Behind the first training view, so its frustum and the scene are both in sight.
-        nav_.set_pose(snap.trajectories[0].init_pose);
-        nav_.zoom(-4.0f);
-      }
+      open_view(snap);
       framed_ = true;
     }
   }
@@ -80,9 +118,12 @@ void Viewport::build_overlay(const train::Snapshot& snap, const StudioState& sta
       overlay_.point(snap.sfm_points[i].cast<double>(), Eigen::Vector4f(c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1));
     }
   const double size = 0.04 * nav_.scale();
+  const Eigen::Vector3d eye = nav_.eye();
   for (size_t k = 0; k < snap.trajectories.size(); ++k) {
     const auto& tr = snap.trajectories[k];
     const bool sel = int(k) == state.selected_image;
+    // The view the eye stands in (as when a run opens): its frustum and path would fill the screen.
+    if (!state.look_through && (tr.init_pose.block<3, 1>(0, 3) - eye).norm() < 0.05 * nav_.scale()) continue;
     if (state.show_frusta && !(sel && state.look_through))
       overlay_.frustum(sel ? pose_at(tr, state.u) : tr.init_pose, snap.intrinsics, sel ? 2 * size : size,
                        sel ? kSelectedColor : kFrustumColor);

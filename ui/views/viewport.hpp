@@ -41,6 +41,12 @@ class Viewport {
   int height() const { return display_.height(); }
 
   NavCamera& nav() { return nav_; }
+  // What a newly opened scene shows: through its first training view (mid-exposure pose, its
+  // field of view), else the framed Gaussians. update() calls it once, for the first Gaussians.
+  void open_view(const train::Snapshot& snap);
+  // "Frame scene": the Gaussians from outside, or, when the training cameras are inside the
+  // scene (a room, math::analyse_cameras), from the cameras' centre looking like the first view.
+  void frame_scene(const train::Snapshot& snap);
   render::Camera current_camera(const train::Snapshot& snap, const StudioState& state, int w, int h) const;
 
  private:
