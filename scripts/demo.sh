@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Newcomer command 1: installs the Debian packages, builds, and runs the embedded demo:
-# synthesise a small motion-blurred scene, train PRISM3D on it, write a run folder with metrics,
-# deblurred images and screenshots (and open the studio when a display is present).
+# synthesise a strongly shaken scene, initialise it with the builtin SfM from the blurry images,
+# train PRISM3D on it, print the gains and the time of each stage, and write a run folder with
+# metrics, deblurred images, compare.png, studio.png and flythrough.mp4 (and open the studio
+# when a display is present).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

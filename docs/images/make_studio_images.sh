@@ -4,6 +4,7 @@
 #   studio_scrubber_u{0,050,1}.png  the exposure scrubber of one view at u = 0, 0.5, 1
 #   studio_scrubber.png           the three stacked
 #   synth_{room,object,forward}.jpg  one view at blur levels 1..11 next to its sharp GT
+#   demo_compare.png, demo_studio.png  RUN/compare.png and RUN/studio.png of `prism3d demo`
 # Needs a PRISM3D_GUI=ON build (PRISM3D=path/to/prism3d, default build/app/prism3d), xvfb-run
 # (scene synthesis uses VTK) and ImageMagick's convert. Work files go to $WORK (out/docs_images).
 # The pictures are deterministic up to the live one, which is taken at the first frame whose
@@ -17,7 +18,7 @@ IMG=docs/images
 XVFB=(xvfb-run -a -s "-screen 0 1280x800x24")
 mkdir -p "$WORK" "$IMG"
 
-# 1. A small motion-blurred room (12 views, 240x180, blur level 9), as `prism3d demo` makes.
+# 1. A small motion-blurred room (12 views, 240x180, blur level 9, a milder shake than the demo's).
 SCENE=$WORK/scene/room_L9
 if [ ! -d "$SCENE/images" ]; then
   "${XVFB[@]}" "$PRISM3D" synth --out "$WORK/scene" --preset room --views 12 --subframes 9 --levels 9 \
@@ -57,4 +58,10 @@ for p in room object forward; do
   done
   convert "${tiles[@]}" -background '#202020' -splice 2x0 +append -chop 2x0 -quality 85 "$IMG/synth_$p.jpg"
 done
-echo "wrote $IMG/studio_live.png $IMG/studio_scrubber*.png $IMG/synth_*.jpg"
+# 5. The demo's pictures (its default scene, builtin initialisation, default training).
+if [ ! -f "$WORK/demo/run/compare.png" ]; then
+  "${XVFB[@]}" "$PRISM3D" demo --out "$WORK/demo" --headless
+fi
+cp "$WORK/demo/run/compare.png" "$IMG/demo_compare.png"
+cp "$WORK/demo/run/studio.png" "$IMG/demo_studio.png"
+echo "wrote $IMG/studio_live.png $IMG/studio_scrubber*.png $IMG/synth_*.jpg $IMG/demo_*.png"
