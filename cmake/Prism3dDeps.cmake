@@ -35,3 +35,5 @@ message(STATUS "PRISM3D: GUI=${PRISM3D_GUI} CUDA=${PRISM3D_HAVE_CUDA}")
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersSources
   FiltersTexture FiltersCore FiltersGeneral ImagingSources ImagingCore IOImage IOImport IOGeometry IOPLY
   RenderingCore RenderingOpenGL2 InteractionStyle RenderingFreeType)
+# Xlib: synth opens the X connection itself (with retries) and hands it to VTK.
+find_package(X11 REQUIRED)

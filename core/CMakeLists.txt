@@ -6,7 +6,7 @@ prism3d_add_core_lib(eval DEPS prism3d_math prism3d_io)
 prism3d_add_core_lib(events DEPS prism3d_io prism3d_eval)
 prism3d_add_core_lib(sfm DEPS prism3d_io prism3d_eval prism3d_events Ceres::ceres ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
 prism3d_add_core_lib(train DEPS prism3d_render prism3d_io prism3d_eval prism3d_sfm nanoflann::nanoflann)
-prism3d_add_core_lib(synth DEPS prism3d_io prism3d_events ${VTK_LIBRARIES})
+prism3d_add_core_lib(synth DEPS prism3d_io prism3d_events ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS prism3d_synth MODULES ${VTK_LIBRARIES})
 
 add_library(prism3d_core INTERFACE)

@@ -6,15 +6,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-# VTK's X connection to Xvfb has failed at start-up under heavy load ("bad X server connection"),
-# so X-based tests run one at a time after the rest, and a test gets one retry.
+# X-based tests (VTK scene synthesis) run one at a time after the rest, to keep the load on the
+# X server low. No test is ever retried: a test that fails once is a bug. The one flaky external
+# step, VTK's first connection to Xvfb under load, is retried inside the renderer
+# (core/synth/x_display.cpp), and each run below reports how many such retries it needed.
+x_retries() {
+  echo "X connection retries in these tests: $(grep -c 'X connection retry' build/Testing/Temporary/LastTest.log || true)"
+}
 run() {
-  ctest --test-dir build --output-on-failure -j"${JOBS:-$(nproc)}" --timeout 600 --repeat until-pass:2 -LE core/synth "$@" &&
-  ctest --test-dir build --output-on-failure -j1 --timeout 600 --repeat until-pass:2 -L core/synth "$@"
+  ctest --test-dir build --output-on-failure -j"${JOBS:-$(nproc)}" --timeout 600 -LE core/synth "$@" && x_retries &&
+  ctest --test-dir build --output-on-failure -j1 --timeout 600 -L core/synth "$@" && x_retries
 }
 if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
-  export -f run
-  xvfb-run -a -s "-screen 0 1280x800x24" bash -c "$(declare -f run); run $*"
+  xvfb-run -a -s "-screen 0 1280x800x24" bash -c "$(declare -f x_retries run); run $*"
 else
   run "$@"
 fi

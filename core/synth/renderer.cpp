@@ -26,6 +26,7 @@
 
 #include "core/common/error.hpp"
 #include "core/synth/colour.hpp"
+#include "core/synth/x_display.hpp"
 
 namespace prism3d::synth {
 namespace {
@@ -58,12 +59,17 @@ void make_unlit(vtkProperty* p) {
 }  // namespace
 
 struct SceneRenderer::Impl {
+  // Declared first so it is closed last, after VTK released the window that draws through it.
+  std::unique_ptr<XDisplay> display;
   int width = 0, height = 0, ss = 1;
   double near_clip = 0.05, far_clip = 100;
   vtkSmartPointer<vtkRenderWindow> window;
   vtkSmartPointer<vtkRenderer> renderer;
   vtkSmartPointer<vtkCamera> camera;
   vtkSmartPointer<vtkMatrix4x4> projection;
+  ~Impl() {
+    if (window) window->Finalize();  // its GL context lives on `display`
+  }
 };
 
 void SceneRenderer::require_display() {
@@ -85,7 +91,9 @@ SceneRenderer::SceneRenderer(const Scene& scene, int width, int height, int supe
   m.ss = supersample;
   m.near_clip = scene.near_clip;
   m.far_clip = scene.far_clip;
+  m.display = std::make_unique<XDisplay>();
   m.window = vtkSmartPointer<vtkRenderWindow>::New();
+  m.window->SetDisplayId(m.display->handle());  // VTK would otherwise open (and abort on) its own
   m.window->SetOffScreenRendering(1);
   m.window->SetMultiSamples(0);  // supersampling in linear light instead (deterministic)
   m.window->SetSize(width * supersample, height * supersample);
@@ -166,6 +174,8 @@ SceneRenderer::SceneRenderer(const Scene& scene, int width, int height, int supe
 }
 
 SceneRenderer::~SceneRenderer() = default;
+
+int SceneRenderer::x_connection_retries() const { return impl_->display->retries(); }
 
 void SceneRenderer::set_clip_range(double near_clip, double far_clip) {
   if (!(near_clip > 0 && far_clip > near_clip)) throw Error("synth: invalid clip range");

@@ -1,6 +1,7 @@
 #pragma once
 // Offscreen VTK renderer of a Scene with an exact pinhole K and OpenCV-axes poses. Debian's VTK
-// renders through X only: the constructor throws prism3d::Error when DISPLAY is unset.
+// renders through X only: the constructor throws prism3d::Error when DISPLAY is unset or the
+// X server cannot be reached (core/synth/x_display.hpp retries a refused first connection).
 #include <array>
 #include <memory>
 #include <vector>
@@ -31,6 +32,8 @@ class SceneRenderer {
   void set_clip_range(double near_clip, double far_clip);
   // World-space bounds of everything rendered (xmin, xmax, ymin, ymax, zmin, zmax).
   std::array<double, 6> bounds() const;
+  // How often the X connection had to be retried before it opened (0 normally).
+  int x_connection_retries() const;
 
   // Throws prism3d::Error with a hint to use xvfb-run when no X display is available.
   static void require_display();
