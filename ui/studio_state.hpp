@@ -4,9 +4,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/render/gaussians.hpp"
 #include "ui/render/splat_renderer.hpp"
 
 namespace prism3d::ui {
@@ -35,7 +37,11 @@ struct StudioState {
   std::vector<CropBox> crop_undo;       // previous boxes (Undo restores the last)
   float select_max_opacity = 0.0f;      // select Gaussians with opacity below ...
   float select_min_log10_scale = 3.0f;  // ... or largest scale above 10^x
-  std::vector<std::uint8_t> selected;   // [N] 1 = selected (for the current gaussians_version)
+  // The selection: a mask over the Gaussians it was made on (a snapshot's, kept alive here). While
+  // training runs, later snapshots hold other rows; carry_selection (ui/scene/box_select.hpp)
+  // finds the same Gaussians there by id, and a delete sends their ids.
+  std::vector<std::uint8_t> selected;  // [selected_on->size()] 1 = selected
+  std::shared_ptr<const render::Gaussians> selected_on;
   bool hide_selected = true;
   std::uint64_t edit_serial = 0;  // bumped on every crop/selection change (viewport mask refresh)
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace prism3d::render {
@@ -28,12 +29,22 @@ void for_each_array(Gaussians& g, F&& f) {
   f(g.sh_rest, std::size_t(kShRestCoeffs) * 3);
 }
 
+// The id a row made by copying gets (only where g tracks ids).
+void push_new_ids(Gaussians& g, std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) g.ids.push_back(g.next_id++);
+}
+
+void require_ids(const Gaussians& g, const char* what) {
+  if (!g.has_ids() && g.size() > 0) throw std::invalid_argument(std::string(what) + ": the Gaussians carry no ids");
+}
+
 }  // namespace
 
 void append_gaussian_rows(Gaussians& g, std::span<const std::size_t> src) {
   const std::size_t n = g.size();
   for (std::size_t s : src)
     if (s >= n) throw std::out_of_range("append_gaussian_rows: row index out of range");
+  if (g.has_ids()) push_new_ids(g, src.size());
   for_each_array(g, [&](std::vector<float>& a, std::size_t w) {
     a.resize((n + src.size()) * w);
     for (std::size_t k = 0; k < src.size(); ++k) std::copy_n(a.begin() + src[k] * w, w, a.begin() + (n + k) * w);
@@ -45,6 +56,9 @@ void copy_gaussian_rows(Gaussians& g, std::span<const std::size_t> src, std::spa
   const std::size_t n = g.size();
   for (std::size_t k = 0; k < src.size(); ++k)
     if (src[k] >= n || dst[k] >= n) throw std::out_of_range("copy_gaussian_rows: row index out of range");
+  if (g.has_ids())
+    for (std::size_t k = 0; k < src.size(); ++k)
+      if (src[k] != dst[k]) g.ids[dst[k]] = g.next_id++;
   for_each_array(g, [&](std::vector<float>& a, std::size_t w) {
     for (std::size_t k = 0; k < src.size(); ++k) std::copy_n(a.begin() + src[k] * w, w, a.begin() + dst[k] * w);
   });
@@ -53,6 +67,12 @@ void copy_gaussian_rows(Gaussians& g, std::span<const std::size_t> src, std::spa
 void remove_gaussian_rows(Gaussians& g, std::span<const std::uint8_t> remove) {
   const std::size_t n = g.size();
   if (remove.size() != n) throw std::invalid_argument("remove_gaussian_rows: mask size differs");
+  if (g.has_ids()) {
+    std::size_t out = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      if (!remove[r]) g.ids[out++] = g.ids[r];
+    g.ids.resize(out);
+  }
   for_each_array(g, [&](std::vector<float>& a, std::size_t w) {
     std::size_t out = 0;
     for (std::size_t r = 0; r < n; ++r) {
@@ -72,11 +92,23 @@ Gaussians take_gaussian_rows(Gaussians& g, std::span<const std::uint8_t> take) {
     for (std::size_t r = 0; r < n; ++r)
       if (take[r]) dst.insert(dst.end(), src.begin() + r * w, src.begin() + (r + 1) * w);
   });
+  out.next_id = g.next_id;
+  if (g.has_ids())
+    for (std::size_t r = 0; r < n; ++r)
+      if (take[r]) out.ids.push_back(g.ids[r]);
   remove_gaussian_rows(g, take);
   return out;
 }
 
 void append_gaussians(Gaussians& g, const Gaussians& src) {
+  // An emptied set that tracked ids (everything deleted, then undone) takes src's ids back.
+  const bool tracked = g.has_ids() || (g.size() == 0 && src.has_ids());
+  if (tracked && src.has_ids()) {
+    g.ids.insert(g.ids.end(), src.ids.begin(), src.ids.end());
+    for (std::uint64_t id : src.ids) g.next_id = std::max(g.next_id, id + 1);
+  } else if (tracked) {
+    push_new_ids(g, src.size());
+  }
   for_each_array_pair(g, src, [](std::vector<float>& dst, const std::vector<float>& from, std::size_t) {
     dst.insert(dst.end(), from.begin(), from.end());
   });
@@ -88,9 +120,12 @@ Gaussians select_gaussian_rows(const Gaussians& g, std::span<const std::size_t> 
   const bool rest = g.sh_rest.size() == n * w_rest;
   Gaussians out;
   out.resize(rows.size());
+  out.next_id = g.next_id;
+  if (g.has_ids()) out.ids.resize(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const std::size_t i = rows[k];
     if (i >= n) throw std::out_of_range("select_gaussian_rows: row index out of range");
+    if (g.has_ids()) out.ids[k] = g.ids[i];
     std::copy_n(&g.means[3 * i], 3, &out.means[3 * k]);
     std::copy_n(&g.quats[4 * i], 4, &out.quats[4 * k]);
     std::copy_n(&g.log_scales[3 * i], 3, &out.log_scales[3 * k]);
@@ -107,6 +142,30 @@ Gaussians select_unmasked_rows(const Gaussians& g, std::span<const std::uint8_t>
   for (std::size_t i = 0; i < drop.size(); ++i)
     if (!drop[i]) keep.push_back(i);
   return select_gaussian_rows(g, keep);
+}
+
+void assign_gaussian_ids(Gaussians& g) {
+  g.ids.clear();
+  push_new_ids(g, g.size());
+}
+
+std::vector<std::uint64_t> ids_of_rows(const Gaussians& g, std::span<const std::uint8_t> rows) {
+  if (rows.size() != g.size()) throw std::invalid_argument("ids_of_rows: mask size differs");
+  require_ids(g, "ids_of_rows");
+  std::vector<std::uint64_t> out;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (rows[r]) out.push_back(g.ids[r]);
+  return out;
+}
+
+std::vector<std::uint8_t> rows_with_ids(const Gaussians& g, std::span<const std::uint64_t> ids) {
+  require_ids(g, "rows_with_ids");
+  std::vector<std::uint64_t> wanted(ids.begin(), ids.end());
+  std::sort(wanted.begin(), wanted.end());
+  std::vector<std::uint8_t> mask(g.size(), 0);
+  for (std::size_t r = 0; r < g.size(); ++r)
+    mask[r] = std::binary_search(wanted.begin(), wanted.end(), g.ids[r]) ? 1 : 0;
+  return mask;
 }
 
 }  // namespace prism3d::render

@@ -7,8 +7,10 @@
 //   opacity_logits [N]         o = sigmoid(logit)
 //   sh0            [N][3]      SH DC coefficient per channel (rgb = C0 * sh0 + 0.5 at degree 0)
 //   sh_rest        [N][15][3]  SH coefficients k = 1..15 (degree 1..3), channel fastest
+//   ids            [N] or []   stable identity of each Gaussian (see below)
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace prism3d::render {
@@ -22,8 +24,18 @@ struct Gaussians {
   std::vector<float> opacity_logits;
   std::vector<float> sh0;
   std::vector<float> sh_rest;
+  // Identity for edits while training moves rows (relocation, densification, pruning): an edit
+  // names ids, never row indices. Empty when not tracked (a PLY, a render's input); the trainer
+  // and the studio give every row one (assign_gaussian_ids). The row operations of
+  // gaussian_rows.hpp carry them: a moved or restored row keeps its id, a row made by copying
+  // another (clone, split, MCMC relocation or growth) is a new Gaussian with a new id from
+  // next_id. Ids are never reused, so an old selection can only name Gaussians that still exist.
+  std::vector<std::uint64_t> ids;
+  std::uint64_t next_id = 0;  // above every id handed out so far
 
   std::size_t size() const { return opacity_logits.size(); }
+  bool has_ids() const { return !ids.empty() && ids.size() == size(); }
+  // Resizes the parameter arrays only (ids are the row operations' business).
   void resize(std::size_t n) {
     means.resize(n * 3);
     quats.resize(n * 4);

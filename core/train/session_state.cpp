@@ -4,6 +4,7 @@
 
 #include "core/common/error.hpp"
 #include "core/math/se3.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "core/train/checkpoint.hpp"
 #include "core/train/training_session.hpp"
 
@@ -19,14 +20,53 @@ std::vector<float>* gaussian_array(render::Gaussians& g, int i) {
   return a[i];
 }
 
+// One set of Gaussians under `prefix` (the model: "gaussians/", an undo batch: "undo/K/"): the
+// parameter arrays, and the ids when the set tracks them.
+void put_gaussians(CheckpointArchive& a, const std::string& prefix, const render::Gaussians& g) {
+  auto& gm = const_cast<render::Gaussians&>(g);
+  for (int i = 0; i < kGaussianParamCount; ++i) a.f32[prefix + kGroupNames[i]] = *gaussian_array(gm, i);
+  if (g.has_ids()) {
+    a.i64[prefix + "ids"].assign(g.ids.begin(), g.ids.end());
+    a.i64[prefix + "next_id"] = {static_cast<std::int64_t>(g.next_id)};
+  }
+}
+
+render::Gaussians get_gaussians(const CheckpointArchive& a, const std::string& prefix,
+                                const std::filesystem::path& path) {
+  auto fail = [&](const std::string& what) { throw Error(path.string() + ": entry " + prefix + what); };
+  const size_t n = a.get_f32(prefix + "opacity_logits").size();
+  render::Gaussians g;
+  g.resize(n);
+  for (int i = 0; i < kGaussianParamCount; ++i) {
+    const auto& v = a.get_f32(prefix + kGroupNames[i]);
+    if (v.size() != gaussian_array(g, i)->size()) fail(std::string(kGroupNames[i]) + " has the wrong size");
+    *gaussian_array(g, i) = v;
+  }
+  // Checkpoints written before Gaussians had ids have no such entry: the caller numbers them.
+  const auto ids = a.i64.find(prefix + "ids");
+  if (ids == a.i64.end()) return g;
+  const auto next = a.i64.find(prefix + "next_id");
+  if (ids->second.size() != n) fail("ids has the wrong size");
+  if (next == a.i64.end() || next->second.size() != 1) fail("next_id is missing or has the wrong size");
+  for (std::int64_t id : ids->second)
+    if (id < 0) fail("ids holds a negative id");
+  g.ids.assign(ids->second.begin(), ids->second.end());
+  g.next_id = static_cast<std::uint64_t>(next->second[0]);
+  std::vector<std::uint64_t> sorted = g.ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) fail("ids names a Gaussian twice");
+  if (!sorted.empty() && sorted.back() >= g.next_id) fail("ids holds an id at or above next_id");
+  return g;
+}
+
 }  // namespace
 
-void TrainingSession::delete_gaussians(const std::vector<int>& indices) {
-  std::vector<std::uint8_t> mask(gaussians_.size(), 0);
-  size_t n = 0;
-  for (int i : indices)
-    if (i >= 0 && static_cast<size_t>(i) < mask.size() && !mask[i]) mask[i] = 1, ++n;
-  if (n == 0) return;
+void TrainingSession::delete_gaussians(const std::vector<std::uint64_t>& ids) {
+  delete_rows(render::rows_with_ids(gaussians_, ids));
+}
+
+void TrainingSession::delete_rows(const std::vector<std::uint8_t>& mask) {
+  if (std::find(mask.begin(), mask.end(), std::uint8_t(1)) == mask.end()) return;
   deleted_.push_back(take_gaussian_rows(gaussians_, mask));
   if (deleted_.size() > kUndoDepth) deleted_.erase(deleted_.begin());
   adam_->remove_rows(mask);
@@ -38,7 +78,7 @@ std::size_t TrainingSession::undo_delete() {
   if (deleted_.empty()) return 0;
   const render::Gaussians back = std::move(deleted_.back());
   deleted_.pop_back();
-  append_gaussians(gaussians_, back);
+  append_gaussians(gaussians_, back);  // with their ids: the same Gaussians come back
   adam_->append_rows(back.size());
   strategy_->reset_state(gaussians_.size());
   ++gaussians_version_;
@@ -46,12 +86,12 @@ std::size_t TrainingSession::undo_delete() {
 }
 
 void TrainingSession::crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  std::vector<int> outside;
+  std::vector<std::uint8_t> outside(gaussians_.size(), 0);
   for (size_t i = 0; i < gaussians_.size(); ++i) {
     Eigen::Vector3f p(gaussians_.means[3 * i], gaussians_.means[3 * i + 1], gaussians_.means[3 * i + 2]);
-    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) outside.push_back(static_cast<int>(i));
+    outside[i] = (p.array() < lo.array()).any() || (p.array() > hi.array()).any();
   }
-  delete_gaussians(outside);
+  delete_rows(outside);
 }
 
 void TrainingSession::reset_trajectory(int image) {
@@ -63,6 +103,7 @@ void TrainingSession::reset_trajectory(int image) {
 
 void TrainingSession::reset_gaussians(render::Gaussians g, int iteration) {
   gaussians_ = std::move(g);
+  deleted_.clear();  // the undo stack held Gaussians of the model that was replaced
   init_common();
   iteration_ = std::clamp(iteration, 0, config_.iterations);
   ++gaussians_version_;
@@ -121,14 +162,16 @@ std::shared_ptr<Snapshot> TrainingSession::make_snapshot(TrainerState state, boo
 
 void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
   CheckpointArchive a;
-  auto& g = const_cast<render::Gaussians&>(gaussians_);
+  put_gaussians(a, "gaussians/", gaussians_);
   for (int i = 0; i < kGaussianParamCount; ++i) {
-    a.f32[std::string("gaussians/") + kGroupNames[i]] = *gaussian_array(g, i);
     const AdamGroup& grp = adam_->group(static_cast<GaussianParam>(i));
     a.f32[std::string("adam/") + kGroupNames[i] + "/m"].assign(grp.first_moment().begin(), grp.first_moment().end());
     a.f32[std::string("adam/") + kGroupNames[i] + "/v"].assign(grp.second_moment().begin(), grp.second_moment().end());
     a.i64[std::string("adam/") + kGroupNames[i] + "/step"] = {grp.step_count()};
   }
+  // The undo stack, so that a delete made before a checkpoint can still be undone after resume.
+  a.i64["undo/count"] = {static_cast<std::int64_t>(deleted_.size())};
+  for (size_t k = 0; k < deleted_.size(); ++k) put_gaussians(a, "undo/" + std::to_string(k) + "/", deleted_[k]);
   for (size_t k = 0; k < trajectories_.size(); ++k) {
     const std::string key = "traj/" + std::to_string(k);
     a.f64[key + "/params"] = trajectories_[k]->params();
@@ -154,16 +197,32 @@ void TrainingSession::save_checkpoint(const std::filesystem::path& path) const {
 }
 
 render::Gaussians checkpoint_gaussians(const CheckpointArchive& a, const std::filesystem::path& path) {
-  const size_t n = a.get_f32("gaussians/opacity_logits").size();
-  render::Gaussians g;
-  g.resize(n);
-  for (int i = 0; i < kGaussianParamCount; ++i) {
-    const auto& v = a.get_f32(std::string("gaussians/") + kGroupNames[i]);
-    if (v.size() != gaussian_array(g, i)->size())
-      throw Error(path.string() + ": entry gaussians/" + kGroupNames[i] + " has the wrong size");
-    *gaussian_array(g, i) = v;
+  return get_gaussians(a, "gaussians/", path);
+}
+
+void TrainingSession::load_undo_stack(const CheckpointArchive& a, const std::filesystem::path& path) {
+  auto fail = [&](const std::string& what) { throw Error(path.string() + ": " + what); };
+  deleted_.clear();
+  const auto count = a.i64.find("undo/count");
+  if (count == a.i64.end()) return;  // written before the undo stack was kept
+  if (count->second.size() != 1 || count->second[0] < 0 || count->second[0] > std::int64_t(kUndoDepth))
+    fail("entry undo/count is not in [0, " + std::to_string(kUndoDepth) + "]");
+  if (count->second[0] > 0 && !gaussians_.has_ids() && gaussians_.size() > 0)
+    fail("holds an undo stack but no Gaussian ids");
+  std::vector<std::uint64_t> all = gaussians_.ids;
+  for (std::int64_t k = 0; k < count->second[0]; ++k) {
+    const std::string prefix = "undo/" + std::to_string(k) + "/";
+    deleted_.push_back(get_gaussians(a, prefix, path));
+    if (!deleted_.back().has_ids() && deleted_.back().size() > 0) fail("entry " + prefix + "ids is missing");
+    all.insert(all.end(), deleted_.back().ids.begin(), deleted_.back().ids.end());
   }
-  return g;
+  std::sort(all.begin(), all.end());
+  if (std::adjacent_find(all.begin(), all.end()) != all.end())
+    fail("the undo stack names Gaussians that also exist elsewhere (repeated ids)");
+  if (!all.empty() && all.back() >= gaussians_.next_id) {
+    if (gaussians_.size() > 0) fail("the undo stack holds ids at or above gaussians/next_id");
+    gaussians_.next_id = all.back() + 1;  // every Gaussian deleted: only the stack knows the ids
+  }
 }
 
 void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
@@ -178,6 +237,7 @@ void TrainingSession::load_checkpoint(const std::filesystem::path& path) {
     fail("holds " + std::to_string(state[2]) + " trajectories but the scene has " +
          std::to_string(trajectories_.size()) + " training images");
   gaussians_ = checkpoint_gaussians(a, path);
+  load_undo_stack(a, path);
   init_common();
   for (int i = 0; i < kGaussianParamCount; ++i) {
     const std::string key = std::string("adam/") + kGroupNames[i];

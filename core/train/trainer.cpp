@@ -26,7 +26,7 @@ struct CmdSet {
   double value;
 };
 struct CmdDelete {
-  std::vector<int> indices;
+  std::vector<std::uint64_t> ids;
 };
 struct CmdCrop {
   Eigen::Vector3f lo, hi;
@@ -118,7 +118,7 @@ class TrainerImpl {
         } catch (const std::exception&) {
         }
       } else if (auto* d = std::get_if<CmdDelete>(&c)) {
-        session_->delete_gaussians(d->indices), edited_ = true;
+        session_->delete_gaussians(d->ids), edited_ = true;
       } else if (auto* d = std::get_if<CmdCrop>(&c)) {
         session_->crop_gaussians(d->lo, d->hi), edited_ = true;
       } else if (std::holds_alternative<CmdUndoDelete>(c)) {
@@ -217,7 +217,7 @@ void Trainer::resume() { impl_->push(CmdResume{}); }
 void Trainer::step(int n) { impl_->push(CmdStep{std::max(1, n)}); }
 void Trainer::stop() { impl_->push(CmdStop{}); }
 void Trainer::set_parameter(const std::string& name, double value) { impl_->push(CmdSet{name, value}); }
-void Trainer::delete_gaussians(std::vector<int> indices) { impl_->push(CmdDelete{std::move(indices)}); }
+void Trainer::delete_gaussians(std::vector<std::uint64_t> ids) { impl_->push(CmdDelete{std::move(ids)}); }
 void Trainer::undo_delete() { impl_->push(CmdUndoDelete{}); }
 void Trainer::crop_gaussians(Eigen::Vector3f lo, Eigen::Vector3f hi) { impl_->push(CmdCrop{lo, hi}); }
 void Trainer::reset_trajectory(int image) { impl_->push(CmdResetTraj{image}); }

@@ -3,6 +3,7 @@
 // Driven only through commands (thread-safe, queued, applied between iterations) and observed
 // only through immutable snapshots, so the GUI thread never races the training loop.
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -33,8 +34,10 @@ class Trainer {
   void step(int iterations = 1);                              // Ready/Paused: run exactly N iterations then pause
   void stop();                                                // -> Stopping -> Completed (writes outputs if configured)
   void set_parameter(const std::string& name, double value);  // e.g. "pose_lr", "virtual_views"
-  void delete_gaussians(std::vector<int> indices);            // edit: applied between iterations
-  void undo_delete();                                         // puts back the latest delete/crop
+  // Edit, applied between iterations: deletes the Gaussians with these ids (Gaussians::ids of any
+  // snapshot; ids gone since are ignored), whatever rows training has moved them to.
+  void delete_gaussians(std::vector<std::uint64_t> ids);
+  void undo_delete();                                                     // puts back the latest delete/crop
   void crop_gaussians(Eigen::Vector3f box_min, Eigen::Vector3f box_max);  // keep only inside
   void reset_trajectory(int image_index);
 

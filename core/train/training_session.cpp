@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "core/common/error.hpp"
 #include "core/eval/image_metrics.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "core/render/rasterizer_factory.hpp"
 #include "core/train/blur_model.hpp"
 #include "core/train/event_loss.hpp"
@@ -129,6 +131,7 @@ void TrainingSession::init_fresh() {
 }
 
 void TrainingSession::init_common() {
+  if (!gaussians_.has_ids()) render::assign_gaussian_ids(gaussians_);
   adam_ = std::make_unique<GaussianAdam>(gaussians_.size(), GaussianLearningRates{}, static_cast<float>(scene_scale_));
   traj_adam_.clear();
   for (const auto& t : trajectories_) {
@@ -259,6 +262,9 @@ IterationStats TrainingSession::run_iteration() {
     ctx.image_width = fwd.width;
     ctx.image_height = fwd.height;
     st.strategy = strategy_->step(iteration_, gaussians_, *adam_, ctx);
+    // Edits name ids: a strategy that moved rows around the row operations would break them.
+    if (!gaussians_.has_ids() && gaussians_.size() > 0)
+      throw std::logic_error("densification strategy '" + strategy_->name() + "' lost the Gaussian ids");
     clock.lap(tm.strategy);
     if (ceiling_iteration_ < 0 && config_.max_gaussians > 0 &&
         (st.strategy.capped || gaussians_.size() >= std::size_t(config_.max_gaussians)))

@@ -12,6 +12,7 @@
 #include "core/train/adam.hpp"
 #include "core/train/background.hpp"
 #include "core/train/blur_model.hpp"
+#include "core/train/checkpoint.hpp"
 #include "core/train/dataset.hpp"
 #include "core/train/event_loss.hpp"
 #include "core/train/loss.hpp"
@@ -62,12 +63,15 @@ class TrainingSession {
   double seconds() const { return seconds_; }
   const std::vector<LossPoint>& history() const { return history_; }
 
-  // Edits (applied between iterations by whoever owns the session).
-  void delete_gaussians(const std::vector<int>& indices);
+  // Edits (applied between iterations by whoever owns the session). A delete names Gaussian ids
+  // (render::Gaussians::ids), so a selection made on an older snapshot removes exactly the
+  // Gaussians it selected that still exist, however relocation or densification moved rows
+  // since; ids that no longer exist are ignored.
+  void delete_gaussians(const std::vector<std::uint64_t>& ids);
   void crop_gaussians(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
-  // Puts back the Gaussians of the latest delete or crop (appended at the end, fresh optimizer
-  // moments); returns how many, 0 when there is nothing to undo. The last kUndoDepth edits are
-  // kept, in memory only (a checkpoint does not carry them).
+  // Puts back the Gaussians of the latest delete or crop (appended at the end with their ids,
+  // fresh optimizer moments); returns how many, 0 when there is nothing to undo. The last
+  // kUndoDepth edits are kept, and checkpoints carry them (undo works after a resume).
   std::size_t undo_delete();
   std::size_t undo_depth() const { return deleted_.size(); }
   static constexpr std::size_t kUndoDepth = 8;
@@ -91,6 +95,8 @@ class TrainingSession {
   void init_common();
   void update_learning_rates();
   void step_trajectory(int image, const std::vector<double>& grad);
+  void delete_rows(const std::vector<std::uint8_t>& mask);
+  void load_undo_stack(const CheckpointArchive& a, const std::filesystem::path& path);
 
   TrainConfig config_;
   TrainDataset dataset_;

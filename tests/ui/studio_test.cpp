@@ -14,6 +14,7 @@
 #include "ui/studio_export.hpp"
 #include "ui/views/viewport.hpp"
 #include "ui/scene/box_select.hpp"
+#include "core/render/gaussian_rows.hpp"
 #include "ui/scene/exposure_pose.hpp"
 #include "ui/render/projection.hpp"
 #include "core/io/atomic_file.hpp"
@@ -146,14 +147,17 @@ INSTANTIATE_TEST_SUITE_P(Backends, StudioTest, ::testing::Values(app::Backend::k
 TEST(StaticSource, DeleteBumpsGaussiansVersionAndCropKeepsInside) {
   auto source = make_static_source(make_scene(100, 5), 3, "s");
   const auto before = source->snapshot();
-  source->delete_gaussians({0, 5, 99, 1000, -1});
+  // A static scene numbers its Gaussians 0..N-1; ids it does not hold are ignored.
+  source->delete_gaussians({0, 5, 99, 1000, std::uint64_t(1) << 40});
   const auto after = source->snapshot();
   EXPECT_EQ(after->gaussians->size(), 97u);
   EXPECT_GT(after->gaussians_version, before->gaussians_version);
   EXPECT_EQ(before->gaussians->size(), 100u);  // published snapshots never change
   EXPECT_EQ(after->gaussians->means[0], before->gaussians->means[3]);
   EXPECT_EQ(after->undo_depth, 1);
-  source->delete_gaussians({0});
+  source->delete_gaussians({0});  // id 0 is gone already (ids are never reused): nothing to undo
+  EXPECT_EQ(source->snapshot()->undo_depth, 1);
+  source->delete_gaussians({1});
   source->undo_delete();
   EXPECT_EQ(source->snapshot()->gaussians->size(), 97u);
   source->undo_delete();
@@ -239,6 +243,28 @@ TEST(BoxSelect, PicksTheGaussiansWhoseCentresProjectIntoTheBox) {
   const PixelRect empty{500, 500, 600, 600};
   EXPECT_EQ(select_in_rect(g, cam, empty, {}, before, true), before);
   EXPECT_EQ(select_in_rect(g, cam, empty, {}, before, false), std::vector<std::uint8_t>(g.size(), 0));
+}
+
+// A selection made on one snapshot, shown on a later one in which training removed and moved
+// rows: the same Gaussians (by id) stay selected, the removed ones drop out.
+TEST(BoxSelect, CarriedSelectionFollowsTheGaussiansNotTheRows) {
+  render::Gaussians g = make_scene(20, 3);
+  render::assign_gaussian_ids(g);
+  std::vector<std::uint8_t> sel(g.size(), 0);
+  sel[2] = sel[5] = sel[19] = 1;
+  EXPECT_EQ(carry_selection(sel, &g, g), sel);
+  render::Gaussians later = g;
+  std::vector<std::uint8_t> gone(g.size(), 0);
+  gone[0] = gone[5] = 1;
+  render::remove_gaussian_rows(later, gone);   // rows after 0 move up by one (or two)
+  const std::size_t src[] = {3}, dst[] = {1};  // row 1 (was 2) becomes a copy of row 3
+  render::copy_gaussian_rows(later, src, dst);
+  const auto carried = carry_selection(sel, &g, later);
+  ASSERT_EQ(carried.size(), later.size());
+  std::vector<std::uint8_t> want(later.size(), 0);
+  want[17] = 1;  // id 19; id 2's row now holds a new Gaussian, id 5 is gone
+  EXPECT_EQ(carried, want);
+  EXPECT_TRUE(carry_selection(sel, nullptr, later).empty());
 }
 
 TEST(StudioExport, DeblurredImagesAreMidExposureRendersAndTumRoundTrips) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "core/render/gaussian_rows.hpp"
 #include "ui/panels/panels.hpp"
 
 namespace prism3d::ui {
@@ -82,21 +83,23 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
     state.selected.assign(n, 0);
     for (size_t i = 0; i < n; ++i)
       state.selected[i] = opac[i] < state.select_max_opacity || scale[i] > state.select_min_log10_scale;
+    state.selected_on = snap.gaussians;
     ++state.edit_serial;
   }
+  // Counted (and deleted) on the Gaussians the selection was made on: training may have moved
+  // rows since, so the delete names their ids.
+  const bool have_sel = state.selected_on && state.selected.size() == state.selected_on->size();
   size_t count = 0;
-  if (state.selected.size() == n)
+  if (have_sel)
     for (auto s : state.selected) count += s;
   ImGui::SameLine();
   ImGui::Text("%zu selected", count);
   if (ImGui::Checkbox("hide selected", &state.hide_selected)) ++state.edit_serial;
   ImGui::BeginDisabled(count == 0);
   if (ImGui::Button("Delete selected")) {
-    std::vector<int> idx;
-    for (size_t i = 0; i < n; ++i)
-      if (state.selected[i]) idx.push_back(int(i));
-    source.delete_gaussians(std::move(idx));
+    source.delete_gaussians(render::ids_of_rows(*state.selected_on, state.selected));
     state.selected.clear();
+    state.selected_on.reset();
     ++state.edit_serial;
     state.status = "deleted " + std::to_string(count) + " Gaussians";
   }
@@ -107,7 +110,8 @@ void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioSta
   std::snprintf(undo_label, sizeof undo_label, "Undo delete (%d)###undo_delete", snap.undo_depth);
   if (ImGui::Button(undo_label)) {
     source.undo_delete();
-    state.selected.clear();  // indices change: restored rows come back at the end
+    state.selected.clear();  // restored rows come back at the end
+    state.selected_on.reset();
     ++state.edit_serial;
     state.status = "restored the latest deleted Gaussians";
   }

@@ -1,5 +1,7 @@
 #include "ui/scene/box_select.hpp"
 
+#include "core/render/gaussian_rows.hpp"
+
 #include <algorithm>
 
 namespace prism3d::ui {
@@ -23,6 +25,14 @@ std::vector<std::uint8_t> select_in_rect(const render::Gaussians& g, const rende
     if (u >= x0 && u <= x1 && v >= y0 && v <= y1) out[i] = 1;
   }
   return out;
+}
+
+std::vector<std::uint8_t> carry_selection(const std::vector<std::uint8_t>& mask, const render::Gaussians* made_on,
+                                          const render::Gaussians& now) {
+  if (!made_on || mask.size() != made_on->size()) return {};
+  if (made_on == &now) return mask;
+  if (!made_on->has_ids() || !now.has_ids()) return mask.size() == now.size() ? mask : std::vector<std::uint8_t>{};
+  return render::rows_with_ids(now, render::ids_of_rows(*made_on, mask));
 }
 
 }  // namespace prism3d::ui

@@ -19,4 +19,10 @@ std::vector<std::uint8_t> select_in_rect(const render::Gaussians& g, const rende
                                          const std::vector<std::uint8_t>& selectable,
                                          const std::vector<std::uint8_t>& current, bool add, float near_plane = 0.01f);
 
+// A selection `mask` made on the Gaussians `made_on`, as a mask over `now` (a later snapshot that
+// training may have relocated, densified or pruned): the same Gaussians, found by id; those that
+// no longer exist drop out. Empty when the mask does not fit made_on (or made_on is null).
+std::vector<std::uint8_t> carry_selection(const std::vector<std::uint8_t>& mask, const render::Gaussians* made_on,
+                                          const render::Gaussians& now);
+
 }  // namespace prism3d::ui

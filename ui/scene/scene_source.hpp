@@ -2,6 +2,7 @@
 // What the studio looks at: a static scene (a PLY or a finished run) or a live Trainer. The UI
 // reads only immutable snapshots and sends only commands, whichever it is.
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -34,14 +35,17 @@ class SceneSource {
   // A training setting (train::Trainer::set_parameter names); ignored by static scenes.
   virtual void set_parameter(const std::string& name, double value) {}
 
-  // Edits: applied by the trainer between iterations, or at once to a static scene's copy.
-  virtual void delete_gaussians(std::vector<int> indices) = 0;
+  // Edits: applied by the trainer between iterations, or at once to a static scene's copy. A
+  // delete names Gaussian ids (render::Gaussians::ids of the snapshot the selection was made on),
+  // so it removes the selected Gaussians even after training has moved rows.
+  virtual void delete_gaussians(std::vector<std::uint64_t> ids) = 0;
   // Puts back the latest delete (snapshot.undo_depth says how many can be undone).
   virtual void undo_delete() = 0;
   virtual void reset_trajectory(int image_index) {}
 };
 
-// A fixed scene; delete_gaussians publishes a new snapshot with a new gaussians_version.
+// A fixed scene (its Gaussians get ids 0..N-1 when they have none); delete_gaussians publishes a
+// new snapshot with a new gaussians_version.
 std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degree, std::string label,
                                                 std::vector<train::ImageTrajectory> trajectories = {},
                                                 render::Camera intrinsics = {});

@@ -31,12 +31,10 @@ class StaticSource final : public SceneSource {
   fs::path scene_dir() const override { return scene_dir_; }
   void set_scene_dir(fs::path dir) { scene_dir_ = std::move(dir); }
 
-  void delete_gaussians(std::vector<int> indices) override {
+  void delete_gaussians(std::vector<std::uint64_t> ids) override {
     std::lock_guard lock(mutex_);
     const auto& g = *snap_->gaussians;
-    std::vector<std::uint8_t> drop(g.size(), 0);
-    for (int i : indices)
-      if (i >= 0 && static_cast<size_t>(i) < g.size()) drop[i] = 1;
+    const std::vector<std::uint8_t> drop = render::rows_with_ids(g, ids);
     auto kept = std::make_shared<render::Gaussians>(render::select_unmasked_rows(g, drop));
     if (kept->size() == g.size()) return;
     undo_.push_back(snap_->gaussians);  // snapshots are immutable: the old pointer is the undo
@@ -142,6 +140,7 @@ std::shared_ptr<SceneSource> make_static_source(render::Gaussians g, int sh_degr
   snap->gaussians_version = 1;
   snap->state = train::TrainerState::kIdle;
   snap->sh_degree = sh_degree;
+  if (!g.has_ids()) render::assign_gaussian_ids(g);
   snap->gaussians = std::make_shared<render::Gaussians>(std::move(g));
   snap->trajectories = std::move(trajectories);
   snap->intrinsics = intrinsics;

@@ -22,7 +22,7 @@ class TrainerSource final : public SceneSource {
   void stop() override { trainer_->stop(); }
   bool can_start() const override { return trainer_->can_start(); }
   bool can_pause() const override { return trainer_->can_pause(); }
-  void delete_gaussians(std::vector<int> indices) override { trainer_->delete_gaussians(std::move(indices)); }
+  void delete_gaussians(std::vector<std::uint64_t> ids) override { trainer_->delete_gaussians(std::move(ids)); }
   void undo_delete() override { trainer_->undo_delete(); }
   void set_parameter(const std::string& name, double value) override { trainer_->set_parameter(name, value); }
   void reset_trajectory(int image_index) override { trainer_->reset_trajectory(image_index); }

@@ -49,7 +49,9 @@ void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
   if (key == mask_key_ || !snap.gaussians) return;
   mask_key_ = key;
   const auto& g = *snap.gaussians;
-  const bool use_sel = state.hide_selected && state.selected.size() == g.size();
+  const std::vector<std::uint8_t> sel =
+      state.hide_selected ? carry_selection(state.selected, state.selected_on.get(), g) : std::vector<std::uint8_t>{};
+  const bool use_sel = sel.size() == g.size() && !sel.empty();
   if (!state.crop.enabled && !use_sel) {
     splats_.set_visibility({});
     return;
@@ -57,7 +59,7 @@ void Viewport::update(const train::Snapshot& snap, const StudioState& state) {
   std::vector<std::uint8_t> vis(g.size(), 1);
   for (size_t i = 0; i < g.size(); ++i) {
     if (state.crop.enabled && !inside(state.crop, &g.means[3 * i])) vis[i] = 0;
-    if (use_sel && state.selected[i]) vis[i] = 0;
+    if (use_sel && sel[i]) vis[i] = 0;
   }
   splats_.set_visibility(std::move(vis));
 }
@@ -153,8 +155,10 @@ void Viewport::finish_box_select(const train::Snapshot& snap, StudioState& state
     selectable.assign(g.size(), 1);
     for (size_t i = 0; i < g.size(); ++i) selectable[i] = inside(state.crop, &g.means[3 * i]);
   }
-  state.selected = select_in_rect(g, cam, PixelRect{a.x() * sx, a.y() * sy, b.x() * sx, b.y() * sy}, selectable,
-                                  state.selected, add, state.style.near_plane);
+  state.selected =
+      select_in_rect(g, cam, PixelRect{a.x() * sx, a.y() * sy, b.x() * sx, b.y() * sy}, selectable,
+                     carry_selection(state.selected, state.selected_on.get(), g), add, state.style.near_plane);
+  state.selected_on = snap.gaussians;
   size_t count = 0;
   for (auto v : state.selected) count += v;
   state.status = "box: " + std::to_string(count) + " Gaussians selected";

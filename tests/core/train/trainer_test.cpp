@@ -56,7 +56,7 @@ TEST(Trainer, CommandsDriveTheStateMachine) {
   EXPECT_GT(paused->version, ready->version);
 
   const size_t n = paused->gaussians->size();
-  t.delete_gaussians({0, 1});
+  t.delete_gaussians({paused->gaussians->ids[0], paused->gaussians->ids[1]});
   t.step(1);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   auto after = wait_for(t, TrainerState::kPaused);
@@ -113,7 +113,8 @@ TEST(Trainer, UndoDeletePutsTheDeletedGaussiansBack) {
   const auto& g0 = *ready->gaussians;
   const size_t n = g0.size();
   ASSERT_GT(n, 4u);
-  t.delete_gaussians({1, 3, 3, -2, int(n) + 5});  // duplicates and out-of-range indices are ignored
+  // Ids of the snapshot; a repeated id and one that names no Gaussian are ignored.
+  t.delete_gaussians({g0.ids[1], g0.ids[3], g0.ids[3], g0.next_id + 5});
   t.step(1);
   auto deleted = wait_for(t, TrainerState::kPaused);
   ASSERT_TRUE(deleted);
