@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+
 #include "core/io/atomic_file.hpp"
 #include "io_test_util.hpp"
 
@@ -63,16 +65,33 @@ TEST(AtomicFile, UnwritableDirectoryIsAnErrorNamingThePath) {
   EXPECT_EQ(count_entries(dir.path()), 2u);
 }
 
+// Root ignores permission bits: as root the write runs in a child that dropped to uid/gid 65534
+// (the owner of the folder then), so the folder really is read-only for the writer.
 TEST(AtomicFile, ReadOnlyDirectoryKeepsTheOldFile) {
-  if (::geteuid() == 0)
-    GTEST_SKIP() << "running as root: permissions are not enforced (covered by the regular-file parent test)";
   ScratchDir dir;
   fs::create_directories(dir / "ro");
   write_file_atomic(dir / "ro" / "a.txt", "old");
+  const bool root = ::geteuid() == 0;
+  if (root) ASSERT_EQ(::chown((dir / "ro").c_str(), 65534, 65534), 0);
   ::chmod((dir / "ro").c_str(), 0555);
-  test::expect_error([&] { write_file_atomic(dir / "ro" / "a.txt", "new"); }, {"ro/a.txt", "temporary"});
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (root && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(3);
+    try {
+      write_file_atomic(dir / "ro" / "a.txt", "new");
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      ::_exit(m.find("ro/a.txt") != std::string::npos && m.find("temporary") != std::string::npos ? 0 : 2);
+    }
+    ::_exit(1);  // the write succeeded
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
   ::chmod((dir / "ro").c_str(), 0755);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the write succeeded, 2: the error did not name the file, 3: setuid failed";
   EXPECT_EQ(test::read_text(dir / "ro" / "a.txt"), "old");
+  std::printf("[ read-only ] %s\n", root ? "as uid 65534 (the test runs as root)" : "as this user");
 }
 
 TEST(AtomicFile, WriterThatProducesNoFileIsAnError) {
