@@ -47,3 +47,15 @@ if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
     build-asan/tests/"$t" --gtest_brief=1
   done
 fi
+# PRISM3D_CI_SANITIZE=1, second part: ThreadSanitizer over the trainer <-> studio hand-off. A
+# build-tsan/ (PRISM3D_SANITIZE=thread) of test_concurrency only: two threads drive one Trainer
+# through its public API thousands of times (tests/concurrency). Any data race or lock-order
+# report fails the run (TSan exits 66). OpenMP is kept to one thread: libgomp is not
+# instrumented, so its own barriers would look like races.
+if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM3D_SANITIZE=thread -DPRISM3D_GUI=OFF \
+    -DPRISM3D_CUDA=OFF
+  cmake --build build-tsan --target test_concurrency -j"${JOBS:-$(nproc)}"
+  echo "sanitize (thread): test_concurrency"
+  OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 build-tsan/tests/test_concurrency --gtest_brief=1
+fi

@@ -7,6 +7,8 @@ prism3d_add_tests(core/render prism3d_render prism3d_io)
 prism3d_add_tests(core/eval prism3d_eval)
 prism3d_add_tests(core/events prism3d_events)
 prism3d_add_tests(core/train prism3d_train)
+# The trainer driven from several threads; scripts/test.sh also builds it with ThreadSanitizer.
+prism3d_add_tests(concurrency prism3d_train)
 prism3d_add_tests(core/sfm prism3d_sfm)
 prism3d_add_tests(core/synth prism3d_synth)
 prism3d_add_tests(app prism3d_app)
