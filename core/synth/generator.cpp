@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -84,13 +85,19 @@ std::string pose_line(const std::string& name, double u, const Eigen::Isometry3d
 }
 
 // Identical files of several level folders are hard links to one copy (copied when the file
-// system cannot link).
+// system cannot link). Either way the previous file is replaced only by a complete new one: the
+// link is made under a temporary name and renamed over it, and a copy is an atomic write.
 void link_or_copy(const fs::path& from, const fs::path& to) {
   fs::create_directories(to.parent_path());
+  const fs::path tmp = to.parent_path() / ("." + to.filename().string() + ".link." + std::to_string(::getpid()));
   std::error_code ec;
-  fs::remove(to, ec);
-  fs::create_hard_link(from, to, ec);
-  if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  fs::remove(tmp, ec);
+  fs::create_hard_link(from, tmp, ec);
+  if (!ec) fs::rename(tmp, to, ec);
+  if (!ec) return;
+  fs::remove(tmp, ec);
+  std::ifstream in(from, std::ios::binary);
+  io::write_file_atomic(to, std::string(std::istreambuf_iterator<char>(in), {}));
 }
 
 std::uint64_t folder_bytes(const std::vector<fs::path>& folders) {
