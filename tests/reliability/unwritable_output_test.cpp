@@ -165,6 +165,40 @@ std::string expect_clean_failure(const ChildResult& r, const std::string& folder
   return file;
 }
 
+// prism3d ARGS with every file it writes limited to `limit` bytes (RLIMIT_FSIZE, SIGXFSZ ignored);
+// its output comes through a pipe, which the limit does not cut short (a log file would be).
+ChildResult run_with_file_size_limit(const std::vector<std::string>& args, std::uint64_t limit) {
+  int fds[2];
+  if (::pipe(fds) != 0) return {};
+  std::vector<std::string> argv_s{prism3d_exe().string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    ::signal(SIGXFSZ, SIG_IGN);
+    rlimit rl{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit)};
+    ::setrlimit(RLIMIT_FSIZE, &rl);
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  ChildResult r;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) r.output.append(buf, std::size_t(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  return r;
+}
+
 // A private tmpfs for children, when this process may mount one (root with CAP_SYS_ADMIN).
 class FullDisk {
  public:
@@ -237,7 +271,7 @@ class FullDisk {
       fs::remove_all(out());
       fs::create_directories(out());
       fs::copy(before, out(), fs::copy_options::recursive);
-      ChildResult r = run_prism3d(args, log, static_cast<long>(std::max<std::uint64_t>(free, 1)));
+      ChildResult r = run_with_file_size_limit(args, free);
       fs::copy(out(), after, fs::copy_options::recursive);
       return r;
     }
