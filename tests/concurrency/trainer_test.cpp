@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "core/train/training_session.hpp"
-#include "session_test_util.hpp"
+#include "tests/core/train/session_test_util.hpp"
 
 using namespace prism3d::train;
 
