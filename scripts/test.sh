@@ -6,15 +6,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-# VTK's X connection to Xvfb has failed at start-up under heavy load ("bad X server connection"),
-# so X-based tests run one at a time after the rest, and a test gets one retry.
+# X-based tests (VTK scene synthesis) run one at a time after the rest, to keep the load on the
+# X server low. No test is ever retried: a test that fails once is a bug. The one flaky external
+# step, VTK's first connection to Xvfb under load, is retried inside the renderer
+# (core/synth/x_display.cpp), and each run below reports how many such retries it needed.
+x_retries() {
+  echo "X connection retries in these tests: $(grep -c 'X connection retry' build/Testing/Temporary/LastTest.log || true)"
+}
 run() {
-  ctest --test-dir build --output-on-failure -j"${JOBS:-$(nproc)}" --timeout 600 --repeat until-pass:2 -LE core/synth "$@" &&
-  ctest --test-dir build --output-on-failure -j1 --timeout 600 --repeat until-pass:2 -L core/synth "$@"
+  ctest --test-dir build --output-on-failure -j"${JOBS:-$(nproc)}" --timeout 600 -LE core/synth "$@" && x_retries &&
+  ctest --test-dir build --output-on-failure -j1 --timeout 600 -L core/synth "$@" && x_retries
 }
 if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
-  export -f run
-  xvfb-run -a -s "-screen 0 1280x800x24" bash -c "$(declare -f run); run $*"
+  xvfb-run -a -s "-screen 0 1280x800x24" bash -c "$(declare -f x_retries run); run $*"
 else
   run "$@"
 fi
@@ -42,4 +46,16 @@ if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
     echo "sanitize: $t"
     build-asan/tests/"$t" --gtest_brief=1
   done
+fi
+# PRISM3D_CI_SANITIZE=1, second part: ThreadSanitizer over the trainer <-> studio hand-off. A
+# build-tsan/ (PRISM3D_SANITIZE=thread) of test_concurrency only: two threads drive one Trainer
+# through its public API thousands of times (tests/concurrency). Any data race or lock-order
+# report fails the run (TSan exits 66). OpenMP is kept to one thread: libgomp is not
+# instrumented, so its own barriers would look like races. About 5 minutes on 2 cores (88 files).
+if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM3D_SANITIZE=thread -DPRISM3D_GUI=OFF \
+    -DPRISM3D_CUDA=OFF
+  cmake --build build-tsan --target test_concurrency -j"${JOBS:-$(nproc)}"
+  echo "sanitize (thread): test_concurrency"
+  OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 build-tsan/tests/test_concurrency --gtest_brief=1
 fi
