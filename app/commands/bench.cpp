@@ -219,15 +219,15 @@ int bench_train(Args& a);
 int bench_init(Args& a);
 // In bench_tracks.cpp.
 int bench_tracks(Args& a);
+// In bench_edi.cpp.
+int bench_edi(Args& a);
 
 namespace {
 
 const std::map<std::string, std::function<int(Args&)>>& benches() {
   static const std::map<std::string, std::function<int(Args&)>> kBenches = {
-      {"raster", bench_raster},
-      {"train", bench_train},
-      {"init", bench_init},
-      {"tracks", bench_tracks},
+      {"raster", bench_raster}, {"train", bench_train}, {"init", bench_init},
+      {"tracks", bench_tracks}, {"edi", bench_edi},
   };
   return kBenches;
 }
@@ -273,6 +273,15 @@ std::string bench_usage() {
          "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
          "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
          "  started at the GT poses (what the tracks alone make of the right answer).\n"
+         "usage: prism3d bench edi --out DIR [--c 0.1,0.2,0.3,0.5] [--presets room,forward,object]\n"
+         "                         [--levels 7,9,11] [--noise off,on] [--views 10] [--size 120x90]\n"
+         "                         [--seed 1] [--energy KIND] [--sweep C,C,...] [--markdown]\n"
+         "  The contrast-threshold estimate against known sensors: per true c, preset and noise\n"
+         "  a scene is synthesised into DIR (reused when there) and each level deblurred by EDI\n"
+         "  with the estimate and with the true c: median estimate and quartiles over the images,\n"
+         "  mean EDI PSNR at both, blurry PSNR (--sweep: also at each fixed c). --noise on:\n"
+         "  mismatch 0.03, per-event noise 0.03, refractory 100 us, 1 Hz background activity,\n"
+         "  0.1 Hz leak, 0.1 % hot pixels at 20 Hz. Needs an X display (synth).\n"
          "init options (bench init, bench tracks; defaults in parentheses):\n" +
          init_options_help();
 }

@@ -28,6 +28,31 @@ std::vector<float> sobel_magnitude(const std::vector<float>& image, int width, i
   return out;
 }
 
+std::vector<float> gaussian_blur(const std::vector<float>& image, int width, int height, double sigma) {
+  if (!(sigma > 0)) return image;
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<float> k(2 * r + 1);
+  double sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[i + r] = static_cast<float>(std::exp(-0.5 * i * i / (sigma * sigma)));
+  for (float& v : k) v = static_cast<float>(v / sum);
+  std::vector<float> tmp(image.size()), out(image.size());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double acc = 0;
+      for (int i = -r; i <= r; ++i)
+        acc += k[i + r] * image[static_cast<std::size_t>(y) * width + std::clamp(x + i, 0, width - 1)];
+      tmp[static_cast<std::size_t>(y) * width + x] = static_cast<float>(acc);
+    }
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double acc = 0;
+      for (int i = -r; i <= r; ++i)
+        acc += k[i + r] * tmp[static_cast<std::size_t>(std::clamp(y + i, 0, height - 1)) * width + x];
+      out[static_cast<std::size_t>(y) * width + x] = static_cast<float>(acc);
+    }
+  return out;
+}
+
 std::vector<std::uint8_t> edge_map(const std::vector<float>& magnitude, const std::vector<std::uint8_t>& mask) {
   const std::size_t n = magnitude.size();
   std::vector<std::uint8_t> edges(n, 0);
@@ -107,8 +132,8 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 }
 
 ContrastEnergy::ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask,
-                               double tv_weight, ContrastEnergyKind kind)
-    : width_(width), height_(height), tv_weight_(tv_weight), kind_(kind) {
+                               double tv_weight, ContrastEnergyKind kind, double smooth_sigma)
+    : width_(width), height_(height), tv_weight_(tv_weight), kind_(kind), smooth_sigma_(smooth_sigma) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
   if (event_img.size() != n || (!mask.empty() && mask.size() != n))
     throw Error("ContrastEnergy: event image or mask does not match " + std::to_string(width) + "x" +
@@ -127,9 +152,10 @@ ContrastEnergy::ContrastEnergy(int width, int height, std::vector<float> event_i
 
 ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_grey) const {
   if (latent_grey.size() != mask_.size()) throw Error("ContrastEnergy: latent image size mismatch");
-  const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
   ContrastEnergyTerms r;
   if (kind_ == ContrastEnergyKind::kFarGradient) {
+    const std::vector<float> mag =
+        sobel_magnitude(gaussian_blur(latent_grey, width_, height_, smooth_sigma_), width_, height_);
     double tv = 0, count = 0, far = 0, weight = 0;
     for (std::size_t i = 0; i < mask_.size(); ++i)
       if (mask_[i]) {
@@ -142,6 +168,7 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
     r.energy = weight > 0 ? far / weight : 0;
     return r;
   }
+  const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
   if (kind_ == ContrastEnergyKind::kEventCorrelation) {
     double tv = 0, count = 0;
     for (std::size_t i = 0; i < mask_.size(); ++i)

@@ -28,6 +28,10 @@ namespace prism3d::events {
 // step gives magnitude 1 (keeps the weight w independent of the kernel scaling).
 std::vector<float> sobel_magnitude(const std::vector<float>& image, int width, int height);
 
+// Separable Gaussian blur (sigma in pixels, radius ceil(3 sigma), replicated border), [y][x];
+// sigma <= 0 returns the image unchanged.
+std::vector<float> gaussian_blur(const std::vector<float>& image, int width, int height, double sigma);
+
 // Binary edges: the magnitude min-max normalised over the valid pixels (mask != 0, or all when
 // mask is empty), thresholded at mean + (1 - mean) / 3. Invalid pixels are never edges.
 std::vector<std::uint8_t> edge_map(const std::vector<float>& magnitude, const std::vector<std::uint8_t>& mask);
@@ -63,8 +67,9 @@ class ContrastEnergy {
  public:
   // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation, the
   // far_event_weights for kFarGradient.
+  // smooth_sigma (kFarGradient): the latent is blurred by this Gaussian before its gradient is taken.
   ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask, double tv_weight,
-                 ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
+                 ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement, double smooth_sigma = 0);
   ContrastEnergyTerms evaluate(const std::vector<float>& latent_grey) const;
   const std::vector<std::uint8_t>& event_edges() const { return event_edges_; }
 
@@ -75,6 +80,7 @@ class ContrastEnergy {
   std::vector<std::uint8_t> event_edges_;
   double tv_weight_;
   ContrastEnergyKind kind_;
+  double smooth_sigma_ = 0;
 };
 
 struct SearchResult {

@@ -94,7 +94,7 @@ std::vector<float> luminance(const io::Image& linear) {
 }
 
 io::Image apply_denominators(const io::Image& blurry_linear, const std::vector<double>& denominators,
-                             double saturation_linear) {
+                             double saturation_linear, double log_eps) {
   const std::size_t n_pix = static_cast<std::size_t>(blurry_linear.width) * blurry_linear.height;
   if (denominators.size() != n_pix || blurry_linear.data.size() != 3 * n_pix)
     throw Error("apply_denominators: image and denominators differ in size");
@@ -103,7 +103,7 @@ io::Image apply_denominators(const io::Image& blurry_linear, const std::vector<d
   for (std::size_t i = 0; i < n_pix; ++i) {
     // A saturated pixel's true brightness is unknown: the blur model does not hold there.
     if (grey[i] >= saturation_linear) continue;
-    const double f = 1.0 / denominators[i];
+    const double f = grey[i] > 0 ? edi_latent(grey[i], denominators[i], log_eps) / grey[i] : 1.0 / denominators[i];
     for (int ch = 0; ch < 3; ++ch) {
       float& v = out.data[3 * i + ch];
       v = static_cast<float>(std::clamp(v * f, 0.0, 1.0));
@@ -156,14 +156,14 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
                           kind == ContrastEnergyKind::kFarGradient
                               ? far_event_weights(pe, t_ref, options.near_fraction * T)
                               : event_image(pe, t_ref, decay, ncc),
-                          mask, options.tv_weight, kind);
+                          mask, options.tv_weight, kind, options.smooth_px);
   };
   auto phi_of = [&](const ContrastEnergy& energy) {
     return [&, e = &energy](double c) {
       const std::vector<double> d = denominators(c);
       std::vector<float> latent(grey.size());
       for (std::size_t i = 0; i < grey.size(); ++i) {
-        latent[i] = mask[i] ? static_cast<float>(std::clamp(grey[i] / d[i], 0.0, 1.0)) : grey[i];
+        latent[i] = mask[i] ? static_cast<float>(edi_latent(grey[i], d[i], options.log_eps)) : grey[i];
       }
       return e->evaluate(latent).energy;
     };
@@ -189,7 +189,7 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     result.c = s.x;
     result.energy = s.value;
   }
-  io::Image sharp = apply_denominators(linear, denominators(result.c), sat_linear);
+  io::Image sharp = apply_denominators(linear, denominators(result.c), sat_linear, options.log_eps);
   result.image = options.srgb ? image_to_srgb(sharp) : std::move(sharp);
   return result;
 }

@@ -46,8 +46,12 @@ struct EdiOptions {
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
   double near_fraction = 1.0 / 6;       // kFarGradient: "near t_ref" is within this fraction of T
-  bool srgb = true;                     // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
-  double saturation = 0.99;             // encoded grey >= this: pixel kept as is, ignored by the energy
+  double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
+  // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
+  // exp(c E): L = (B + eps) / D - eps. 0: the plain L = B / D.
+  double log_eps = 0;
+  bool srgb = true;          // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
+  double saturation = 0.99;  // encoded grey >= this: pixel kept as is, ignored by the energy
   // Called after each image of a scene (done counts from 1).
   std::function<void(int done, int total, const std::string& name)> progress;
 };
@@ -64,10 +68,16 @@ double edi_pixel_denominator_binned(const std::int32_t* counts, int bins, std::s
 std::vector<double> edi_denominators_exact(const PixelEvents& events, double c);
 std::vector<double> edi_denominators_binned(const EventBins& bins, double c);
 
-// Linear-light EDI with given denominators: L = B / D per channel, clamped to [0, 1]; pixels whose
-// grey value is saturated (>= saturation_linear) are kept as they are.
+// Linear-light EDI with given denominators: the grey value becomes (Y + eps) / D - eps and R, G, B
+// are scaled by the same factor, clamped to [0, 1]; pixels whose grey value is saturated
+// (>= saturation_linear) are kept as they are.
 io::Image apply_denominators(const io::Image& blurry_linear, const std::vector<double>& denominators,
-                             double saturation_linear);
+                             double saturation_linear, double log_eps = 0);
+// The grey latent value of one pixel: (y + eps) / d - eps, clamped to [0, 1].
+inline double edi_latent(double y, double d, double log_eps) {
+  const double v = (y + log_eps) / d - log_eps;
+  return v < 0 ? 0 : (v > 1 ? 1 : v);
+}
 
 // sRGB transfer function (IEC 61966-2-1), per component, and for whole images (core/io/colour).
 using io::linear_to_srgb;

@@ -73,6 +73,12 @@ EventSimulator::EventSimulator(int width, int height, const EsimConfig& config, 
     throw Error("event simulator: sensor size must be in 1..65535, got " + std::to_string(width) + "x" +
                 std::to_string(height));
   if (config.c_pos <= 0 || config.c_neg <= 0) throw Error("event simulator: contrast thresholds must be positive");
+  if (config.shot_noise_hz < 0 || config.leak_hz < 0 || config.hot_pixel_hz < 0 || config.refractory_s < 0 ||
+      config.sigma_mismatch < 0 || config.sigma_noise < 0 || config.hot_pixel_fraction < 0 ||
+      config.hot_pixel_fraction > 1)
+    throw Error(
+        "event simulator: noise rates, sigmas and the refractory period must be >= 0, the hot-pixel "
+        "fraction in [0, 1]");
   const size_t n = static_cast<size_t>(width) * height;
   c_pos_.resize(n);
   c_neg_.resize(n);
@@ -90,6 +96,22 @@ EventSimulator::EventSimulator(int width, int height, const EsimConfig& config, 
   }
   last_event_t_.assign(n, -std::numeric_limits<double>::infinity());
   ref_.assign(n, 0.0);
+  noise_draws_.assign(n, 0);
+  leak_hz_.assign(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint64_t k = splitmix64(seed_ ^ 0x1EA41EA41EA4ull) + 2 * i;
+    const bool hot = config.hot_pixel_fraction > 0 &&
+                     static_cast<double>(splitmix64(k) >> 11) * (1.0 / 9007199254740992.0) < config.hot_pixel_fraction;
+    const double rate = hot ? config.hot_pixel_hz : config.leak_hz;
+    // v2e's noise_rate_cov_decades = 0.1: a log-normal spread of the per-pixel rates.
+    leak_hz_[i] = rate > 0 ? rate * std::exp(std::log(10.0) * 0.1 * hashed_normal(k + 1)) : 0.0;
+  }
+}
+
+double EventSimulator::noise_uniform(std::size_t pixel) {
+  const std::uint64_t key =
+      splitmix64(seed_ ^ 0xBAC6BAC6BAC6ull) ^ (static_cast<std::uint64_t>(pixel) << 32) ^ noise_draws_[pixel]++;
+  return static_cast<double>(splitmix64(key) >> 11) * (1.0 / 9007199254740992.0);
 }
 
 double EventSimulator::draw_threshold(std::size_t pixel, bool positive) {
@@ -107,7 +129,11 @@ void EventSimulator::reset(const std::vector<float>& log_frame, double t) {
   if (started_ && t < last_time_)
     throw Error("event simulator: frame time " + std::to_string(t) + " is before the previous one");
   last_frame_ = log_frame;
-  for (size_t i = 0; i < ref_.size(); ++i) ref_[i] = log_frame[i];
+  for (size_t i = 0; i < ref_.size(); ++i) {
+    ref_[i] = log_frame[i];
+    // Any level with no crossing pending: within (L - next ON threshold, L + next OFF threshold).
+    if (config_.random_reset_phase) ref_[i] += -next_pos_[i] + noise_uniform(i) * (next_pos_[i] + next_neg_[i]);
+  }
   last_time_ = t;
   started_ = true;
 }
@@ -128,32 +154,72 @@ void EventSimulator::add_frame(const std::vector<float>& log_frame, double t) {
     std::int8_t p;
   };
   std::vector<Ev> batch;
+  struct Noise {
+    double t;
+    std::int8_t p;
+  };
+  std::vector<Noise> noise;
+  constexpr double kNever = -std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < ref_.size(); ++i) {
     const double l0 = last_frame_[i], l1 = log_frame[i];
-    if (l1 == l0) continue;
-    auto emit = [&](double level, std::int8_t pol) {
-      // Linear interpolation in log space between the two frames.
-      const double te = dt > 0 ? t0 + (level - l0) / (l1 - l0) * dt : t;
-      if (te - last_event_t_[i] >= config_.refractory_s ||
-          last_event_t_[i] == -std::numeric_limits<double>::infinity()) {
+    // The leak lowers the reference linearly in time; in the frame of the reference that is a rise
+    // of a(t) = L(t) + drift (t - t0) / dt, and the reference is moved back by the drift at the end.
+    const double drift = leak_hz_[i] * c_pos_[i] * dt;
+    const double a0 = l0, a1 = l1 + drift;
+    noise.clear();
+    if (config_.shot_noise_hz > 0 && dt > 0) {
+      // Poisson count by inversion, times uniform in the interval, polarity a fair coin.
+      const double y = std::clamp(std::exp(0.5 * (l0 + l1)) - config_.log_eps, 0.0, 1.0);
+      const double lambda = config_.shot_noise_hz * (1.0 - 0.75 * y) * dt;
+      const double u = noise_uniform(i);
+      double p = std::exp(-lambda), cdf = p;
+      int k = 0;
+      while (u > cdf && k < 1000) {
+        ++k;
+        p *= lambda / k;
+        cdf += p;
+      }
+      for (int j = 0; j < k; ++j) {
+        const double tn = t0 + noise_uniform(i) * dt;
+        noise.push_back({tn, static_cast<std::int8_t>(noise_uniform(i) < 0.5 ? 1 : -1)});
+      }
+      std::sort(noise.begin(), noise.end(), [](const Noise& x, const Noise& y) { return x.t < y.t; });
+    }
+    if (a1 == a0 && noise.empty()) continue;
+    auto emit = [&](double te, std::int8_t pol) {
+      if (last_event_t_[i] == kNever || te - last_event_t_[i] >= config_.refractory_s) {
         batch.push_back({std::clamp(te, t0, t), static_cast<std::uint32_t>(i), pol});
         last_event_t_[i] = te;
       }
     };
-    // The reference moves to each crossed level even when the refractory period drops the event.
-    if (l1 > l0) {
-      while (ref_[i] + next_pos_[i] <= l1) {
-        ref_[i] += next_pos_[i];
-        next_pos_[i] = draw_threshold(i, true);
-        if (ref_[i] > l0) emit(ref_[i], +1);
+    // The crossings of the reference level while a runs linearly from as (at ts) to ae (at te);
+    // the reference moves to each crossed level even when the refractory period drops the event.
+    auto crossings = [&](double ts, double as, double te, double ae) {
+      auto time_of = [&](double level) { return ae != as ? ts + (level - as) / (ae - as) * (te - ts) : ts; };
+      if (ae > as) {
+        while (ref_[i] + next_pos_[i] <= ae) {
+          ref_[i] += next_pos_[i];
+          next_pos_[i] = draw_threshold(i, true);
+          emit(time_of(ref_[i]), +1);
+        }
+      } else if (ae < as) {
+        while (ref_[i] - next_neg_[i] >= ae) {
+          ref_[i] -= next_neg_[i];
+          next_neg_[i] = draw_threshold(i, false);
+          emit(time_of(ref_[i]), -1);
+        }
       }
-    } else {
-      while (ref_[i] - next_neg_[i] >= l1) {
-        ref_[i] -= next_neg_[i];
-        next_neg_[i] = draw_threshold(i, false);
-        if (ref_[i] < l0) emit(ref_[i], -1);
-      }
+    };
+    double ts = t0, as = a0;
+    for (const Noise& n : noise) {
+      const double an = a0 + (a1 - a0) * (n.t - t0) / dt;
+      crossings(ts, as, n.t, an);
+      emit(n.t, n.p);
+      ts = n.t;
+      as = an;
     }
+    crossings(ts, as, t, a1);
+    ref_[i] -= drift;
   }
   std::stable_sort(batch.begin(), batch.end(), [](const Ev& a, const Ev& b) { return a.t < b.t; });
   t_.reserve(t_.size() + batch.size());

@@ -34,7 +34,9 @@ struct SynthOptions {
   bool events = false;
   // events.txt is ~2x the size of events.h5 (hundreds of MB at default settings): opt-in.
   bool events_txt = false;
-  events::EsimConfig esim{0.2, 0.2, 0.03, 0.02, 0.01, 1e-4, 1e-3};
+  // The sensor; noise-free apart from the thresholds' mismatch and per-event noise unless asked.
+  // Each burst starts at a random reference phase, as a camera that had been running would.
+  events::EsimConfig esim{.sigma_mismatch = 0.03, .sigma_noise = 0.02, .random_reset_phase = true};
   // Adaptive sampling: render in between until the `adaptive_quantile` of |ΔL| over pixels is
   // at most adaptive_max_change·C (quantile 1 = the maximum), at most 2^depth intervals.
   double adaptive_max_change = 2.0;

@@ -140,6 +140,112 @@ TEST(EventSimulator, ResetStartsANewSegmentWithoutEvents) {
   EXPECT_THROW(sim.add_frame({3.0f}, 1.5), prism3d::Error);
 }
 
+TEST(EventSimulator, OnAndOffThresholdsAreSeparate) {
+  EsimConfig cfg;
+  cfg.c_pos = 0.25;
+  cfg.c_neg = 0.5;
+  cfg.sigma_mismatch = 0;
+  cfg.refractory_s = 0;
+  EventSimulator sim(1, 1, cfg, 1);
+  sim.add_frame({0.0f}, 0.0);
+  sim.add_frame({1.01f}, 1.0);  // up by 1: four ON events
+  sim.add_frame({0.0f}, 2.0);   // down by 1 from the last level 1.0: two OFF events
+  const auto ev = sim.take_events();
+  int on = 0, off = 0;
+  for (auto p : ev.p) (p > 0 ? on : off)++;
+  EXPECT_EQ(on, 4);
+  EXPECT_EQ(off, 2);
+}
+
+// A static scene: leak events only, ON, at about the leak rate; hot pixels at theirs.
+TEST(EventSimulator, LeakAndHotPixelsFireOnAtTheirRates) {
+  const int w = 40, h = 30;
+  EsimConfig cfg;
+  cfg.sigma_mismatch = 0;
+  cfg.refractory_s = 0;
+  cfg.leak_hz = 2.0;
+  cfg.hot_pixel_fraction = 0.05;
+  cfg.hot_pixel_hz = 50.0;
+  EventSimulator sim(w, h, cfg, 5);
+  const std::vector<float> still(w * h, -1.0f);
+  const double T = 10.0;
+  for (int k = 0; k <= 100; ++k) sim.add_frame(still, T * k / 100);
+  const auto ev = sim.take_events();
+  std::vector<int> count(w * h, 0);
+  for (size_t i = 0; i < ev.size(); ++i) {
+    EXPECT_EQ(ev.p[i], 1);
+    count[ev.y[i] * w + ev.x[i]]++;
+  }
+  double normal = 0, hot = 0;
+  int n_hot = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool is_hot = sim.pixel_leak_hz(x, y) > 10;
+      (is_hot ? hot : normal) += count[y * w + x];
+      n_hot += is_hot;
+    }
+  EXPECT_NEAR(n_hot, 0.05 * w * h, 0.02 * w * h);
+  EXPECT_NEAR(normal / ((w * h - n_hot) * T), 2.0, 0.2);
+  EXPECT_NEAR(hot / (n_hot * T), 50.0, 5.0);
+}
+
+// Background activity: ON and OFF at half the rate each, more of it in the dark (v2e's factor
+// 1 - 0.75 Y), independent of the signal (it leaves the reference where it is).
+TEST(EventSimulator, ShotNoiseHasTheRateAndBothPolarities) {
+  const int w = 40, h = 30;
+  EsimConfig cfg;
+  cfg.sigma_mismatch = 0;
+  cfg.refractory_s = 0;
+  cfg.shot_noise_hz = 4.0;
+  auto run = [&](float log_level) {
+    EventSimulator sim(w, h, cfg, 9);
+    const std::vector<float> still(w * h, log_level);
+    for (int k = 0; k <= 200; ++k) sim.add_frame(still, 10.0 * k / 200);
+    return sim.take_events();
+  };
+  const auto dark = run(std::log(1e-3f));
+  const auto bright = run(0.0f);  // Y = 1 - eps
+  int on = 0;
+  for (auto p : dark.p) on += p > 0;
+  const double rate_dark = dark.size() / (w * h * 10.0), rate_bright = bright.size() / (w * h * 10.0);
+  EXPECT_NEAR(rate_dark, 4.0, 0.3);
+  EXPECT_NEAR(rate_bright, 1.0, 0.15);
+  EXPECT_NEAR(on, dark.size() / 2.0, 4 * std::sqrt(dark.size()));
+  for (size_t i = 1; i < dark.size(); ++i) ASSERT_LE(dark.t[i - 1], dark.t[i]);
+}
+
+// reset() with a random phase: the reference lies uniformly within (L - C, L + C), so the
+// counts of a ramp by 1.0 at C = 0.3 are floor((1 + d) / 0.3), d ~ U(-0.3, 0.3): 2, 3 or 4, mean
+// 17/6, where the reference at the frame gives 3 on every pixel.
+TEST(EventSimulator, RandomResetPhaseDithersTheCounts) {
+  const int w = 50, h = 40;
+  EsimConfig cfg;
+  cfg.c_pos = cfg.c_neg = 0.3;
+  cfg.sigma_mismatch = 0;
+  cfg.refractory_s = 0;
+  for (bool random : {false, true}) {
+    cfg.random_reset_phase = random;
+    EventSimulator sim(w, h, cfg, 3);
+    sim.reset(std::vector<float>(w * h, 0.0f), 0.0);
+    sim.add_frame(std::vector<float>(w * h, 1.0f), 1.0);
+    const auto ev = sim.take_events();
+    std::vector<int> count(w * h, 0);
+    for (size_t i = 0; i < ev.size(); ++i) count[ev.y[i] * w + ev.x[i]]++;
+    std::map<int, int> histogram;
+    for (int n : count) histogram[n]++;
+    const double mean = ev.size() / double(w * h);
+    if (random) {
+      EXPECT_NEAR(mean, 17.0 / 6, 0.08);
+      EXPECT_EQ(histogram.size(), 3u);
+      EXPECT_GT(histogram[2], 0.25 * w * h);
+      EXPECT_GT(histogram[4], 0.1 * w * h);
+    } else {
+      EXPECT_EQ(histogram.size(), 1u);
+      EXPECT_EQ(histogram[3], w * h);
+    }
+  }
+}
+
 TEST(EventSimulator, QuantileDifferenceIgnoresAFewOutliers) {
   std::vector<float> a(100, 0.0f), b(100, 0.1f);
   b[3] = 5.0f;
