@@ -106,7 +106,12 @@ int bench_edi(Args& a) {
   edi.energy = a.get_choice("energy", edi.energy);
   edi.log_eps = a.get_double("log-eps", edi.log_eps);
   edi.smooth_px = a.get_double("smooth", edi.smooth_px);
+  edi.c_min = a.get_double("c-min", edi.c_min);
+  edi.near_fraction = a.get_double("near", edi.near_fraction);
+  edi.c_max = a.get_double("c-max", edi.c_max);
   const bool zero_phase = a.flag("zero-phase");
+  const bool curves_flag = a.flag("curves");
+  edi.log_energy = a.flag("log-energy");
   a.get("threads");
   a.finish();
   if (!out) throw UsageError("bench edi: --out DIR is required (scenes are kept there and reused)");
@@ -156,11 +161,24 @@ int bench_edi(Args& a) {
           events::EdiOptions truth = edi;
           truth.c = c;
           r.psnr_true = mean_psnr(scene, events::deblur_scene_with_events(scene, truth), nullptr);
+          std::vector<events::EdiResult> curves;
           for (double sc : sweep) {
             events::EdiOptions fixed = edi;
             fixed.c = sc;
-            r.sweep_psnr.push_back(mean_psnr(scene, events::deblur_scene_with_events(scene, fixed), nullptr));
+            curves.push_back(events::deblur_scene_with_events(scene, fixed));
+            r.sweep_psnr.push_back(mean_psnr(scene, curves.back(), nullptr));
           }
+          if (curves_flag)
+            for (size_t im = 0; im < std::min<size_t>(4, auto_r.images.size()); ++im) {
+              std::fprintf(stderr, "%s L%d c=%.2f img %zu est %.3f:", preset.c_str(), l, c, im, auto_r.images[im].c);
+              for (size_t k = 0; k < sweep.size(); ++k) {
+                const auto& img = curves[k].images[im];
+                const io::Image gt = io::read_image(scene / "gt" / "sharp" / img.name);
+                std::fprintf(stderr, " %.2f:%.4g/%.2f", sweep[k], img.energy,
+                             eval::psnr(gt.width, gt.height, img.image.data.data(), gt.data.data()));
+              }
+              std::fprintf(stderr, "\n");
+            }
           const double med = median(r.c);
           const bool ok_c = std::abs(med - c) <= 0.1 * c, ok_p = r.psnr_est >= r.psnr_true - 0.3;
           ++total;

@@ -146,13 +146,36 @@ ContrastEnergy::ContrastEnergy(int width, int height, std::vector<float> event_i
     }
   if (kind_ == ContrastEnergyKind::kEdgeAgreement)
     event_edges_ = edge_map(sobel_magnitude(event_img, width, height), mask_);
-  else
+  else if (kind_ == ContrastEnergyKind::kSparsity) {
+    region_.assign(n, 0);
+    for (int y = 1; y + 1 < height; ++y)
+      for (int x = 1; x + 1 < width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        if (!mask_[i]) continue;
+        bool near = false;
+        for (int dy = -1; dy <= 1 && !near; ++dy)
+          for (int dx = -1; dx <= 1 && !near; ++dx) near = event_img[i + dy * width + dx] > 0;
+        region_[i] = near;
+      }
+  } else
     event_img_ = std::move(event_img);
 }
 
 ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_grey) const {
   if (latent_grey.size() != mask_.size()) throw Error("ContrastEnergy: latent image size mismatch");
   ContrastEnergyTerms r;
+  if (kind_ == ContrastEnergyKind::kSparsity) {
+    const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
+    double l1 = 0, l2 = 0;
+    for (std::size_t i = 0; i < mag.size(); ++i)
+      if (region_[i]) {
+        l1 += mag[i];
+        l2 += static_cast<double>(mag[i]) * mag[i];
+      }
+    r.tv = l1;
+    r.energy = l2 > 0 ? l1 / std::sqrt(l2) : 0;
+    return r;
+  }
   if (kind_ == ContrastEnergyKind::kFarGradient) {
     const std::vector<float> mag =
         sobel_magnitude(gaussian_blur(latent_grey, width_, height_, smooth_sigma_), width_, height_);

@@ -13,8 +13,13 @@
 //     at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
 //     scale-free, so the monotone growth of |grad L_c| with c does not bias it.
 //   kEdgeAgreement (EDI's original energy): phi = w * mean|grad L_c| - mean edges(L_c) * edges(M),
-//     M the signed events with exp(-|t - t_ref| / decay) weights. Why kFarGradient is the default:
-//     docs/benchmarks.md#measurements-behind-the-codes-choices.
+//     M the signed events with exp(-|t - t_ref| / decay) weights.
+//   kSparsity: ||grad L_c||_1 / ||grad L_c||_2 (Krishnan et al.'s normalised sparsity) over the
+//     pixels with events and their neighbours.
+//   kEndsFlatness: the kFarGradient energy of the latent images at the exposure's start and end
+//     (there every swept pixel lies on one side of its edge, the mid-exposure crossings included).
+//   Why kFarGradient is the default, and how far each is from the truth on synthesised sensors:
+//   docs/benchmarks.md#contrast-threshold-estimate.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -48,9 +53,10 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 // 0 for a pixel with any event within near_s of t_ref.
 std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s);
 
-enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient };
+enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient, kSparsity, kEndsFlatness };
 PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kFarGradient, "far"},
-                   {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"})
+                   {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"},
+                   {ContrastEnergyKind::kSparsity, "sparsity"}, {ContrastEnergyKind::kEndsFlatness, "ends"})
 
 struct ContrastEnergyTerms {
   double tv = 0;         // mean |grad L| over valid pixels
@@ -78,6 +84,7 @@ class ContrastEnergy {
   std::vector<std::uint8_t> mask_;
   std::vector<float> event_img_;
   std::vector<std::uint8_t> event_edges_;
+  std::vector<std::uint8_t> region_;  // kSparsity: pixels with events, dilated by one
   double tv_weight_;
   ContrastEnergyKind kind_;
   double smooth_sigma_ = 0;

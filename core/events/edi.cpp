@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "core/common/error.hpp"
@@ -25,10 +26,10 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start, double t_end,
-                                   double c) {
+                                   double c, double t_ref) {
   const double duration = t_end - t_start;
   if (!(duration > 0)) return 1.0;
-  const double t_ref = 0.5 * (t_start + t_end);
+  if (std::isnan(t_ref)) t_ref = 0.5 * (t_start + t_end);
   long s_ref = 0;
   for (std::size_t i = 0; i < n && t[i] <= t_ref; ++i) s_ref += p[i];
   // E is constant between consecutive events: sum exp(c E_k) * dt_k over the intervals.
@@ -63,14 +64,14 @@ double edi_pixel_denominator_binned(const std::int32_t* counts, int bins, std::s
   return std::max(acc / (bins + 1), kMinDenominator);
 }
 
-std::vector<double> edi_denominators_exact(const PixelEvents& events, double c) {
+std::vector<double> edi_denominators_exact(const PixelEvents& events, double c, double t_ref) {
   const std::size_t n_pix = static_cast<std::size_t>(events.width) * events.height;
   std::vector<double> d(n_pix, 1.0);
   for (std::size_t pix = 0; pix < n_pix; ++pix) {
     const std::uint32_t b = events.offsets[pix], e = events.offsets[pix + 1];
     if (b == e) continue;
-    d[pix] =
-        edi_pixel_denominator_exact(events.t.data() + b, events.p.data() + b, e - b, events.t_start, events.t_end, c);
+    d[pix] = edi_pixel_denominator_exact(events.t.data() + b, events.p.data() + b, e - b, events.t_start, events.t_end,
+                                         c, t_ref);
   }
   return d;
 }
@@ -155,7 +156,8 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     return ContrastEnergy(w, h,
                           kind == ContrastEnergyKind::kFarGradient
                               ? far_event_weights(pe, t_ref, options.near_fraction * T)
-                              : event_image(pe, t_ref, decay, ncc),
+                          : kind == ContrastEnergyKind::kSparsity ? event_image(pe, t_ref, 1e30, true)
+                                                                  : event_image(pe, t_ref, decay, ncc),
                           mask, options.tv_weight, kind, options.smooth_px);
   };
   auto phi_of = [&](const ContrastEnergy& energy) {
@@ -165,16 +167,44 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
       for (std::size_t i = 0; i < grey.size(); ++i) {
         latent[i] = mask[i] ? static_cast<float>(edi_latent(grey[i], d[i], options.log_eps)) : grey[i];
       }
+      if (options.log_energy)
+        for (float& v : latent) v = std::log(1e-3f + v);
       return e->evaluate(latent).energy;
     };
   };
-  const ContrastEnergy energy = make_energy(options.energy);
-  const auto phi = phi_of(energy);
+  // kEndsFlatness: the far-gradient energy of the latent images at the exposure's start and end.
+  auto ends_phi = [&]() -> std::function<double(double)> {
+    auto at = [&](double tau) {
+      return ContrastEnergy(w, h, far_event_weights(pe, tau, options.near_fraction * T), mask, options.tv_weight,
+                            ContrastEnergyKind::kFarGradient, options.smooth_px);
+    };
+    auto e0 = std::make_shared<ContrastEnergy>(at(exposure.t_start));
+    auto e1 = std::make_shared<ContrastEnergy>(at(exposure.t_end));
+    return [&, e0, e1](double c) {
+      double sum = 0;
+      for (int k = 0; k < 2; ++k) {
+        const std::vector<double> d = edi_denominators_exact(pe, c, k ? exposure.t_end : exposure.t_start);
+        std::vector<float> latent(grey.size());
+        for (std::size_t i = 0; i < grey.size(); ++i)
+          latent[i] = mask[i] ? static_cast<float>(edi_latent(grey[i], d[i], options.log_eps)) : grey[i];
+        if (options.log_energy)
+          for (float& v : latent) v = std::log(1e-3f + v);
+        sum += (k ? e1 : e0)->evaluate(latent).energy;
+      }
+      return sum;
+    };
+  };
+  const bool ends = options.energy == ContrastEnergyKind::kEndsFlatness;
+  const ContrastEnergy energy = make_energy(ends ? ContrastEnergyKind::kFarGradient : options.energy);
+  const std::function<double(double)> phi = ends ? ends_phi() : std::function<double(double)>(phi_of(energy));
   if (options.c) {
     result.c = *options.c;
     result.energy = phi(result.c);
   } else {
-    SearchResult s = golden_section_minimise(phi, options.c_min, options.c_max, options.search_evaluations);
+    auto search = [&](const std::function<double(double)>& f) {
+      return golden_section_minimise(f, options.c_min, options.c_max, options.search_evaluations);
+    };
+    SearchResult s = search(phi);
     result.energy_kind = options.energy;
     // The far-gradient energy needs pixels that saw no event near mid-exposure; under strong
     // motion almost none do and it keeps falling to the bottom of the range. A minimum at the
@@ -183,7 +213,7 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     if (options.energy == ContrastEnergyKind::kFarGradient &&
         s.x <= options.c_min + 0.02 * (options.c_max - options.c_min)) {
       const ContrastEnergy ncc = make_energy(ContrastEnergyKind::kEventCorrelation);
-      s = golden_section_minimise(phi_of(ncc), options.c_min, options.c_max, options.search_evaluations);
+      s = search(phi_of(ncc));
       result.energy_kind = ContrastEnergyKind::kEventCorrelation;
     }
     result.c = s.x;

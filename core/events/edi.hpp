@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ struct EdiOptions {
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
   double near_fraction = 1.0 / 6;       // kFarGradient: "near t_ref" is within this fraction of T
+  bool log_energy = false;              // the energy sees log(1e-3 + L) instead of L
   double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
   // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
   // exp(c E): L = (B + eps) / D - eps. 0: the plain L = B / D.
@@ -57,15 +59,17 @@ struct EdiOptions {
 };
 
 // Per-pixel denominators D(c). Exact: from one pixel's time-sorted events inside [t_start, t_end].
+// t_ref: the reference time (NaN: mid-exposure).
 double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start, double t_end,
-                                   double c);
+                                   double c, double t_ref = std::numeric_limits<double>::quiet_NaN());
 // Binned: E at the bins+1 boundaries b_k (E(b_k) = sum_{i<k} e_i relative to the value at the
 // centre; odd bin counts use the mean of the two boundaries around it) and
 // D = mean_k exp(c * E(b_k)). `stride` is the distance between consecutive bins in `counts`.
 double edi_pixel_denominator_binned(const std::int32_t* counts, int bins, std::size_t stride, double c);
 
 // Whole-image versions, [y][x]; all ones for a zero-length exposure.
-std::vector<double> edi_denominators_exact(const PixelEvents& events, double c);
+std::vector<double> edi_denominators_exact(const PixelEvents& events, double c,
+                                           double t_ref = std::numeric_limits<double>::quiet_NaN());
 std::vector<double> edi_denominators_binned(const EventBins& bins, double c);
 
 // Linear-light EDI with given denominators: the grey value becomes (Y + eps) / D - eps and R, G, B

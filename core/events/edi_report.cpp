@@ -30,9 +30,7 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
     e["name"] = img.name;
     e["c"] = img.c;
     e["energy"] = img.energy;
-    e["energy_kind"] = img.energy_kind == ContrastEnergyKind::kFarGradient        ? "far"
-                       : img.energy_kind == ContrastEnergyKind::kEventCorrelation ? "ncc"
-                                                                                  : "edges";
+    e["energy_kind"] = enum_to_string(img.energy_kind);
     e["events"] = static_cast<double>(img.events);
     e["exposure_s"] = img.exposure_s;
     if (std::isfinite(img.c)) cs.push_back(img.c);
@@ -69,8 +67,20 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
     std::sort(cs.begin(), cs.end());
     const size_t m = cs.size() / 2;
     r.median_c = cs.size() % 2 ? cs[m] : 0.5 * (cs[m - 1] + cs[m]);
+    // The spread of the per-image estimates: quartiles (linear interpolation) and extremes.
+    auto quantile = [&](double q) {
+      const double pos = q * (cs.size() - 1);
+      const size_t i = static_cast<size_t>(pos);
+      return i + 1 < cs.size() ? cs[i] + (pos - i) * (cs[i + 1] - cs[i]) : cs[i];
+    };
+    r.q25_c = quantile(0.25);
+    r.q75_c = quantile(0.75);
     mean["c"] = r.mean_c;
     mean["median_c"] = r.median_c;
+    mean["c_q25"] = r.q25_c;
+    mean["c_q75"] = r.q75_c;
+    mean["c_min"] = cs.front();
+    mean["c_max"] = cs.back();
   }
   if (r.n_gt) {
     r.mean_psnr /= r.n_gt;

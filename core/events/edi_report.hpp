@@ -1,6 +1,6 @@
 #pragma once
-// edi.json (per image: c, energy, events; PSNR/SSIM of EDI and blurry images when gt/sharp
-// exists) for `prism3d edi` and the EDI scene copies of PRISM3D-E.
+// edi.json (per image: c, energy, energy_kind, events; the thresholds' median and spread; PSNR/SSIM of EDI and blurry
+// images when gt/sharp exists) for `prism3d edi` and the EDI scene copies of PRISM3D-E.
 #include <filesystem>
 
 #include "core/events/edi.hpp"
@@ -9,6 +9,7 @@ namespace prism3d::events {
 
 struct EdiReport {
   double mean_c = 0, median_c = 0;  // over the finite per-image thresholds (0 when none)
+  double q25_c = 0, q75_c = 0;      // their quartiles (edi.json mean.c_q25 / c_q75, with c_min, c_max)
   int n_c = 0;
   int n_gt = 0;  // images compared with gt/sharp
   double mean_psnr = 0, mean_ssim = 0, mean_input_psnr = 0, mean_input_ssim = 0;

@@ -22,7 +22,7 @@ struct EsimScene {
 
 // Blocks of random linear intensity (box-filtered edges) sliding by (vx, vy) pixels over the
 // exposure; 11 sub-frames averaged into the blurry image, the central one is the sharp image.
-EsimScene make_esim_scene(double c, std::uint64_t seed, double vx, double vy) {
+EsimScene make_esim_scene(double c, std::uint64_t seed, double vx, double vy, bool random_phase = false) {
   const int w = 64, h = 48, cell = 7, frames = 11, sim_steps = 8;  // 8 simulator steps per sub-frame
   std::mt19937 rng(static_cast<std::uint32_t>(seed));
   std::uniform_real_distribution<float> uv(0.05f, 0.9f);
@@ -49,6 +49,7 @@ EsimScene make_esim_scene(double c, std::uint64_t seed, double vx, double vy) {
   cfg.c_pos = cfg.c_neg = c;
   cfg.sigma_mismatch = 0.03;
   cfg.sigma_noise = 0.02;
+  cfg.random_reset_phase = random_phase;
   EventSimulator sim(w, h, cfg, seed);
   const double T = s.exposure.t_end - s.exposure.t_start;
   s.blurry = {w, h, std::vector<float>(static_cast<size_t>(w) * h * 3, 0.f)};
@@ -57,7 +58,8 @@ EsimScene make_esim_scene(double c, std::uint64_t seed, double vx, double vy) {
     for (size_t i = 0; i < im.data.size(); ++i) s.blurry.data[i] += im.data[i] / frames;
     if (f == frames / 2) s.sharp = im;
   }
-  for (int k = 0; k <= (frames - 1) * sim_steps; ++k) {
+  sim.reset(log_luminance_linear(frame(0), cfg.log_eps), s.exposure.t_start);
+  for (int k = 1; k <= (frames - 1) * sim_steps; ++k) {
     const double u = static_cast<double>(k) / ((frames - 1) * sim_steps);
     sim.add_frame(log_luminance_linear(frame(u), cfg.log_eps), s.exposure.t_start + T * u);
   }
@@ -92,6 +94,26 @@ TEST(ContrastSearch, FindsTheEsimThresholdOnSmallScenes) {
   }
   std::sort(estimates.begin(), estimates.end());
   EXPECT_NEAR(estimates[1], c_true, 0.04);  // the scene median, what `--c scene` uses
+}
+
+// Several thresholds, as sensors are set from about 0.1 to 0.5: the median over three scenes of
+// each must be within 10 % of the truth (a search pinned to one value fails all but one).
+TEST(ContrastSearch, RecoversSeveralThresholds) {
+  const double motion[3][2] = {{9, 3}, {-4, 8}, {7, -6}};
+  for (double c_true : {0.1, 0.2, 0.3, 0.5}) {
+    std::vector<double> estimates;
+    for (int i = 0; i < 3; ++i) {
+      const EsimScene s = make_esim_scene(c_true, 40 + i, motion[i][0], motion[i][1], true);
+      EdiOptions opt;
+      opt.srgb = false;
+      opt.c_min = 0.03;
+      opt.c_max = 1.5;
+      estimates.push_back(deblur_image(s.blurry, s.events, s.exposure, opt).c);
+    }
+    std::sort(estimates.begin(), estimates.end());
+    std::printf("true %.2f: estimates %.3f %.3f %.3f\n", c_true, estimates[0], estimates[1], estimates[2]);
+    EXPECT_NEAR(estimates[1], c_true, 0.1 * c_true);
+  }
 }
 
 // A far-gradient minimum at the bottom of the search range is no estimate (strong motion leaves

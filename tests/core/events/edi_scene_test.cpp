@@ -8,7 +8,9 @@
 
 #include "core/common/error.hpp"
 #include "core/events/edi.hpp"
+#include "core/events/edi_report.hpp"
 #include "core/events/edi_scene.hpp"
+#include "core/io/json.hpp"
 #include "core/io/events.hpp"
 #include "core/io/image.hpp"
 
@@ -149,6 +151,27 @@ TEST(EdiScene, SceneCopyHoldsTheEdiImagesUnderTheSceneNames) {
   }
   EXPECT_FALSE(fs::exists(root / "edi.json"));
   EXPECT_NE(temporary_edi_folder(), temporary_edi_folder());
+}
+
+TEST(EdiScene, ReportCarriesTheThresholdsAndTheirSpread) {
+  EdiResult result;
+  for (double c : {0.5, 0.1, 0.4, 0.2, 0.3}) {
+    EdiImage img;
+    img.name = "v" + std::to_string(static_cast<int>(c * 10)) + ".png";
+    img.c = c;
+    result.images.push_back(img);
+  }
+  const fs::path dir = fs::path(PRISM3D_BINARY_DIR) / "test_tmp" / "edi_report_spread";
+  fs::remove_all(dir);
+  const EdiReport rep = write_edi_report(dir / "no_scene", dir, result, EdiOptions{}, dir / "edi.json");
+  EXPECT_DOUBLE_EQ(rep.median_c, 0.3);
+  EXPECT_NEAR(rep.q25_c, 0.2, 1e-12);
+  EXPECT_NEAR(rep.q75_c, 0.4, 1e-12);
+  io::Json j = io::read_json_file(dir / "edi.json");
+  EXPECT_NEAR(j["mean"]["c_q25"].as_number(), 0.2, 1e-12);
+  EXPECT_NEAR(j["mean"]["c_q75"].as_number(), 0.4, 1e-12);
+  EXPECT_NEAR(j["mean"]["c_min"].as_number(), 0.1, 1e-12);
+  EXPECT_NEAR(j["mean"]["c_max"].as_number(), 0.5, 1e-12);
 }
 
 }  // namespace
