@@ -276,12 +276,20 @@ std::string bench_usage() {
          "usage: prism3d bench edi --out DIR [--c 0.1,0.2,0.3,0.5] [--presets room,forward,object]\n"
          "                         [--levels 7,9,11] [--noise off,on] [--views 10] [--size 120x90]\n"
          "                         [--seed 1] [--energy KIND] [--sweep C,C,...] [--markdown]\n"
+         "                         [--c-min 0.1] [--c-max 0.5] [--near 0.1667] [--smooth 0]\n"
+         "                         [--log-eps 0] [--log-energy] [--far-min-events 1] [--zero-phase]\n"
+         "                         [--curves]\n"
          "  The contrast-threshold estimate against known sensors: per true c, preset and noise\n"
          "  a scene is synthesised into DIR (reused when there) and each level deblurred by EDI\n"
          "  with the estimate and with the true c: median estimate and quartiles over the images,\n"
          "  mean EDI PSNR at both, blurry PSNR (--sweep: also at each fixed c). --noise on:\n"
          "  mismatch 0.03, per-event noise 0.03, refractory 100 us, 1 Hz background activity,\n"
-         "  0.1 Hz leak, 0.1 % hot pixels at 20 Hz. Needs an X display (synth).\n"
+         "  0.1 Hz leak, 0.1 % hot pixels at 20 Hz. --c-min/--c-max: the search range, --near: the\n"
+         "  far energy's window (fraction of T), --smooth: its latent blur (px), --far-min-events: its\n"
+         "  fewest events per pixel, --log-eps: EDI's\n"
+         "  log offset, --log-energy: energies on log L, --zero-phase: sensor reference at the\n"
+         "  frame at each burst, --curves: per-image energy/PSNR at the --sweep values (stderr).\n"
+         "  Needs an X display (synth).\n"
          "init options (bench init, bench tracks; defaults in parentheses):\n" +
          init_options_help();
 }

@@ -112,6 +112,7 @@ int bench_edi(Args& a) {
   const bool zero_phase = a.flag("zero-phase");
   const bool curves_flag = a.flag("curves");
   edi.log_energy = a.flag("log-energy");
+  edi.far_min_events = a.get_int("far-min-events", edi.far_min_events);
   a.get("threads");
   a.finish();
   if (!out) throw UsageError("bench edi: --out DIR is required (scenes are kept there and reused)");
@@ -185,9 +186,11 @@ int bench_edi(Args& a) {
           within_c += ok_c;
           within_psnr += ok_p;
           if (markdown) {
-            std::printf("| %s | %d | %s | %.2f | %s%.3f (%.3f–%.3f) | %s%.2f | %.2f | %.2f |\n", preset.c_str(), l,
-                        noise.c_str(), c, ok_c ? "" : "**", med, quantile(r.c, 0.25), quantile(r.c, 0.75),
-                        ok_p ? "" : "**", r.psnr_est, r.psnr_true, r.psnr_blurry);
+            const char* bc = ok_c ? "" : "**";
+            const char* bp = ok_p ? "" : "**";
+            std::printf("| %s | %d | %s | %.2f | %s%.3f%s (%.3f–%.3f) | %s%.2f%s | %.2f | %.2f |\n", preset.c_str(), l,
+                        noise.c_str(), c, bc, med, bc, quantile(r.c, 0.25), quantile(r.c, 0.75), bp, r.psnr_est, bp,
+                        r.psnr_true, r.psnr_blurry);
           } else {
             std::printf(
                 "{\"preset\":\"%s\",\"level\":%d,\"noise\":\"%s\",\"c_true\":%.3f,\"c_median\":%.4f,"

@@ -90,7 +90,7 @@ std::vector<float> event_image(const PixelEvents& events, double t_ref, double d
   return out;
 }
 
-std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s) {
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s, int min_events) {
   const std::size_t n_pix = static_cast<std::size_t>(events.width) * events.height;
   std::vector<float> out(n_pix, 0.f);
   for (std::size_t pix = 0; pix < n_pix; ++pix) {
@@ -102,7 +102,7 @@ std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, do
       else
         far += 1;
     }
-    out[pix] = near ? 0.f : far;
+    out[pix] = near || far < min_events ? 0.f : far;
   }
   return out;
 }

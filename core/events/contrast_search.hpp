@@ -51,7 +51,8 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 
 // Far-event weights of kFarGradient: per pixel the number of events with |t - t_ref| > near_s,
 // 0 for a pixel with any event within near_s of t_ref.
-std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s);
+// Pixels with fewer than min_events events get 0.
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s, int min_events = 1);
 
 enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient, kSparsity, kEndsFlatness };
 PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kFarGradient, "far"},

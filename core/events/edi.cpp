@@ -155,7 +155,7 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     const double decay = ncc ? options.event_decay_fraction * T : options.event_decay_s;
     return ContrastEnergy(w, h,
                           kind == ContrastEnergyKind::kFarGradient
-                              ? far_event_weights(pe, t_ref, options.near_fraction * T)
+                              ? far_event_weights(pe, t_ref, options.near_fraction * T, options.far_min_events)
                           : kind == ContrastEnergyKind::kSparsity ? event_image(pe, t_ref, 1e30, true)
                                                                   : event_image(pe, t_ref, decay, ncc),
                           mask, options.tv_weight, kind, options.smooth_px);

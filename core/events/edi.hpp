@@ -47,6 +47,7 @@ struct EdiOptions {
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
   double near_fraction = 1.0 / 6;       // kFarGradient: "near t_ref" is within this fraction of T
+  int far_min_events = 1;               // kFarGradient: pixels with fewer events are left out
   bool log_energy = false;              // the energy sees log(1e-3 + L) instead of L
   double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
   // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
