@@ -220,15 +220,15 @@ int bench_train(Args& a);
 int bench_init(Args& a);
 // In bench_tracks.cpp.
 int bench_tracks(Args& a);
+// In bench_edi.cpp.
+int bench_edi(Args& a);
 
 namespace {
 
 const std::map<std::string, std::function<int(Args&)>>& benches() {
   static const std::map<std::string, std::function<int(Args&)>> kBenches = {
-      {"raster", bench_raster},
-      {"train", bench_train},
-      {"init", bench_init},
-      {"tracks", bench_tracks},
+      {"raster", bench_raster}, {"train", bench_train}, {"init", bench_init},
+      {"tracks", bench_tracks}, {"edi", bench_edi},
   };
   return kBenches;
 }
@@ -274,6 +274,23 @@ std::string bench_usage() {
          "  (mid-exposure, or each exposure's mean pose from gt/subframes.txt): residuals of\n"
          "  the tracks triangulated there, and the APE of the builtin's refinement stage\n"
          "  started at the GT poses (what the tracks alone make of the right answer).\n"
+         "usage: prism3d bench edi --out DIR [--c 0.1,0.2,0.3,0.5] [--presets room,forward,object]\n"
+         "                         [--levels 7,9,11] [--noise off,on] [--views 10] [--size 120x90]\n"
+         "                         [--seed 1] [--energy KIND] [--sweep C,C,...] [--markdown]\n"
+         "                         [--c-min 0.1] [--c-max 0.5] [--near 0.1667] [--smooth 0]\n"
+         "                         [--log-eps 0] [--log-energy] [--far-min-events 1] [--zero-phase]\n"
+         "                         [--curves]\n"
+         "  The contrast-threshold estimate against known sensors: per true c, preset and noise\n"
+         "  a scene is synthesised into DIR (reused when there) and each level deblurred by EDI\n"
+         "  with the estimate and with the true c: median estimate and quartiles over the images,\n"
+         "  mean EDI PSNR at both, blurry PSNR (--sweep: also at each fixed c). --noise on:\n"
+         "  mismatch 0.03, per-event noise 0.03, refractory 100 us, 1 Hz background activity,\n"
+         "  0.1 Hz leak, 0.1 % hot pixels at 20 Hz. --c-min/--c-max: the search range, --near: the\n"
+         "  far energy's window (fraction of T), --smooth: its latent blur (px), --far-min-events: its\n"
+         "  fewest events per pixel, --log-eps: EDI's\n"
+         "  log offset, --log-energy: energies on log L, --zero-phase: sensor reference at the\n"
+         "  frame at each burst, --curves: per-image energy/PSNR at the --sweep values (stderr).\n"
+         "  Needs an X display (synth).\n"
          "init options (bench init, bench tracks; defaults in parentheses):\n" +
          init_options_help();
 }

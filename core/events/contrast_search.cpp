@@ -28,6 +28,31 @@ std::vector<float> sobel_magnitude(const std::vector<float>& image, int width, i
   return out;
 }
 
+std::vector<float> gaussian_blur(const std::vector<float>& image, int width, int height, double sigma) {
+  if (!(sigma > 0)) return image;
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<float> k(2 * r + 1);
+  double sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[i + r] = static_cast<float>(std::exp(-0.5 * i * i / (sigma * sigma)));
+  for (float& v : k) v = static_cast<float>(v / sum);
+  std::vector<float> tmp(image.size()), out(image.size());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double acc = 0;
+      for (int i = -r; i <= r; ++i)
+        acc += k[i + r] * image[static_cast<std::size_t>(y) * width + std::clamp(x + i, 0, width - 1)];
+      tmp[static_cast<std::size_t>(y) * width + x] = static_cast<float>(acc);
+    }
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double acc = 0;
+      for (int i = -r; i <= r; ++i)
+        acc += k[i + r] * tmp[static_cast<std::size_t>(std::clamp(y + i, 0, height - 1)) * width + x];
+      out[static_cast<std::size_t>(y) * width + x] = static_cast<float>(acc);
+    }
+  return out;
+}
+
 std::vector<std::uint8_t> edge_map(const std::vector<float>& magnitude, const std::vector<std::uint8_t>& mask) {
   const std::size_t n = magnitude.size();
   std::vector<std::uint8_t> edges(n, 0);
@@ -65,7 +90,7 @@ std::vector<float> event_image(const PixelEvents& events, double t_ref, double d
   return out;
 }
 
-std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s) {
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s, int min_events) {
   const std::size_t n_pix = static_cast<std::size_t>(events.width) * events.height;
   std::vector<float> out(n_pix, 0.f);
   for (std::size_t pix = 0; pix < n_pix; ++pix) {
@@ -77,7 +102,7 @@ std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, do
       else
         far += 1;
     }
-    out[pix] = near ? 0.f : far;
+    out[pix] = near || far < min_events ? 0.f : far;
   }
   return out;
 }
@@ -107,8 +132,8 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 }
 
 ContrastEnergy::ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask,
-                               double tv_weight, ContrastEnergyKind kind)
-    : width_(width), height_(height), tv_weight_(tv_weight), kind_(kind) {
+                               double tv_weight, ContrastEnergyKind kind, double smooth_sigma)
+    : width_(width), height_(height), tv_weight_(tv_weight), kind_(kind), smooth_sigma_(smooth_sigma) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
   if (event_img.size() != n || (!mask.empty() && mask.size() != n))
     throw Error("ContrastEnergy: event image or mask does not match " + std::to_string(width) + "x" +
@@ -121,15 +146,39 @@ ContrastEnergy::ContrastEnergy(int width, int height, std::vector<float> event_i
     }
   if (kind_ == ContrastEnergyKind::kEdgeAgreement)
     event_edges_ = edge_map(sobel_magnitude(event_img, width, height), mask_);
-  else
+  else if (kind_ == ContrastEnergyKind::kSparsity) {
+    region_.assign(n, 0);
+    for (int y = 1; y + 1 < height; ++y)
+      for (int x = 1; x + 1 < width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        if (!mask_[i]) continue;
+        bool near = false;
+        for (int dy = -1; dy <= 1 && !near; ++dy)
+          for (int dx = -1; dx <= 1 && !near; ++dx) near = event_img[i + dy * width + dx] > 0;
+        region_[i] = near;
+      }
+  } else
     event_img_ = std::move(event_img);
 }
 
 ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_grey) const {
   if (latent_grey.size() != mask_.size()) throw Error("ContrastEnergy: latent image size mismatch");
-  const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
   ContrastEnergyTerms r;
+  if (kind_ == ContrastEnergyKind::kSparsity) {
+    const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
+    double l1 = 0, l2 = 0;
+    for (std::size_t i = 0; i < mag.size(); ++i)
+      if (region_[i]) {
+        l1 += mag[i];
+        l2 += static_cast<double>(mag[i]) * mag[i];
+      }
+    r.tv = l1;
+    r.energy = l2 > 0 ? l1 / std::sqrt(l2) : 0;
+    return r;
+  }
   if (kind_ == ContrastEnergyKind::kFarGradient) {
+    const std::vector<float> mag =
+        sobel_magnitude(gaussian_blur(latent_grey, width_, height_, smooth_sigma_), width_, height_);
     double tv = 0, count = 0, far = 0, weight = 0;
     for (std::size_t i = 0; i < mask_.size(); ++i)
       if (mask_[i]) {
@@ -142,6 +191,7 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
     r.energy = weight > 0 ? far / weight : 0;
     return r;
   }
+  const std::vector<float> mag = sobel_magnitude(latent_grey, width_, height_);
   if (kind_ == ContrastEnergyKind::kEventCorrelation) {
     double tv = 0, count = 0;
     for (std::size_t i = 0; i < mask_.size(); ++i)

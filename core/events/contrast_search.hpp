@@ -13,8 +13,13 @@
 //     at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
 //     scale-free, so the monotone growth of |grad L_c| with c does not bias it.
 //   kEdgeAgreement (EDI's original energy): phi = w * mean|grad L_c| - mean edges(L_c) * edges(M),
-//     M the signed events with exp(-|t - t_ref| / decay) weights. Why kFarGradient is the default:
-//     docs/benchmarks.md#measurements-behind-the-codes-choices.
+//     M the signed events with exp(-|t - t_ref| / decay) weights.
+//   kSparsity: ||grad L_c||_1 / ||grad L_c||_2 (Krishnan et al.'s normalised sparsity) over the
+//     pixels with events and their neighbours.
+//   kEndsFlatness: the kFarGradient energy of the latent images at the exposure's start and end
+//     (there every swept pixel lies on one side of its edge, the mid-exposure crossings included).
+//   Why kFarGradient is the default, and how far each is from the truth on synthesised sensors:
+//   docs/benchmarks.md#contrast-threshold-estimate.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -27,6 +32,10 @@ namespace prism3d::events {
 // Sobel gradient magnitude, replicated border, [y][x]. The kernel is divided by 8 so that a unit
 // step gives magnitude 1 (keeps the weight w independent of the kernel scaling).
 std::vector<float> sobel_magnitude(const std::vector<float>& image, int width, int height);
+
+// Separable Gaussian blur (sigma in pixels, radius ceil(3 sigma), replicated border), [y][x];
+// sigma <= 0 returns the image unchanged.
+std::vector<float> gaussian_blur(const std::vector<float>& image, int width, int height, double sigma);
 
 // Binary edges: the magnitude min-max normalised over the valid pixels (mask != 0, or all when
 // mask is empty), thresholded at mean + (1 - mean) / 3. Invalid pixels are never edges.
@@ -42,11 +51,13 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 
 // Far-event weights of kFarGradient: per pixel the number of events with |t - t_ref| > near_s,
 // 0 for a pixel with any event within near_s of t_ref.
-std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s);
+// Pixels with fewer than min_events events get 0.
+std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s, int min_events = 1);
 
-enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient };
+enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient, kSparsity, kEndsFlatness };
 PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kFarGradient, "far"},
-                   {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"})
+                   {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"},
+                   {ContrastEnergyKind::kSparsity, "sparsity"}, {ContrastEnergyKind::kEndsFlatness, "ends"})
 
 struct ContrastEnergyTerms {
   double tv = 0;         // mean |grad L| over valid pixels
@@ -63,8 +74,9 @@ class ContrastEnergy {
  public:
   // event_img: the signed M for kEdgeAgreement, the unsigned M+ for kEventCorrelation, the
   // far_event_weights for kFarGradient.
+  // smooth_sigma (kFarGradient): the latent is blurred by this Gaussian before its gradient is taken.
   ContrastEnergy(int width, int height, std::vector<float> event_img, std::vector<std::uint8_t> mask, double tv_weight,
-                 ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement);
+                 ContrastEnergyKind kind = ContrastEnergyKind::kEdgeAgreement, double smooth_sigma = 0);
   ContrastEnergyTerms evaluate(const std::vector<float>& latent_grey) const;
   const std::vector<std::uint8_t>& event_edges() const { return event_edges_; }
 
@@ -73,8 +85,10 @@ class ContrastEnergy {
   std::vector<std::uint8_t> mask_;
   std::vector<float> event_img_;
   std::vector<std::uint8_t> event_edges_;
+  std::vector<std::uint8_t> region_;  // kSparsity: pixels with events, dilated by one
   double tv_weight_;
   ContrastEnergyKind kind_;
+  double smooth_sigma_ = 0;
 };
 
 struct SearchResult {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,28 +47,42 @@ struct EdiOptions {
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
   double near_fraction = 1.0 / 6;       // kFarGradient: "near t_ref" is within this fraction of T
-  bool srgb = true;                     // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
-  double saturation = 0.99;             // encoded grey >= this: pixel kept as is, ignored by the energy
+  int far_min_events = 1;               // kFarGradient: pixels with fewer events are left out
+  bool log_energy = false;              // the energy sees log(1e-3 + L) instead of L
+  double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
+  // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
+  // exp(c E): L = (B + eps) / D - eps. 0: the plain L = B / D.
+  double log_eps = 0;
+  bool srgb = true;          // inputs/outputs are sRGB-encoded (EDI itself runs in linear light)
+  double saturation = 0.99;  // encoded grey >= this: pixel kept as is, ignored by the energy
   // Called after each image of a scene (done counts from 1).
   std::function<void(int done, int total, const std::string& name)> progress;
 };
 
 // Per-pixel denominators D(c). Exact: from one pixel's time-sorted events inside [t_start, t_end].
+// t_ref: the reference time (NaN: mid-exposure).
 double edi_pixel_denominator_exact(const double* t, const std::int8_t* p, std::size_t n, double t_start, double t_end,
-                                   double c);
+                                   double c, double t_ref = std::numeric_limits<double>::quiet_NaN());
 // Binned: E at the bins+1 boundaries b_k (E(b_k) = sum_{i<k} e_i relative to the value at the
 // centre; odd bin counts use the mean of the two boundaries around it) and
 // D = mean_k exp(c * E(b_k)). `stride` is the distance between consecutive bins in `counts`.
 double edi_pixel_denominator_binned(const std::int32_t* counts, int bins, std::size_t stride, double c);
 
 // Whole-image versions, [y][x]; all ones for a zero-length exposure.
-std::vector<double> edi_denominators_exact(const PixelEvents& events, double c);
+std::vector<double> edi_denominators_exact(const PixelEvents& events, double c,
+                                           double t_ref = std::numeric_limits<double>::quiet_NaN());
 std::vector<double> edi_denominators_binned(const EventBins& bins, double c);
 
-// Linear-light EDI with given denominators: L = B / D per channel, clamped to [0, 1]; pixels whose
-// grey value is saturated (>= saturation_linear) are kept as they are.
+// Linear-light EDI with given denominators: the grey value becomes (Y + eps) / D - eps and R, G, B
+// are scaled by the same factor, clamped to [0, 1]; pixels whose grey value is saturated
+// (>= saturation_linear) are kept as they are.
 io::Image apply_denominators(const io::Image& blurry_linear, const std::vector<double>& denominators,
-                             double saturation_linear);
+                             double saturation_linear, double log_eps = 0);
+// The grey latent value of one pixel: (y + eps) / d - eps, clamped to [0, 1].
+inline double edi_latent(double y, double d, double log_eps) {
+  const double v = (y + log_eps) / d - log_eps;
+  return v < 0 ? 0 : (v > 1 ? 1 : v);
+}
 
 // sRGB transfer function (IEC 61966-2-1), per component, and for whole images (core/io/colour).
 using io::linear_to_srgb;
