@@ -9,7 +9,7 @@ PKGS=(
   libeigen3-dev libopencv-dev libceres-dev libglm-dev libnanoflann-dev libhdf5-dev
   libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
   libimgui-dev python3-glad libglfw3-dev
-  libvtk9-dev xvfb xauth xdotool
+  libvtk9-dev libx11-dev xvfb xauth xdotool
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev glslc mesa-vulkan-drivers vulkan-tools
   colmap
