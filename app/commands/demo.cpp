@@ -117,7 +117,9 @@ int demo_main(Args& a) {
   tc.iterations = 6000;
   tc.downsample = 1;  // the scene is small already
   tc.checkpoint_every = 1000;
-  tc.cap_max = 30000;
+  // 24k Gaussians keep the demo inside 5 minutes on 2 cores at +5.7 dB; 30k gain 0.3 dB more
+  // but take 40 s longer (docs/benchmarks.md#the-demo).
+  tc.cap_max = 24000;
   tc.nvs_pose_steps = 100;
   // PRISM3D-E: the scene gets events, and the initialisation runs on their EDI images.
   if (a.flag("events")) so.events = true;
