@@ -8,6 +8,7 @@
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/file_extension.hpp"
 #include "core/io/byte_reader.hpp"
 
 namespace prism3d::io {
@@ -16,12 +17,6 @@ namespace fs = std::filesystem;
 EventStream read_events_h5(const fs::path& path);  // events_h5.cpp
 
 namespace {
-
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 
 // "# sensor W H" (written by us) gives the sensor size.
 bool parse_sensor_comment(std::string_view line, int& w, int& h) {
@@ -106,7 +101,7 @@ void validate_events(const EventStream& ev, const std::string& source) {
 }
 
 EventStream read_events(const fs::path& path) {
-  const std::string e = lower_ext(path);
+  const std::string e = lowercase_extension(path);
   if (e == ".txt") return read_events_txt(path);
   if (e == ".h5" || e == ".hdf5") return read_events_h5(path);
   throw Error(path.string() + ": unknown event file type (expected .txt or .h5)");

@@ -16,16 +16,13 @@
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/byte_reader.hpp"
+#include "core/io/file_extension.hpp"
+#include "core/io/image_mat.hpp"
 
 namespace prism3d::io {
 namespace fs = std::filesystem;
 
 namespace {
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 unsigned be16(const unsigned char* p) { return (unsigned(p[0]) << 8) | p[1]; }
 unsigned be32(const unsigned char* p) { return (be16(p) << 16) | be16(p + 2); }
 
@@ -60,7 +57,7 @@ void check_png_chunks(std::string_view bytes, const fs::path& path) {
 }  // namespace
 
 bool is_image_file(const fs::path& path) {
-  const std::string e = lower_ext(path);
+  const std::string e = lowercase_extension(path);
   return e == ".png" || e == ".jpg" || e == ".jpeg";
 }
 
@@ -150,15 +147,7 @@ ImageSize read_image_size(const fs::path& path) {
   return {img.width, img.height};
 }
 
-void write_image(const fs::path& path, const Image& image, int bits) {
-  const std::string ext = lower_ext(path);
-  const bool png = ext == ".png";
-  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
-  if (!png && !jpeg) throw Error(path.string() + ": cannot write image: expected a .png, .jpg or .jpeg name");
-  if (bits != 8 && bits != 16) throw Error(path.string() + ": cannot write image: bits must be 8 or 16");
-  if (bits == 16 && !png) throw Error(path.string() + ": cannot write image: 16 bits need PNG");
-  if (image.width <= 0 || image.height <= 0 || image.data.size() != static_cast<size_t>(image.width) * image.height * 3)
-    throw Error(path.string() + ": cannot write image: size does not match its data");
+cv::Mat to_bgr_mat(const Image& image, int bits) {
   const cv::Mat rgb(image.height, image.width, CV_32FC3, const_cast<float*>(image.data.data()));
   cv::Mat clamped;
   cv::min(cv::max(rgb, 0.0), 1.0, clamped);
@@ -167,6 +156,19 @@ void write_image(const fs::path& path, const Image& image, int bits) {
   cv::Mat out;
   // convertTo rounds to nearest and saturates.
   bgr.convertTo(out, bits == 16 ? CV_16U : CV_8U, bits == 16 ? 65535.0 : 255.0);
+  return out;
+}
+
+void write_image(const fs::path& path, const Image& image, int bits) {
+  const std::string ext = lowercase_extension(path);
+  const bool png = ext == ".png";
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (!png && !jpeg) throw Error(path.string() + ": cannot write image: expected a .png, .jpg or .jpeg name");
+  if (bits != 8 && bits != 16) throw Error(path.string() + ": cannot write image: bits must be 8 or 16");
+  if (bits == 16 && !png) throw Error(path.string() + ": cannot write image: 16 bits need PNG");
+  if (image.width <= 0 || image.height <= 0 || image.data.size() != static_cast<size_t>(image.width) * image.height * 3)
+    throw Error(path.string() + ": cannot write image: size does not match its data");
+  const cv::Mat out = to_bgr_mat(image, bits);
   std::vector<unsigned char> buf;
   std::vector<int> params;
   if (jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};

@@ -9,30 +9,13 @@
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/file_extension.hpp"
+#include "core/io/image_mat.hpp"
 
 namespace prism3d::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
-cv::Mat to_bgr8(const Image& img) {
-  cv::Mat m(img.height, img.width, CV_8UC3);
-  for (int y = 0; y < img.height; ++y) {
-    auto* row = m.ptr<unsigned char>(y);
-    for (int x = 0; x < img.width; ++x) {
-      const float* p = img.pixel(x, y);
-      for (int c = 0; c < 3; ++c)
-        row[3 * x + 2 - c] = static_cast<unsigned char>(std::clamp(p[c], 0.0f, 1.0f) * 255.0f + 0.5f);
-    }
-  }
-  return m;
-}
 
 // Opens a writer for the first codec that works; OpenCV's own messages about the ones that do
 // not are silenced (they are expected on the way).
@@ -63,7 +46,7 @@ struct NoCodec {};  // thrown out of the atomic write: nothing is left behind
 }  // namespace
 
 bool is_video_file(const fs::path& path) {
-  const std::string e = lower_ext(path);
+  const std::string e = lowercase_extension(path);
   return e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov";
 }
 
@@ -92,7 +75,7 @@ VideoResult write_video(const fs::path& path, int width, int height, double fps,
       try {
         while (next_frame(img)) {
           check_frame(path, img, width, height, result.frames);
-          w.write(to_bgr8(img));
+          w.write(to_bgr_mat(img));
           ++result.frames;
         }
       } catch (...) {
