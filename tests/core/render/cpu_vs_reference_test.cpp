@@ -30,14 +30,12 @@ double max_depth_err(const std::vector<float>& a, const std::vector<float>& b) {
 TEST_P(CpuVsReference, ForwardAndGradientsMatch) {
   const auto [n, degree, isa] = GetParam();
   if (isa == CpuIsa::kAvx512 && !cpu_has_avx512()) GTEST_SKIP() << "no AVX-512 here";
-  const bool odd_size = n % 2 == 1;
-  const int w = odd_size ? 50 : 64, h = odd_size ? 38 : 48;
   std::mt19937 rng(1000 + n * 7 + degree);
-  const Camera cam = test::make_camera(w, h, 55, {0.05, 0.1, -0.02}, {0.1, 0.2, -0.3});
-  const Gaussians g = test::random_scene(rng, cam, n);
-  RenderOptions opt;
-  opt.sh_degree = degree;
-  opt.background = Eigen::Vector3f(0.3f, 0.6f, 0.1f);
+  const test::HardCase hc = test::hard_case(rng, n, degree);
+  const int w = hc.w, h = hc.h;
+  const Camera& cam = hc.cam;
+  const Gaussians& g = hc.g;
+  const RenderOptions& opt = hc.opt;
   ReferenceRasterizer ref;
   CpuRasterizer fast(2, isa);
   const Render rr = ref.forward(g, cam, opt);

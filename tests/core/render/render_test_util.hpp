@@ -91,6 +91,26 @@ inline double max_abs_diff(const std::vector<float>& a, const std::vector<float>
   return m;
 }
 
+// The hard case the backend comparisons share: n random Gaussians (random_scene) in front of a
+// camera whose image is not a multiple of the tile size when n is odd, SH degree `sh_degree`, and
+// a coloured background so background gradients are exercised.
+struct HardCase {
+  int w = 0, h = 0;
+  Camera cam;
+  Gaussians g;
+  RenderOptions opt;
+};
+inline HardCase hard_case(std::mt19937& rng, int n, int sh_degree) {
+  HardCase c;
+  const bool odd_size = n % 2 == 1;
+  c.w = odd_size ? 50 : 64, c.h = odd_size ? 38 : 48;
+  c.cam = make_camera(c.w, c.h, 55, {0.05, 0.1, -0.02}, {0.1, 0.2, -0.3});
+  c.g = random_scene(rng, c.cam, n);
+  c.opt.sh_degree = sh_degree;
+  c.opt.background = Eigen::Vector3f(0.3f, 0.6f, 0.1f);
+  return c;
+}
+
 struct Upstream {
   std::vector<float> d_color, d_alpha, d_depth;
   RenderGradIn in() const { return {d_color.data(), d_alpha.data(), d_depth.data()}; }
