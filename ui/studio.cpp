@@ -63,12 +63,18 @@ void Studio::frame() {
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) draw_scene_panel(*snap, state_, viewport_);
   if (ImGui::CollapsingHeader("Edit", ImGuiTreeNodeFlags_DefaultOpen)) draw_edit_panel(*source_, *snap, state_);
   if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) draw_export_panel(*snap, state_, viewport_);
+  if (ImGui::CollapsingHeader("Video")) draw_video_panel(*snap, state_, viewport_, video_job_);
   ImGui::End();
 
   place(left, 0, centre, d.y - strip);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar);
   viewport_.draw_widget(*snap, state_);
+  // A recording follows the view the user sees, whether or not the Video panel is open.
+  if (state_.camera_path.recording())
+    state_.camera_path.sample(
+        viewport_.current_camera(*snap, state_, std::max(2, viewport_.width()), std::max(2, viewport_.height())),
+        studio_clock_s());
   ImGui::End();
   ImGui::PopStyleVar();
 

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "core/io/image.hpp"
+#include "ui/scene/flythrough_job.hpp"
 #include "ui/scene/scene_source.hpp"
 #include "ui/studio_state.hpp"
 #include "ui/views/exposure_strip.hpp"
@@ -22,6 +23,7 @@ class Studio {
   StudioState& state() { return state_; }
   Viewport& viewport() { return viewport_; }
   SceneSource& source() { return *source_; }
+  FlythroughJob& video_job() { return video_job_; }
 
  private:
   void handle_keys(const train::Snapshot& snap);
@@ -30,6 +32,7 @@ class Studio {
   StudioState state_;
   Viewport viewport_;
   ExposureStrip strip_;
+  FlythroughJob video_job_;  // last member: destroyed (cancelled and joined) first
 };
 
 // Headless picture of the whole studio: `frames` ImGui frames (layout settles after the first)

@@ -70,4 +70,21 @@ int export_deblurred(const train::Snapshot& snap, const CropBox& crop, const fs:
   return n;
 }
 
+void start_flythrough_video(const train::Snapshot& snap, const StudioState& state, FlythroughJob& job) {
+  const fs::path out = state.video_path;
+  if (!snap.gaussians) throw Error(out.string() + ": nothing to render yet (the trainer has published no Gaussians)");
+  int w = state.video_width, h = state.video_height;
+  if (io::is_video_file(out)) w &= ~1, h &= ~1;
+  if (w < 2 || h < 2) throw Error(out.string() + ": the video size is too small");
+  std::vector<render::Camera> cams = state.camera_path.cameras(state.path_frames, w, h);
+  if (cams.empty())
+    throw Error(out.string() + ": the camera path is empty (add two keyframes, or record the viewport)");
+  auto g = state.crop.enabled ? std::make_shared<const render::Gaussians>(apply_crop(*snap.gaussians, state.crop))
+                              : snap.gaussians;
+  io::FlythroughRenderOptions opt;
+  opt.sh_degree = snap.sh_degree;
+  opt.fps = state.video_fps;
+  job.start(std::move(g), std::move(cams), out, opt);
+}
+
 }  // namespace prism3d::ui

@@ -1,6 +1,6 @@
 #pragma once
 // What the studio's Export panel writes, from a trainer snapshot: the scene with the
-// (non-destructive) crop box applied, deblurred images, exposure trajectories.
+// (non-destructive) crop box applied, deblurred images, exposure trajectories, fly-through videos.
 #include <filesystem>
 #include <string>
 
@@ -8,6 +8,7 @@
 #include "core/render/camera.hpp"
 #include "core/render/gaussians.hpp"
 #include "core/train/snapshot.hpp"
+#include "ui/scene/flythrough_job.hpp"
 #include "ui/studio_state.hpp"
 
 namespace prism3d::ui {
@@ -26,5 +27,9 @@ std::string trajectories_tum(const train::Snapshot& snap);
 // Renders every training image at mid-exposure (u = 0.5, the deblurred output) at training
 // resolution into dir/NAME.png, each written atomically; the crop box applies. Returns the count.
 int export_deblurred(const train::Snapshot& snap, const CropBox& crop, const std::filesystem::path& dir);
+
+// Starts rendering the state's camera path of snap's Gaussians (crop box applied) into
+// state.video_path on job's thread. Throws prism3d::Error when there is no path or no scene yet.
+void start_flythrough_video(const train::Snapshot& snap, const StudioState& state, FlythroughJob& job);
 
 }  // namespace prism3d::ui

@@ -10,6 +10,7 @@
 
 #include "core/render/gaussians.hpp"
 #include "ui/render/splat_renderer.hpp"
+#include "ui/scene/camera_path.hpp"
 
 namespace prism3d::ui {
 
@@ -50,6 +51,13 @@ struct StudioState {
   std::string deblurred_dir = "deblurred";
   std::string tum_path = "trajectories.tum";
   std::string status;  // last message (export done, errors)
+
+  // The fly-through video of the Export panel: the path, and how it is rendered.
+  CameraPath camera_path;
+  int path_frames = 120;                       // video frames through the keyframes (a recording has its own)
+  int video_width = 1280, video_height = 720;  // rounded down to even for a video file
+  int video_fps = 24;                          // also the recording's sampling rate
+  std::string video_path = "flythrough.mp4";
 
   std::vector<int> image_order;  // the views in the order the Images panel listed them last frame
 

@@ -9,6 +9,7 @@
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/colmap_model.hpp"
+#include "core/io/flythrough.hpp"
 #include "core/io/ply.hpp"
 #include "core/io/tum.hpp"
 #include "core/math/camera_path.hpp"
@@ -122,40 +123,22 @@ io::VideoResult render_flythrough(const FlythroughOptions& o) {
                    rig.centre.x(), rig.centre.y(), rig.centre.z());
   }
 
-  auto rast = render::make_rasterizer(o.backend, o.threads);
-  render::RenderOptions ropt;
-  ropt.sh_degree = std::min(o.sh_degree, ply.sh_degree);
-  Progress bar("render", o.frames, o.quiet);
-  size_t next = 0;
-  auto frame = [&](io::Image& img) {
-    if (next >= poses.size()) return false;
-    const Eigen::Matrix4d V = poses[next].inverse();
+  std::vector<render::Camera> cameras;
+  cameras.reserve(poses.size());
+  for (const Eigen::Matrix4d& T_wc : poses) {
+    const Eigen::Matrix4d V = T_wc.inverse();
     const Eigen::Quaterniond q(Eigen::Matrix3d(V.topLeftCorner<3, 3>()));
-    const render::Camera cam =
-        math::to_render_camera(pinhole, Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), V.topRightCorner<3, 1>());
-    render::Render r = rast->forward(ply.gaussians, cam, ropt);
-    img.width = r.width;
-    img.height = r.height;
-    img.data = std::move(r.color);
-    bar.update(long(++next));
-    return true;
-  };
-  io::VideoResult res;
-  if (io::is_video_file(o.out)) {
-    if (!o.out.parent_path().empty()) fs::create_directories(o.out.parent_path());
-    res = io::write_video(o.out, w, h, o.fps, frame);
-  } else {
-    // A folder: the PNG sequence, as the fallback writes it.
-    fs::create_directories(o.out);
-    res.frames_dir = o.out;
-    res.width = w, res.height = h;
-    io::Image img;
-    while (frame(img)) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", res.frames++);
-      io::write_image(o.out / name, img);
-    }
+    cameras.push_back(
+        math::to_render_camera(pinhole, Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), V.topRightCorner<3, 1>()));
   }
+  io::FlythroughRenderOptions ropt;
+  ropt.sh_degree = std::min(o.sh_degree, ply.sh_degree);
+  ropt.fps = o.fps;
+  ropt.backend = o.backend;
+  ropt.threads = o.threads;
+  Progress bar("render", o.frames, o.quiet);
+  const io::VideoResult res =
+      io::write_flythrough(ply.gaussians, cameras, o.out, ropt, [&](int done) { bar.update(done); });
   bar.finish();
   if (!res.video && io::is_video_file(o.out))
     std::fprintf(stderr,

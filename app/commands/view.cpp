@@ -223,6 +223,12 @@ std::string view_usage() {
          "  p95) measured while training ran; --state-log FILE logs state changes and\n"
          "  control positions (for scripted input tests). Keys: Space start/pause/resume,\n"
          "  Left/Right exposure u -/+ 0.1, Escape quit.\n"
+         "  Scene > Video: a fly-through of the scene from the viewport. Add keyframe\n"
+         "  takes the current view (Render video: a smooth path of `frames` frames\n"
+         "  through them); Record samples the view at `fps` while you navigate, Stop\n"
+         "  ends it (the video replays it in real time). Rendered on a background\n"
+         "  thread (CPU rasterizer, crop box applied) to the `video` file: .mp4/.avi/\n"
+         "  .mkv/.mov, a PNG sequence when no codec opens, a folder of PNGs otherwise.\n"
          "  --viewport-budget MS: the viewport lowers its resolution (to 1/4) to keep\n"
          "  its frames near MS while slow (40; 0: always full resolution).\n"
          "  egl|osmesa: renders N headless studio frames (a smoke test).";

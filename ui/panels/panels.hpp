@@ -12,6 +12,7 @@
 namespace prism3d::ui {
 
 class Viewport;
+class FlythroughJob;
 
 // Width for an ImGui PlotLines/PlotHistogram frame that leaves label_room pixels for its label:
 // ImGui 1.86 plots take their size literally, so ImVec2(-1, h) gives an empty frame.
@@ -26,6 +27,10 @@ void draw_training_panel(SceneSource& source, const train::Snapshot& snap, Studi
 void draw_scene_panel(const train::Snapshot& snap, StudioState& state, Viewport& viewport);
 void draw_edit_panel(SceneSource& source, const train::Snapshot& snap, StudioState& state);
 void draw_export_panel(const train::Snapshot& snap, StudioState& state, Viewport& viewport);
+// The fly-through video: add keyframes / record the viewport, then render them on job's thread.
+void draw_video_panel(const train::Snapshot& snap, StudioState& state, Viewport& viewport, FlythroughJob& job);
+// The clock the viewport recording is sampled on (seconds, monotonic).
+double studio_clock_s();
 // The Images panel: one row per view (loss; deblurred PSNR / SSIM once the run has them), sorted
 // by the column the user clicked (by PSNR, worst first, when there are scores).
 void draw_loss_table(const train::Snapshot& snap, const std::map<std::string, ViewScore>& scores, StudioState& state);
