@@ -16,6 +16,7 @@
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/byte_reader.hpp"
+#include "core/io/exif.hpp"
 #include "core/io/file_extension.hpp"
 #include "core/io/image_mat.hpp"
 
@@ -61,17 +62,89 @@ bool is_image_file(const fs::path& path) {
   return e == ".png" || e == ".jpg" || e == ".jpeg";
 }
 
-Image read_image(const fs::path& path) {
-  const std::string bytes = read_file_bytes(path);  // names the file when missing
-  check_png_chunks(bytes, path);
+namespace {
+
+bool is_jpeg(std::string_view bytes) {
+  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+         static_cast<unsigned char>(bytes[1]) == 0xD8;
+}
+
+// libjpeg decodes a truncated file with a warning and grey rows at the bottom; refuse it instead.
+// Entropy-coded data never holds FF D9 (an FF in it is followed by 00 or a restart marker), so
+// an end-of-image marker after the first start of scan means the scan is complete.
+void check_jpeg_end(std::string_view bytes, const fs::path& path) {
+  if (!is_jpeg(bytes)) return;
+  // The main image's start of scan: walk the marker segments (an EXIF thumbnail inside APP1 has
+  // its own scan and end marker).
+  size_t pos = 2;
+  while (pos + 4 <= bytes.size() && static_cast<unsigned char>(bytes[pos]) == 0xFF) {
+    const unsigned marker = static_cast<unsigned char>(bytes[pos + 1]);
+    if (marker == 0xFF) {
+      ++pos;
+      continue;
+    }
+    if (marker == 0xDA) break;
+    pos += 2 + be16(reinterpret_cast<const unsigned char*>(bytes.data()) + pos + 2);
+  }
+  if (pos + 4 > bytes.size() || static_cast<unsigned char>(bytes[pos + 1]) != 0xDA)
+    return;  // no well-formed headers: the decoder names what is wrong
+  const size_t eoi = bytes.rfind("\xFF\xD9");
+  if (eoi == std::string_view::npos || eoi < pos)
+    throw Error(path.string() + ": truncated JPEG: the file ends inside the image data (no end-of-image marker)");
+}
+
+// EXIF Orientation as OpenCV's own decoder applies it (the test compares the two).
+void apply_orientation(cv::Mat& m, int orientation) {
+  switch (orientation) {
+    case 2: cv::flip(m, m, 1); break;
+    case 3: cv::flip(m, m, -1); break;
+    case 4: cv::flip(m, m, 0); break;
+    case 5: cv::transpose(m, m); break;
+    case 6:
+      cv::transpose(m, m);
+      cv::flip(m, m, 1);
+      break;
+    case 7:
+      cv::transpose(m, m);
+      cv::flip(m, m, -1);
+      break;
+    case 8:
+      cv::transpose(m, m);
+      cv::flip(m, m, 0);
+      break;
+    default: break;
+  }
+}
+
+cv::Mat decode(std::string_view bytes, int flags, const fs::path& path) {
   cv::Mat m;
   try {
     const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+    m = cv::imdecode(buf, flags);
   } catch (const cv::Exception& e) {
     throw Error(path.string() + ": cannot decode image (" + e.what() + ")");
   }
   if (m.empty()) throw Error(path.string() + ": cannot decode image (corrupt or unsupported format)");
+  return m;
+}
+
+// The file decoded as the viewer shows it: JPEGs as 8-bit BGR (grey and CMYK converted by the
+// decoder) with their EXIF Orientation applied, other files as stored. `reduced`: 1, 2, 4 or 8.
+cv::Mat decode_file(std::string_view bytes, const fs::path& path, int reduced) {
+  check_png_chunks(bytes, path);
+  check_jpeg_end(bytes, path);
+  if (!is_jpeg(bytes)) return decode(bytes, cv::IMREAD_UNCHANGED, path);
+  int flags = cv::IMREAD_COLOR;
+  if (reduced == 2) flags = cv::IMREAD_REDUCED_COLOR_2;
+  if (reduced == 4) flags = cv::IMREAD_REDUCED_COLOR_4;
+  if (reduced == 8) flags = cv::IMREAD_REDUCED_COLOR_8;
+  cv::Mat m = decode(bytes, flags | cv::IMREAD_IGNORE_ORIENTATION, path);
+  const ExifInfo exif = read_exif(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  apply_orientation(m, exif.orientation);
+  return m;
+}
+
+Image to_image(const cv::Mat& m, const fs::path& path) {
   double scale = 1.0;
   switch (m.depth()) {
     case CV_8U: scale = 1.0 / 255.0; break;
@@ -93,6 +166,34 @@ Image read_image(const fs::path& path) {
   cv::Mat dst(img.height, img.width, CV_32FC3, img.data.data());
   rgb.convertTo(dst, CV_32F, scale);
   return img;
+}
+
+}  // namespace
+
+Image read_image(const fs::path& path) {
+  const std::string bytes = read_file_bytes(path);  // names the file when missing
+  return to_image(decode_file(bytes, path, 1), path);
+}
+
+int reduction_factor(ImageSize size, int min_side) {
+  for (int f : {8, 4, 2})
+    if (size.width % f == 0 && size.height % f == 0 && std::max(size.width, size.height) / f >= min_side) return f;
+  return 1;
+}
+
+Image read_image_reduced(const fs::path& path, int factor) {
+  if (factor != 1 && factor != 2 && factor != 4 && factor != 8)
+    throw Error(path.string() + ": reduced decoding needs a factor of 1, 2, 4 or 8, got " + std::to_string(factor));
+  const std::string bytes = read_file_bytes(path);
+  const bool jpeg = is_jpeg(bytes);
+  cv::Mat m = decode_file(bytes, path, jpeg ? factor : 1);
+  if (!jpeg && factor > 1) {
+    if (m.cols % factor || m.rows % factor)
+      throw Error(path.string() + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                  ", not a multiple of the reduction factor " + std::to_string(factor));
+    cv::resize(m, m, cv::Size(m.cols / factor, m.rows / factor), 0, 0, cv::INTER_AREA);
+  }
+  return to_image(m, path);
 }
 
 ImageSize read_image_size(const fs::path& path) {
@@ -117,6 +218,7 @@ ImageSize read_image_size(const fs::path& path) {
     // Walk the JPEG markers to the first start-of-frame.
     in.clear();
     in.seekg(2);
+    int orientation = 1;
     for (;;) {
       unsigned char mk[4];
       const auto at = static_cast<long long>(in.tellg());
@@ -129,6 +231,12 @@ ImageSize read_image_size(const fs::path& path) {
         in.seekg(at + 1);
         continue;
       }
+      if (marker == 0xE1 && len >= 2) {  // EXIF: the Orientation decides which side is the width
+        std::vector<unsigned char> seg = {0xFF, 0xD8, 0xFF, 0xE1, mk[2], mk[3]};
+        seg.resize(4 + len);
+        if (!in.read(reinterpret_cast<char*>(seg.data() + 6), len - 2)) break;
+        if (const ExifInfo e = read_exif(seg.data(), seg.size()); e.found) orientation = e.orientation;
+      }
       const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
       if (sof) {
         unsigned char f[5];
@@ -136,6 +244,7 @@ ImageSize read_image_size(const fs::path& path) {
         const unsigned hh = be16(f + 1), w = be16(f + 3);
         if (w == 0 || hh == 0)
           throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG size");
+        if (orientation_swaps_axes(orientation)) return {int(hh), int(w)};
         return {int(w), int(hh)};
       }
       if (len < 2) throw Error(path.string() + ": byte offset " + std::to_string(at) + ": invalid JPEG segment length");
