@@ -7,8 +7,8 @@
 #include "core/common/log.hpp"
 #include "core/io/scene.hpp"
 #include "core/sfm/colmap_runner.hpp"
-#include "core/sfm/exif.hpp"
 #include "core/sfm/import_model.hpp"
+#include "core/sfm/init_images.hpp"
 #include "core/sfm/model_conversion.hpp"
 #include "core/sfm/stage_timer.hpp"
 
@@ -29,21 +29,28 @@ InitResult initialize(const fs::path& scene, const InitOptions& options) {
   switch (options.method) {
     case InitMethod::kBuiltin: {
       const auto paths = scene_image_paths(scene);
-      std::vector<io::Image> images;
-      std::vector<std::string> names;
-      for (const auto& p : paths) {
-        images.push_back(io::read_image(p));
-        names.push_back(p.filename().string());
-      }
+      // Blur paths given in full-resolution pixels keep the images at full size.
+      InitImages in = load_init_images(paths, options.flow.blur_paths.empty() ? options.flow.max_side : 0);
+      if (!options.quiet && in.factor > 1)
+        logf(LogLevel::kInfo, "[init] %zu images of %dx%d decoded at 1/%d (%dx%d)", paths.size(), in.full_width,
+             in.full_height, in.factor, in.images[0].width, in.images[0].height);
       InitOptions o = options;
       if (o.reconstruction.focal_px <= 0) {
-        const auto f = focal_from_exif(paths.front(), images.front().width, images.front().height);
-        if (f) {
-          o.reconstruction.focal_px = *f;
-          if (!options.quiet) logf(LogLevel::kInfo, "[init] focal %.1f px from EXIF", *f);
+        if (in.focal) {
+          o.reconstruction.focal_px = in.focal->px;
+          if (!options.quiet)
+            logf(LogLevel::kInfo, "[init] focal %.1f px from EXIF (%s)", in.focal->px, in.focal->source.c_str());
+        } else if (!options.quiet) {
+          logf(LogLevel::kInfo,
+               "[init] %s: no focal length in EXIF (FocalLengthIn35mmFilm, or FocalLength with "
+               "FocalPlaneXResolution): estimating it from the best pairs",
+               paths.front().filename().string().c_str());
         }
       }
-      result = initialize_builtin(images, names, o);
+      o.reconstruction.focal_px /= in.factor;
+      result = initialize_builtin(in.images, in.names, o);
+      scale_model_to_full(result.model, in.factor, in.full_width, in.full_height);
+      fill_model_stats(result);
       break;
     }
     case InitMethod::kColmap: {

@@ -136,12 +136,12 @@ std::vector<unsigned char> jpeg_with_focal35(unsigned mm) {
 
 TEST(Exif, FocalIn35mmToPixelsAndMalformedInput) {
   const auto j = jpeg_with_focal35(28);
-  const auto f = focal_from_exif_bytes(j.data(), j.size(), 1200, 800);
+  const auto f = focal_prior(io::read_exif(j.data(), j.size()), 1200, 800);
   ASSERT_TRUE(f.has_value());
-  EXPECT_NEAR(*f, 28 / 36.0 * 1200, 1e-9);
-  for (size_t cut = 0; cut + 4 < j.size(); ++cut) EXPECT_FALSE(focal_from_exif_bytes(j.data(), cut, 1200, 800));
+  EXPECT_NEAR(f->px, 28 / 36.0 * 1200, 1e-9);  // 3:2 like the film: the diagonal rule is the width rule
+  for (size_t cut = 0; cut + 4 < j.size(); ++cut) EXPECT_FALSE(focal_prior(io::read_exif(j.data(), cut), 1200, 800));
   const unsigned char png[] = {0x89, 'P', 'N', 'G'};
-  EXPECT_FALSE(focal_from_exif_bytes(png, 4, 10, 10));
+  EXPECT_FALSE(io::read_exif(png, 4).found);
 }
 
 TEST(InitMethod, ParseAndColmapMissingBinary) {
