@@ -144,7 +144,7 @@ struct ModelSource {
 };
 
 TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample, const fs::path& model_override,
-                          std::size_t max_image_bytes, const ModelSource& source) {
+                          std::size_t max_image_bytes, int max_side, const ModelSource& source) {
   if (!fs::is_directory(scene)) throw Error(scene.string() + ": no such scene folder");
   if (downsample < 1) throw Error("--downsample must be >= 1");
   TrainDataset ds;
@@ -175,7 +175,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
              r.stats.registered_images, r.stats.total_images);
     }
     ds.init_model = std::move(r.model);
-    model_dir = scene / "images";
+    model_dir = sfm::scene_image_paths(scene).front().parent_path();
     have_model = true;
   } else if (init == InitSource::kImport) {
     model_dir = io::find_colmap_model_dir(scene);
@@ -194,8 +194,15 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
   for (const auto& [id, im] : model.images) by_name[im.name] = &im;
 
   std::optional<render::Camera> full_cam;
-  const auto image_paths = io::list_images(scene / "images");
-  if (image_paths.empty()) throw Error((scene / "images").string() + ": missing, or contains no PNG/JPEG images");
+  const auto image_paths = sfm::scene_image_paths(scene);  // names the folder when it has none
+  const fs::path image_dir = image_paths.front().parent_path();
+  {
+    const io::ImageSize first = io::read_image_size(image_paths.front());
+    ds.downsample = downsample = training_factor(first.width, first.height, downsample, max_side);
+    if (!source.sfm.quiet && downsample > 1 && max_side > 0 && std::max(first.width, first.height) > max_side)
+      logf(LogLevel::kInfo, "train: %dx%d images trained at 1/%d (%dx%d; --max-train-side %d, --downsample)",
+           first.width, first.height, downsample, first.width / downsample, first.height / downsample, max_side);
+  }
   if (max_image_bytes > 0) {
     std::size_t bytes = 0, n = 0;
     for (const auto& path : image_paths) {
@@ -206,7 +213,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     }
     if (bytes > max_image_bytes) {
       const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20); };
-      throw Error((scene / "images").string() + ": the " + std::to_string(n) + " training images need " + mb(bytes) +
+      throw Error(image_dir.string() + ": the " + std::to_string(n) + " training images need " + mb(bytes) +
                   " MB decoded at --downsample " + std::to_string(downsample) + ", over --max-image-mb " +
                   mb(max_image_bytes) + " (raise --downsample or the limit)");
     }
@@ -238,14 +245,14 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     ds.views.push_back(std::move(v));
   }
   if (ds.views.empty())
-    throw Error(model_dir.string() + ": the model names none of the images in " + (scene / "images").string());
+    throw Error(model_dir.string() + ": the model names none of the images in " + image_dir.string());
   // A pose without its image is a broken scene (renamed or deleted file), not a skipped view.
   for (const auto& [name, im] : by_name) {
     bool found = false;
     for (const auto& v : ds.views) found = found || v.name == name;
     if (!found)
       throw Error(model_dir.string() + ": image " + name + " has a pose in the model but is not in " +
-                  (scene / "images").string());
+                  image_dir.string());
   }
   if (ds.views.size() < 2)
     throw Error(scene.string() + ": only one registered image (" + ds.views[0].name +
@@ -307,9 +314,15 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
 
 }  // namespace
 
+int training_factor(int width, int height, int downsample, int max_side) {
+  if (max_side <= 0) return downsample;
+  const int side = std::max(width, height);
+  return std::max(downsample, (side + max_side - 1) / max_side);
+}
+
 TrainDataset load_train_dataset(const fs::path& scene, InitSource init, int downsample, const fs::path& model_override,
-                                std::size_t max_image_bytes) {
-  return load_dataset(scene, init, downsample, model_override, max_image_bytes, ModelSource{});
+                                std::size_t max_image_bytes, int max_side) {
+  return load_dataset(scene, init, downsample, model_override, max_image_bytes, max_side, ModelSource{});
 }
 
 TrainDataset load_train_dataset(const TrainConfig& config, const fs::path& model_override) {
@@ -321,7 +334,7 @@ TrainDataset load_train_dataset(const TrainConfig& config, const fs::path& model
   // A resumed run keeps the threshold its config.json says.
   source.edi_threshold = config.event_loss && !(config.event_c > 0) && config.resume.empty();
   return load_dataset(config.scene, config.init, config.downsample, model_override,
-                      std::size_t(std::max(0, config.max_image_mb)) << 20, source);
+                      std::size_t(std::max(0, config.max_image_mb)) << 20, config.max_train_side, source);
 }
 
 }  // namespace prism3d::train

@@ -55,8 +55,16 @@ struct TrainDataset {
 // or evaluated run uses its own RUN/sparse, so its reference poses are exactly the original ones).
 // max_image_bytes > 0: the decoded training images (float RGB at the training resolution) must
 // fit, checked from the file headers before anything is decoded.
+// max_side > 0: the factor actually used (TrainDataset::downsample) is the smallest one at least
+// `downsample` that brings the longest image side to max_side or less (training_factor).
+// The images are SCENE/images, or the PNG/JPEG files of SCENE itself when it has no images/.
+// They are decoded one at a time (undistorted, then reduced), so only the training-size copies stay.
 TrainDataset load_train_dataset(const std::filesystem::path& scene, InitSource init, int downsample,
-                                const std::filesystem::path& model_override = {}, std::size_t max_image_bytes = 0);
+                                const std::filesystem::path& model_override = {}, std::size_t max_image_bytes = 0,
+                                int max_side = 0);
+
+// max(downsample, ceil(longest side / max_side)); downsample when max_side is 0.
+int training_factor(int width, int height, int downsample, int max_side);
 
 // The dataset of a training run: config.init on config.scene, builtin and colmap with config.sfm;
 // with config.events (PRISM3D-E) they run on EDI images of the events, and with config.event_loss

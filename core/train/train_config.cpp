@@ -20,6 +20,9 @@ const OptionTable<TrainConfig>& train_options() {
             c.iterations = std::max(at.iteration, static_cast<int>(v));  // never below what has run
           }),
       option("downsample", "downsample", &C::downsample, "F", "image downsampling factor"),
+      option("max-train-side", "max_train_side", &C::max_train_side, "PX",
+             "raise the downsampling factor until the longest image side is at most PX (photos), 0: never")
+          .at_least(0, "(0: --downsample as given)"),
       option("virtual-views", "virtual_views", &C::virtual_views, "N", "sharp renders averaged per blurry image")
           .live_set([](C& c, double v, const LiveContext&) { c.virtual_views = std::max(1, static_cast<int>(v)); }),
       option("traj", "traj", &C::traj, "KIND", "exposure trajectory"),

@@ -29,6 +29,7 @@ struct TrainConfig {
   std::string out;
   int iterations = 7000;
   int downsample = 2;
+  int max_train_side = 1000;  // the downsampling factor is raised until the longest side fits; 0: no cap
   int virtual_views = 15;
   math::TrajectoryKind traj = math::TrajectoryKind::kBezier;
   int control_points = 9;

@@ -162,3 +162,33 @@ TEST(TrainDataset, DistortedCameraImagesAreUndistorted) {
 }
 
 }  // namespace
+
+namespace {
+
+// The working training resolution: --downsample raised until the longest side is at most
+// --max-train-side (photos of 6-24 MP train at about 1000 px by default).
+TEST(TrainDataset, TrainingFactorCapsTheLongestSide) {
+  EXPECT_EQ(train::training_factor(480, 320, 2, 1000), 2);    // small scenes: --downsample as given
+  EXPECT_EQ(train::training_factor(2832, 2128, 2, 1000), 3);  // 944 x 709
+  EXPECT_EQ(train::training_factor(4032, 3024, 1, 1000), 5);  // 806 x 604
+  EXPECT_EQ(train::training_factor(6000, 4000, 2, 1000), 6);  // 1000 x 666
+  EXPECT_EQ(train::training_factor(6000, 4000, 8, 1000), 8);  // a larger factor stays
+  EXPECT_EQ(train::training_factor(6000, 4000, 1, 0), 1);     // 0: no cap
+}
+
+// A folder of photos without images/ trains as it is; the cap sets the factor and the camera.
+TEST(TrainDataset, PhotosFolderWithTheSideCap) {
+  TempScene s;
+  fs::remove_all(s.dir / "images");
+  for (const char* n : {"a.jpg", "b.jpg"}) io::write_image(s.dir / n, gradient(40, 30));
+  io::write_colmap_model_text(model_for({"a.jpg", "b.jpg"}, 40, 30), s.dir / "sparse" / "0");
+  const auto ds = train::load_train_dataset(s.dir, train::InitSource::kImport, 1, {}, 0, 15);
+  EXPECT_EQ(ds.downsample, 3);
+  ASSERT_EQ(ds.views.size(), 2u);
+  EXPECT_EQ(ds.views[0].image.width, 13);
+  EXPECT_EQ(ds.views[0].image.height, 10);
+  EXPECT_NEAR(ds.camera.fx, 50.0 / 3, 1e-9);
+  EXPECT_EQ(train::load_train_dataset(s.dir, train::InitSource::kImport, 1, {}, 0, 0).downsample, 1);
+}
+
+}  // namespace
