@@ -121,11 +121,19 @@ const std::vector<InitFlag>& init_flags() {
        [](Args& a, InitOptions& o) {
          o.reconstruction.refine_focal = !a.flag("fix-focal") && o.reconstruction.refine_focal;
        }},
-      {"camera", "pinhole|simple_radial", "camera model", "reconstruction.camera_model",
-       [](const InitOptions& o) { return std::string(sfm::init_camera_model_name(o.reconstruction.camera_model)); },
+      {"camera", "auto|pinhole|simple_radial",
+       "camera model; auto: simple_radial for photos whose EXIF names a camera, else pinhole",
+       "reconstruction.camera_model",
+       [](const InitOptions& o) {
+         return o.reconstruction.camera_from_exif
+                    ? std::string("auto")
+                    : std::string(sfm::init_camera_model_name(o.reconstruction.camera_model));
+       },
        [](Args& a, InitOptions& o) {
-         if (auto v = a.get("camera"))
-           o.reconstruction.camera_model = as_usage([&] { return sfm::parse_init_camera_model(*v); });
+         const auto v = a.get("camera");
+         if (!v) return;
+         o.reconstruction.camera_from_exif = *v == "auto";
+         if (*v != "auto") o.reconstruction.camera_model = as_usage([&] { return sfm::parse_init_camera_model(*v); });
        }},
       {"colmap", "PATH", "the COLMAP 3.8 executable (method colmap)", "colmap.binary",
        [](const InitOptions& o) { return o.colmap.binary.string(); },

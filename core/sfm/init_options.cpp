@@ -152,7 +152,8 @@ std::string describe(const InitOptions& o) {
     << " refit.fine_max_error_ratio=" << o.refit.fine_max_error_ratio
     << " retries.resolutions=" << o.retries.resolutions << " reconstruction.focal_px=" << o.reconstruction.focal_px
     << " reconstruction.refine_focal=" << o.reconstruction.refine_focal
-    << " reconstruction.camera_model=" << init_camera_model_name(o.reconstruction.camera_model);
+    << " reconstruction.camera_model=" << init_camera_model_name(o.reconstruction.camera_model)
+    << " reconstruction.camera_from_exif=" << o.reconstruction.camera_from_exif;
   return s.str();
 }
 

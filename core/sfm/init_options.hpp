@@ -94,7 +94,10 @@ struct InitOptions {
     double focal_px = 0;       // full resolution; 0: EXIF, else estimated from the best pairs
     bool refine_focal = true;  // refine the focal length in bundle adjustment
     math::CameraModel camera_model = math::CameraModel::kPinhole;  // or kSimpleRadial
-    double min_tri_angle_deg = 1.5;                                // triangulation angle a new point needs
+    // Builtin: kSimpleRadial instead when the photos' EXIF names a camera (Make or Model): real
+    // lenses distort (docs/benchmarks.md, real photos); rendered scenes carry no EXIF.
+    bool camera_from_exif = true;
+    double min_tri_angle_deg = 1.5;  // triangulation angle a new point needs
     void Check() const;
   };
 

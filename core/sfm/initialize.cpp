@@ -47,6 +47,13 @@ InitResult initialize(const fs::path& scene, const InitOptions& options) {
                paths.front().filename().string().c_str());
         }
       }
+      if (o.reconstruction.camera_from_exif && in.camera_exif &&
+          o.reconstruction.camera_model == math::CameraModel::kPinhole) {
+        o.reconstruction.camera_model = math::CameraModel::kSimpleRadial;
+        if (!options.quiet)
+          log_line(LogLevel::kInfo,
+                   "[init] camera model simple_radial: the EXIF names a camera (--camera pinhole to keep a pinhole)");
+      }
       o.reconstruction.focal_px /= in.factor;
       result = initialize_builtin(in.images, in.names, o);
       scale_model_to_full(result.model, in.factor, in.full_width, in.full_height);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 #include "core/io/image.hpp"
@@ -211,33 +212,39 @@ io::Image render_distorted(const test::SyntheticRoom& room, const test::PinholeV
 }
 
 // Panning views: the same wall points cross the image from the centre to the corners, where a
-// barrel lens moves them by several pixels.
-TEST(LensDistortion, SimpleRadialRecoversAKnownK1) {
+// barrel lens moves them by several pixels. Written as JPEGs whose EXIF names a camera, so
+// initialize() picks SIMPLE_RADIAL by itself.
+TEST(LensDistortion, PhotosFromACameraGetSimpleRadialAndAKnownK1) {
   constexpr int W = 160, H = 120, n = 7;
   constexpr double f = 128, k1 = -0.15;  // corners: r^2 = 0.61, moved inwards by 9 %
+  Scratch s;
+  fs::create_directories(s.dir / "images");
   test::SyntheticRoom room;
-  std::vector<io::Image> images;
-  std::vector<std::string> names;
+  ExifTags tags;
+  tags.make = "Testcam";
   for (int k = 0; k < n; ++k) {
     const double a = double(k) / (n - 1) - 0.5;
     const auto v = test::look_at({0.8 * a, 0.1 * std::sin(2 * a), -0.5}, {3.0 * a, 0.3 * std::cos(3 * a), 5.0});
-    images.push_back(render_distorted(room, v, W, H, f, k1));
-    names.push_back("v" + std::to_string(k) + ".png");
+    const io::Image img = render_distorted(room, v, W, H, f, k1);
+    cv::Mat rgb(H, W, CV_32FC3, const_cast<float*>(img.data.data())), bgr, bgr8;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    bgr.convertTo(bgr8, CV_8UC3, 255.0);
+    write_bytes(s.dir / "images" / ("v" + std::to_string(k) + ".jpg"), prism3d::test::jpeg_with_exif(bgr8, tags));
   }
   InitOptions o;
   o.quiet = true;
   o.threads = 2;
-  o.reconstruction.camera_model = math::CameraModel::kSimpleRadial;
-  const InitResult radial = initialize_builtin(images, names, o);
-  o.reconstruction.camera_model = math::CameraModel::kPinhole;
-  const InitResult pinhole = initialize_builtin(images, names, o);
+  const InitResult radial = initialize(s.dir, o);
+  o.reconstruction.camera_from_exif = false;  // what --camera pinhole sets
+  const InitResult pinhole = initialize(s.dir, o);
   ASSERT_EQ(radial.stats.registered_images, n);
   const auto& cam = radial.model.cameras.at(1);
   ASSERT_EQ(cam.model, math::CameraModel::kSimpleRadial);
-  EXPECT_NEAR(cam.params[3], k1, 0.02);     // measured -0.154
-  EXPECT_NEAR(cam.params[0], f, 0.03 * f);  // measured 127.6
+  EXPECT_EQ(pinhole.model.cameras.at(1).model, math::CameraModel::kPinhole);
+  EXPECT_NEAR(cam.params[3], k1, 0.02) << "f " << cam.params[0];
+  EXPECT_NEAR(cam.params[0], f, 0.03 * f);
   EXPECT_LT(radial.stats.mean_reprojection_error_px, 0.8 * pinhole.stats.mean_reprojection_error_px)
-      << "pinhole " << pinhole.stats.mean_reprojection_error_px;  // measured 0.066 vs 0.110 px
+      << "pinhole " << pinhole.stats.mean_reprojection_error_px;
 }
 
 }  // namespace
