@@ -21,7 +21,7 @@ const OptionTable<TrainConfig>& train_options() {
           }),
       option("downsample", "downsample", &C::downsample, "F", "image downsampling factor"),
       option("max-train-side", "max_train_side", &C::max_train_side, "PX",
-             "raise the downsampling factor until the longest image side is at most PX (photos), 0: never")
+             "raise --downsample until the longest image side is at most PX, 0: never")
           .at_least(0, "(0: --downsample as given)"),
       option("virtual-views", "virtual_views", &C::virtual_views, "N", "sharp renders averaged per blurry image")
           .live_set([](C& c, double v, const LiveContext&) { c.virtual_views = std::max(1, static_cast<int>(v)); }),
