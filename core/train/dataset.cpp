@@ -134,6 +134,16 @@ io::Image downsample_image(const io::Image& image, int factor) {
   return out;
 }
 
+io::Image view_image(const fs::path& path, const TrainDataset& ds) {
+  io::Image img = io::read_image(path);
+  const render::Camera& cam = ds.full_camera;
+  if (img.width != cam.width || img.height != cam.height)
+    throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                " but its camera says " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  if (!ds.distortion.empty()) img = undistort_image(img, cam, ds.distortion);
+  return downsample_image(img, ds.downsample);
+}
+
 namespace {
 
 // What load_train_dataset runs when it makes the initial model itself.
@@ -231,14 +241,11 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     if (full_cam && (full_cam->width != cam.width || std::abs(full_cam->fx - cam.fx) > 1e-6 * cam.fx))
       throw Error(model_dir.string() + ": images use different intrinsics; one shared camera is supported");
     full_cam = cam;
+    ds.full_camera = cam;
+    ds.distortion = mc.dist;
     TrainView v;
     v.name = name;
-    io::Image img = io::read_image(path);
-    if (img.width != cam.width || img.height != cam.height)
-      throw Error(path.string() + ": image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                  " but its camera says " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
-    if (!mc.dist.empty()) img = undistort_image(img, cam, mc.dist);
-    v.image = downsample_image(img, downsample);
+    v.image = view_image(path, ds);
     v.T_wc_init = c2w_from_colmap(im.qvec, im.tvec);
     fs::path sharp = scene / "gt" / "sharp" / name;
     if (fs::exists(sharp)) v.gt_sharp = sharp;

@@ -39,6 +39,10 @@ struct TrainDataset {
   std::filesystem::path scene;
   render::Camera camera;  // intrinsics at training resolution (R, t unused)
   int downsample = 1;
+  // The lens of the images at full size (pinhole, OpenCV k1, k2, p1, p2; empty: none): every
+  // image of the training views' camera, gt/sharp included, is undistorted with it (view_image).
+  render::Camera full_camera;
+  std::vector<double> distortion;
   std::vector<TrainView> views;
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<std::uint8_t, 3>> colors;
@@ -71,6 +75,11 @@ int training_factor(int width, int height, int downsample, int max_side);
 // and no config.event_c the EDI images' median threshold is estimated (edi_median_c). The EDI
 // scene copy goes to config.sfm.events.edi_dir, else RUN/edi, else a temporary folder.
 TrainDataset load_train_dataset(const TrainConfig& config, const std::filesystem::path& model_override = {});
+
+// An image of the training views' camera as training sees it: read, undistorted with
+// ds.distortion at full size, then reduced by ds.downsample (the training views and the
+// gt/sharp images they are scored against go through it alike).
+io::Image view_image(const std::filesystem::path& path, const TrainDataset& ds);
 
 // Camera-to-world from a COLMAP world-to-camera (qvec w,x,y,z; tvec) and back.
 Eigen::Matrix4d c2w_from_colmap(const Eigen::Vector4d& qvec, const Eigen::Vector3d& tvec);

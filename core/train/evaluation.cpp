@@ -103,7 +103,11 @@ Metrics evaluate_session(TrainingSession& s, const EvalOptions& o) {
     io::Image img = render_image(s, s.view_camera(static_cast<int>(k), 0.5));
     if (!o.deblurred_dir.empty()) io::write_image(o.deblurred_dir / v.name, img);
     if (v.gt_sharp.empty()) continue;
-    io::Image gt = load_at(v.gt_sharp, ds.downsample, W, H);
+    // Through the lens like the training views: the undistorted render is compared with the
+    // undistorted sharp image (a photo's gt/sharp is as its camera took it).
+    io::Image gt = view_image(v.gt_sharp, ds);
+    if (gt.width != W || gt.height != H)
+      throw Error(v.gt_sharp.string() + ": ground-truth image size does not match the training views");
     double ps = eval::psnr(W, H, img.data.data(), gt.data.data());
     double ss = eval::ssim(W, H, img.data.data(), gt.data.data());
     p.push_back(ps);

@@ -159,6 +159,11 @@ TEST(TrainDataset, DistortedCameraImagesAreUndistorted) {
       }
   EXPECT_LT(err_loaded, 0.02);  // 8-bit PNG and bilinear resampling
   EXPECT_GT(err_raw, 0.1);      // the distortion is visible where it is not undone
+  // A sharp image of the same camera (gt/sharp, what the deblurred render is scored against)
+  // goes through the same lens correction.
+  EXPECT_EQ(train::view_image(s.dir / "images" / "a.png", ds).data, ds.views[0].image.data);
+  ASSERT_FALSE(ds.distortion.empty());
+  EXPECT_DOUBLE_EQ(ds.distortion[0], k);
 }
 
 }  // namespace
