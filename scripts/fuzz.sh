@@ -10,7 +10,7 @@ SECS=${1:-120}
 shift || true
 B=${FUZZ_BUILD:-build-fuzz}
 ALL=(fuzz_colmap_binary fuzz_colmap_text fuzz_ply fuzz_events_txt fuzz_events_h5 fuzz_npy fuzz_json
-     fuzz_checkpoint fuzz_image fuzz_scene fuzz_tum)
+     fuzz_checkpoint fuzz_image fuzz_scene fuzz_tum fuzz_llff fuzz_exif fuzz_blur_paths)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 if [ ! -f "$B/CMakeCache.txt" ]; then

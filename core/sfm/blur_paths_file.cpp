@@ -9,6 +9,12 @@
 #include "core/common/error.hpp"
 
 namespace prism3d::sfm {
+namespace {
+// Displacements are image pixels: far beyond any image, and small enough that a path's centroid
+// and the recentred points stay finite in float (a value past float's range used to become inf,
+// and the recentring NaN).
+constexpr double kMaxDisplacementPx = 1e6;
+}  // namespace
 
 std::vector<BlurPath> read_blur_paths(const std::filesystem::path& file, const std::vector<std::string>& names) {
   std::ifstream in(file);
@@ -31,6 +37,8 @@ std::vector<BlurPath> read_blur_paths(const std::filesystem::path& file, const s
         used = 0;
       }
       if (used != token.size() || !std::isfinite(x)) throw Error(where() + "'" + token + "' is not a finite number");
+      if (std::abs(x) > kMaxDisplacementPx)
+        throw Error(where() + "'" + token + "' is beyond +-1e6 px (displacements are image pixels)");
       v.push_back(x);
     }
     if (v.empty() || v.size() % 2)

@@ -1,6 +1,7 @@
 #include "core/sfm/builtin_stages.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/common/error.hpp"
 #include "core/sfm/feature_tracks.hpp"
@@ -72,7 +73,18 @@ TrackingOptions builtin_tracking_options(const InitOptions& options, const Worki
     const float s = static_cast<float>(2.0 / (work.sx + work.sy));
     for (BlurPath p : flow.blur_paths) {
       for (auto& d : p) d *= s;
-      t.blur_paths.push_back(centred(std::move(p)));
+      p = centred(std::move(p));
+      // The blur kernel is (2 * reach + 3)^2 px: a path beyond the image means nothing and would
+      // ask for an enormous kernel.
+      const size_t k = t.blur_paths.size();
+      const int side = std::max(work.grey[k].cols, work.grey[k].rows);
+      float reach = 0;
+      for (const auto& d : p) reach = std::max({reach, std::abs(d.x), std::abs(d.y)});
+      if (reach > side)
+        throw Error("builtin SfM: the blur path of image " + std::to_string(k) + " reaches " +
+                    std::to_string(static_cast<long long>(std::ceil(reach))) +
+                    " working px from its centre, beyond the " + std::to_string(side) + " px image");
+      t.blur_paths.push_back(std::move(p));
     }
   }
   t.query_frames = flow.query_frames;

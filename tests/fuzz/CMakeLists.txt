@@ -1,7 +1,7 @@
 # libFuzzer targets (PRISM3D_FUZZ=ON, clang): one per parser, plus fuzz_seeds, which writes their
 # seed corpora with the project's own writers. scripts/fuzz.sh builds, seeds and runs them.
 set(prism3d_fuzz_targets fuzz_colmap_binary fuzz_colmap_text fuzz_ply fuzz_events_txt fuzz_events_h5
-    fuzz_npy fuzz_json fuzz_checkpoint fuzz_image fuzz_scene fuzz_tum)
+    fuzz_npy fuzz_json fuzz_checkpoint fuzz_image fuzz_scene fuzz_tum fuzz_llff fuzz_exif fuzz_blur_paths)
 # The checkpoint and config readers are compiled in directly: linking prism3d_train would build
 # the whole trainer (and SfM) with instrumentation.
 set(prism3d_fuzz_train_srcs ${PROJECT_SOURCE_DIR}/core/train/checkpoint.cpp
@@ -18,6 +18,10 @@ foreach(t ${prism3d_fuzz_targets})
   target_link_libraries(${t} PRIVATE prism3d_fuzz_io)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The two SfM readers are compiled in (linking prism3d_sfm would instrument all of SfM).
+target_sources(fuzz_exif PRIVATE ${PROJECT_SOURCE_DIR}/core/sfm/exif.cpp)
+target_sources(fuzz_blur_paths PRIVATE ${PROJECT_SOURCE_DIR}/core/sfm/blur_paths_file.cpp
+                                       ${PROJECT_SOURCE_DIR}/core/sfm/cross_blur.cpp)
 add_executable(fuzz_seeds fuzz_seeds.cpp)
 target_link_libraries(fuzz_seeds PRIVATE prism3d_fuzz_io)
 add_custom_target(prism3d_fuzz DEPENDS ${prism3d_fuzz_targets} fuzz_seeds)

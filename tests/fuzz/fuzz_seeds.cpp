@@ -168,6 +168,49 @@ int main(int argc, char** argv) {
   io::write_llff_poses(tmp / "llff", make_model(2), {"a.png", "b.png"}, {{0.5, 5.0}, {0.6, 6.0}});
   const std::string pb = slurp(tmp / "llff/poses_bounds.npy");
   put(out / "npy" / "poses_bounds", pb);
+  // LLFF: selector byte (2 images, 8x6) + poses_bounds.npy, alone (17 columns) and with
+  // hwf_cxcy.npy (14 columns: the hwf column dropped).
+  put(out / "llff" / "pb17", std::string(1, '\1') + pb);
+  {
+    const io::NpyArray a17 = io::read_npy(tmp / "llff/poses_bounds.npy");
+    std::vector<double> d14;
+    for (size_t i = 0; i < a17.shape[0]; ++i)
+      for (size_t c = 0; c < 17; ++c)
+        if (c != 4 && c != 9 && c != 14) d14.push_back(a17.at(i, c));
+    io::write_npy(tmp / "llff/pb14.npy", {a17.shape[0], 14}, d14);
+    io::write_npy(tmp / "llff/k.npy", {6}, {6, 8, 7.5, 7.0, 4.0, 3.0});
+    put(out / "llff" / "pb14_k",
+        std::string(1, '\1') + join({slurp(tmp / "llff/pb14.npy"), slurp(tmp / "llff/k.npy")}));
+  }
+  // EXIF: APP1 with a little-endian TIFF (IFD0 -> Exif IFD -> 0xA405 = 28 mm), and a big-endian one
+  // after an APP0 segment with the tag second in the Exif IFD.
+  {
+    const auto jpeg = [](std::string app1_tiff, const std::string& before) {
+      const std::string app = std::string("Exif\0\0", 6) + app1_tiff;
+      const size_t len = app.size() + 2;
+      return std::string("\xFF\xD8", 2) + before + "\xFF\xE1" + char(len >> 8) + char(len & 0xFF) + app +
+             std::string("\xFF\xDA\0\2", 4);
+    };
+    const std::string le(
+        "II*\0\x08\0\0\0\x01\0"
+        "\x69\x87\x04\0\x01\0\0\0\x1A\0\0\0"
+        "\0\0\0\0\x01\0"
+        "\x05\xA4\x03\0\x01\0\0\0\x1C\0\0\0"
+        "\0\0\0\0",
+        44);
+    put(out / "exif" / "le", jpeg(le, ""));
+    const std::string be(
+        "MM\0*\0\0\0\x08\0\x01"
+        "\x87\x69\0\x04\0\0\0\x01\0\0\0\x1A"
+        "\0\0\0\0\0\x02"
+        "\x82\x9A\0\x05\0\0\0\x01\0\0\0\0"
+        "\xA4\x05\0\x03\0\0\0\x01\0\x32\0\0"
+        "\0\0\0\0",
+        56);
+    put(out / "exif" / "be_app0", jpeg(be, std::string("\xFF\xE0\0\x10JFIF\0\x01\x01\0\0\x01\0\x01\0\0", 18)));
+  }
+  // Blur paths: comments, blank lines, paths of different lengths.
+  put(out / "blur_paths" / "two", "# dx dy per instant\nb.png 0 0 4 2\n\na.png -1 0 1 0 3 3 2.5e-1 -7\n");
   // JSON: a training config and a metrics-like document.
   train::TrainConfig cfg;
   cfg.scene = "scenes/x";
@@ -194,6 +237,7 @@ int main(int argc, char** argv) {
   put(out / "image" / "png16", std::string(1, '\0') + slurp(tmp / "b.png"));
   io::write_image(tmp / "c.jpg", im, 8);
   put(out / "image" / "jpg", std::string(1, '\1') + slurp(tmp / "c.jpg"));
+  put(out / "exif" / "plain_jpeg", slurp(tmp / "c.jpg"));  // no APP1
   // Scene folder: scene.json, exposures, subframes, poses_bounds.npy.
   const std::string subframes = "a.png 0 0 0 0 0 0 0 1\na.png 1 0.1 0 0 0 0 0 1\nb.png 0.5 0 0 1 0 0 0.7071 0.7071\n";
   put(out / "scene" / "full", join({"{\"name\": \"x\", \"exposure_s\": 0.01, \"licence\": \"CC0\"}\n",

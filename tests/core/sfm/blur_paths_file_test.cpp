@@ -53,5 +53,16 @@ TEST(BlurPathsFile, MalformedFilesAreNamedErrors) {
             std::string::npos);
 }
 
+// Found by fuzz_blur_paths: a number past float's range became inf in the path and NaN after the
+// recentring; now a named error (the fuzzer's input, verbatim).
+TEST(BlurPathsFile, HugeDisplacementIsAnErrorNotInfinity) {
+  const std::string huge = "6" + std::string(78, '6') + "0";
+  EXPECT_NE(error_of(write("huge", "# dtant\nb.png 6 " + huge + " 4 2\n\na.png 0 7\n"), {"a.png", "b.png"})
+                .find("_huge.txt:2: '" + huge + "' is beyond +-1e6 px"),
+            std::string::npos);
+  EXPECT_NE(error_of(write("big", "a.png 0 -1000001\n"), {"a.png"}).find("'-1000001' is beyond"), std::string::npos);
+  EXPECT_EQ(read_blur_paths(write("edge", "a.png 1e6 -1e6 0 0\n"), {"a.png"})[0][0].x, 5e5f);
+}
+
 }  // namespace
 }  // namespace prism3d::sfm
