@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets (tests/fuzz, clang, ASan+UBSan) into build-fuzz/, seeds their
 # corpora with the project's own writers and runs each for SECONDS (default 120).
 #   scripts/fuzz.sh [SECONDS] [TARGET...]      e.g. scripts/fuzz.sh 300 fuzz_ply fuzz_npy
-# Env: FUZZ_BUILD (build dir, default build-fuzz), JOBS. Crashes are written to
+# Env: FUZZ_BUILD (build dir, default build-fuzz), JOBS, FUZZ_ARGS (more libFuzzer flags, e.g.
+# -runs=1000000 to stop a target at 10^6 executions before SECONDS). Crashes are written to
 # FUZZ_BUILD/crashes/TARGET/; a summary line per target (executions, crashes) goes to stdout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,7 +35,7 @@ for t in "${TARGETS[@]}"; do
   [ -d /dev/shm ] || PRISM3D_FUZZ_SCRATCH="$B/scratch"
   set +e
   "$B/tests/fuzz/$t" "$corpus" "$seed" -max_total_time="$SECS" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" >"$log" 2>&1
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" ${FUZZ_ARGS:-} >"$log" 2>&1
   rc=$?
   set -e
   rm -rf "$PRISM3D_FUZZ_SCRATCH"
