@@ -22,15 +22,25 @@ if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
 else
   run "$@"
 fi
-# PRISM3D_CI_SANITIZE=1 (set by .ci/run): also build a small subset in build-asan/ with ASan +
-# UBSan (PRISM3D_SANITIZE) and run it: the parsers (test_core_io) and the maths (test_core_math),
-# about 8 minutes on 2 cores. Any sanitizer report fails the run. PRISM3D_SANITIZE_TARGETS
-# overrides the subset (space-separated test binaries).
+# PRISM3D_CI_SANITIZE=1 (set by .ci/run): also build a subset in build-asan/ with ASan + UBSan
+# (PRISM3D_SANITIZE) and run it; any sanitizer report fails the run. Each entry is a test binary
+# and its gtest filter: the parsers (test_core_io) and the maths (test_core_math); the CPU
+# rasterizer against its reference, forward and gradients (test_core_render without the Vulkan
+# tests: the GPU driver is not instrumented); the event code, EDI and the simulator
+# (test_core_events). PRISM3D_SANITIZE_TARGETS overrides the subset (space-separated test
+# binaries, run whole).
 if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
-  targets=(${PRISM3D_SANITIZE_TARGETS:-test_core_io test_core_math})
+  if [ -n "${PRISM3D_SANITIZE_TARGETS:-}" ]; then
+    runs=()
+    for t in $PRISM3D_SANITIZE_TARGETS; do runs+=("$t *"); done
+  else
+    runs=("test_core_io *" "test_core_math *" "test_core_render -*Vulkan*:RasterizerFactory.*" "test_core_events *")
+  fi
+  targets=()
+  for r in "${runs[@]}"; do targets+=("${r%% *}"); done
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM3D_SANITIZE=ON -DPRISM3D_GUI=OFF \
     -DPRISM3D_CUDA=OFF
-  cmake --build build-asan --target "${targets[@]}" -j"${JOBS:-$(nproc)}"
+  cmake --build build-asan --target $(printf '%s\n' "${targets[@]}" | sort -u) -j"${JOBS:-$(nproc)}"
   # LeakSanitizer stops the process's threads with ptrace; where the machine forbids that (some
   # containers) it aborts every run with "LeakSanitizer has encountered a fatal error". Probe once:
   # there, leak checking alone is turned off (and said so); ASan and UBSan still fail the run.
@@ -42,9 +52,9 @@ if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
   fi
   export ASAN_OPTIONS=detect_leaks=$leaks:abort_on_error=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-  for t in "${targets[@]}"; do
-    echo "sanitize: $t"
-    build-asan/tests/"$t" --gtest_brief=1
+  for r in "${runs[@]}"; do
+    echo "sanitize: ${r%% *} --gtest_filter=${r#* }"
+    build-asan/tests/"${r%% *}" --gtest_brief=1 --gtest_filter="${r#* }"
   done
 fi
 # PRISM3D_CI_SANITIZE=1, second part: ThreadSanitizer over the trainer <-> studio hand-off. A
