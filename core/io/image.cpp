@@ -64,6 +64,11 @@ bool is_image_file(const fs::path& path) {
 Image read_image(const fs::path& path) {
   const std::string bytes = read_file_bytes(path);  // names the file when missing
   check_png_chunks(bytes, path);
+  // Only PNG and JPEG reach OpenCV: its format sniffing would hand anything else to another
+  // decoder (a file with "DICM" at byte 128 goes to GDCM, which asserts and aborts on garbage).
+  const bool png = bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+  const bool jpeg = bytes.size() >= 3 && bytes.compare(0, 3, "\xFF\xD8\xFF") == 0;
+  if (!png && !jpeg) throw Error(path.string() + ": cannot decode image (corrupt or unsupported format)");
   cv::Mat m;
   try {
     const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
