@@ -132,6 +132,11 @@ cv::Mat decode(std::string_view bytes, int flags, const fs::path& path) {
 // decoder) with their EXIF Orientation applied, other files as stored. `reduced`: 1, 2, 4 or 8.
 cv::Mat decode_file(std::string_view bytes, const fs::path& path, int reduced) {
   check_png_chunks(bytes, path);
+  // Only PNG and JPEG reach OpenCV: its format sniffing would hand anything else to another
+  // decoder (a file with "DICM" at byte 128 goes to GDCM, which asserts and aborts on garbage).
+  const bool png = bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+  const bool jpeg = bytes.size() >= 3 && bytes.compare(0, 3, "\xFF\xD8\xFF") == 0;
+  if (!png && !jpeg) throw Error(path.string() + ": cannot decode image (corrupt or unsupported format)");
   check_jpeg_end(bytes, path);
   if (!is_jpeg(bytes)) return decode(bytes, cv::IMREAD_UNCHANGED, path);
   int flags = cv::IMREAD_COLOR;
