@@ -1,7 +1,9 @@
 // `prism3d bench init SCENE...`: initialization methods against the ground-truth poses of synth
-// scene folders (gt/sparse): registered images, points, track length, reprojection error,
-// Sim(3)-aligned camera-centre RMSE relative to the GT scene radius, rotation errors, seconds.
-// One JSON line per scene and method, then a readable table.
+// scene folders: registered images, points, track length, reprojection error, Sim(3)-aligned
+// camera-centre RMSE relative to the GT scene radius, rotation errors, pass/fail, seconds. The
+// headline reference is each exposure's mean pose (gt/subframes.txt), the pose a blurry image
+// shows; the mid-exposure pose (gt/sparse) is scored beside it, and is the headline only where a
+// scene has no sub-frames. One JSON line per scene and method, then a readable table.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,9 +38,19 @@ struct Row {
   bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
   bool blur_paths = false;  // builtin: blur-equalised flow
   int feature_tracks = 0;   // builtin: SIFT tracks added
-  // With gt/subframes.txt: the same APE against each exposure's mean pose, and the APE of those
+  // With gt/subframes.txt: the same errors against each exposure's mean pose, and the APE of those
   // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
-  double ape_mean_rel = NAN, ape_floor_rel = NAN;
+  double ape_mean_rel = NAN, rot_mean_mean = NAN, rot_mean_max = NAN, ape_floor_rel = NAN;
+  // The headline: against the exposure means where the scene has them, else the mid-exposure poses.
+  std::string reference;
+  double headline_ape = NAN, headline_rot_max = NAN;
+  bool pass = false;  // every view registered, headline APE and max rotation error within the limits
+};
+
+// What a model must reach to pass (--pass-ape, --pass-rot).
+struct PassLimits {
+  double ape_rel = 0.02;
+  double rot_max_deg = 2.0;
 };
 
 using NamedPoses = std::vector<std::pair<std::string, Eigen::Matrix4d>>;  // camera-to-world
@@ -73,6 +85,18 @@ double relative_ape(const Matched& m, double radius) {
   return eval::compute_ape(m.est, m.ref, eval::AlignMode::kSim3).translation.rmse / radius;
 }
 
+// Relative APE and rotation errors (after the centres' Sim(3)) of `m`; false under 3 pairs.
+bool pose_errors(const Matched& m, double radius, double* ape_rel, double* rot_mean, double* rot_max,
+                 eval::ApeResult* full = nullptr) {
+  if (m.est.size() < 3 || !(radius > 0)) return false;
+  const eval::ApeResult ape = eval::compute_ape(m.est, m.ref, eval::AlignMode::kSim3);
+  *ape_rel = ape.translation.rmse / radius;
+  *rot_mean = ape.rotation_deg.mean;
+  *rot_max = ape.rotation_deg.max;
+  if (full) *full = ape;
+  return true;
+}
+
 GtPoses load_gt_poses(const fs::path& scene, const io::ColmapModel& gt) {
   GtPoses g;
   g.mid = gt_mid_poses(gt);
@@ -87,20 +111,26 @@ GtPoses load_gt_poses(const fs::path& scene, const io::ColmapModel& gt) {
 }
 
 // Pose errors of `model` against the GT poses, matched by image name.
-void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt, bool verbose) {
+// and the headline figures and pass/fail.
+void fill_pose_errors(Row& row, const io::ColmapModel& model, const GtPoses& gt, const PassLimits& limits,
+                      bool verbose) {
   NamedPoses poses;
   for (const auto& [id, img] : model.images) poses.emplace_back(img.name, train::c2w_from_colmap(img.qvec, img.tvec));
-  if (!gt.exposure_mean.empty()) {
-    row.ape_mean_rel = relative_ape(match_by_name(poses, gt.exposure_mean), gt.radius);
+  const bool have_means = !gt.exposure_mean.empty();
+  if (have_means) {
+    pose_errors(match_by_name(poses, gt.exposure_mean), gt.radius, &row.ape_mean_rel, &row.rot_mean_mean,
+                &row.rot_mean_max);
     row.ape_floor_rel = gt.floor_rel;
   }
   const Matched m = match_by_name(poses, gt.mid);
+  eval::ApeResult ape;
+  if (pose_errors(m, gt.radius, &row.ape_rel, &row.rot_mean, &row.rot_max, &ape))
+    row.rot_aligned = ape.rotation_aligned_deg.mean;
+  row.headline_ape = have_means ? row.ape_mean_rel : row.ape_rel;
+  row.headline_rot_max = have_means ? row.rot_mean_max : row.rot_max;
+  row.pass =
+      row.registered == row.total && row.headline_ape <= limits.ape_rel && row.headline_rot_max <= limits.rot_max_deg;
   if (m.est.size() < 3 || !(gt.radius > 0)) return;
-  const eval::ApeResult ape = eval::compute_ape(m.est, m.ref, eval::AlignMode::kSim3);
-  row.ape_rel = ape.translation.rmse / gt.radius;
-  row.rot_mean = ape.rotation_deg.mean;
-  row.rot_max = ape.rotation_deg.max;
-  row.rot_aligned = ape.rotation_aligned_deg.mean;
   for (size_t i = 0; verbose && i < m.est.size(); ++i) {
     const Eigen::Matrix4d T = ape.alignment.apply_pose(m.est[i]);
     const Eigen::Matrix3d rel_est = m.est[i].topLeftCorner<3, 3>().transpose() * m.est[0].topLeftCorner<3, 3>();
@@ -135,21 +165,25 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
+// The headline (reference, pass, its APE and rotation errors) first; the mid-exposure figures keep
+// their names (ape_rmse_rel, rot_err_*), the exposure-mean ones are *_exposure_mean_*.
 void print_json(const Row& r) {
   std::printf(
-      "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"points\":%zu,"
-      "\"mean_track_length\":%s,\"mean_reprojection_error_px\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,"
-      "\"rot_err_max_deg\":%s,\"rot_err_aligned_mean_deg\":%s,\"ape_exposure_mean_rel\":%s,\"ape_floor_rel\":%s,"
-      "\"focal_px\":%s,"
+      "{\"bench\":\"init\",\"scene\":%s,\"method\":%s,\"registered\":%d,\"total\":%d,\"reference\":%s,"
+      "\"pass\":%s,\"ape_exposure_mean_rel\":%s,\"rot_err_exposure_mean_mean_deg\":%s,"
+      "\"rot_err_exposure_mean_max_deg\":%s,\"ape_rmse_rel\":%s,\"rot_err_mean_deg\":%s,\"rot_err_max_deg\":%s,"
+      "\"rot_err_aligned_mean_deg\":%s,\"ape_floor_rel\":%s,\"points\":%zu,\"mean_track_length\":%s,"
+      "\"mean_reprojection_error_px\":%s,\"focal_px\":%s,"
       "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"blur_paths\":%s,\"feature_tracks\":%d,"
       "\"seconds\":%s%s}\n",
-      json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total, r.points,
-      json_number(r.track_length).c_str(), json_number(r.reproj_px).c_str(), json_number(r.ape_rel).c_str(),
+      json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total,
+      json_string(r.reference).c_str(), r.pass ? "true" : "false", json_number(r.ape_mean_rel).c_str(),
+      json_number(r.rot_mean_mean).c_str(), json_number(r.rot_mean_max).c_str(), json_number(r.ape_rel).c_str(),
       json_number(r.rot_mean).c_str(), json_number(r.rot_max).c_str(), json_number(r.rot_aligned).c_str(),
-      json_number(r.ape_mean_rel).c_str(), json_number(r.ape_floor_rel).c_str(), json_number(r.focal).c_str(),
-      r.working_side, json_number(r.presmooth).c_str(), r.fine_refit ? "true" : "false",
-      r.blur_paths ? "true" : "false", r.feature_tracks, json_number(r.seconds, "%.2f").c_str(),
-      r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
+      json_number(r.ape_floor_rel).c_str(), r.points, json_number(r.track_length).c_str(),
+      json_number(r.reproj_px).c_str(), json_number(r.focal).c_str(), r.working_side, json_number(r.presmooth).c_str(),
+      r.fine_refit ? "true" : "false", r.blur_paths ? "true" : "false", r.feature_tracks,
+      json_number(r.seconds, "%.2f").c_str(), r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
 
@@ -171,6 +205,9 @@ int bench_init(Args& a) {
   // import: a model folder relative to each scene (e.g. gt/sparse as a check of the metrics).
   const std::string import_rel = a.get_or("model", "");
   const bool verbose = a.flag("verbose");
+  PassLimits limits;
+  limits.ape_rel = a.get_double("pass-ape", 100 * limits.ape_rel) / 100;
+  limits.rot_max_deg = a.get_double("pass-rot", limits.rot_max_deg);
   // A diagnostic: what blur-equalised flow gives with the true blur (core/sfm/cross_blur.hpp).
   const bool gt_paths = a.flag("gt-blur-paths");
   // ... or with paths from a file SCENE/REL (an estimator's; core/sfm/blur_paths_file.hpp).
@@ -198,6 +235,7 @@ int bench_init(Args& a) {
       row.scene = fs::path(scene).filename().string();
       if (row.scene.empty()) row.scene = fs::path(scene).parent_path().filename().string();
       row.method = method;
+      row.reference = gt.exposure_mean.empty() ? "mid_exposure" : "exposure_mean";
       row.total = static_cast<int>(sfm::scene_image_paths(scene).size());
       sfm::InitOptions o = base;
       o.method = sfm::parse_init_method(method);
@@ -218,7 +256,7 @@ int bench_init(Args& a) {
         row.blur_paths = r.stats.blur_paths;
         row.feature_tracks = r.stats.feature_tracks;
         row.seconds = r.stats.seconds;
-        fill_pose_errors(row, r.model, gt, verbose);
+        fill_pose_errors(row, r.model, gt, limits, verbose);
         if (!out_dir.empty()) {
           const fs::path dir = fs::path(out_dir) / (row.scene + "_" + method);
           io::write_colmap_model_binary(r.model, dir);
@@ -230,17 +268,22 @@ int bench_init(Args& a) {
       rows.push_back(row);
     }
   }
-  // rot_mean / rot_max: after the centres' Sim(3); rot_al: the rotation aligned on its own.
-  // APE/mean%: against the exposure-mean poses; floor%: those against the mid-exposure GT.
-  std::printf("\n%-16s %-8s %6s %7s %6s %7s %9s %9s %9s %8s %10s %7s %8s\n", "scene", "method", "reg", "points",
-              "track", "reproj", "APE/rad%", "rot_mean", "rot_max", "rot_al", "APE/mean%", "floor%", "seconds");
+  // APE% / rot_max: the headline, against the exposure-mean poses (ref "mean") or, without
+  // gt/subframes.txt, the mid-exposure ones (ref "mid"); pass: every view registered and both
+  // within --pass-ape / --pass-rot. mid APE% / rot_mean / rot_max: against the mid-exposure GT;
+  // rot_al: the rotation aligned on its own; floor%: the exposure means against the mid-exposure GT.
+  // Rotation errors are taken after the centres' Sim(3).
+  std::printf("\n%-16s %-8s %7s %4s %4s %8s %8s | %8s %8s %8s %7s %7s | %6s %6s %6s %8s\n", "scene", "method", "reg",
+              "ref", "pass", "APE%", "rot_max", "mid APE%", "rot_mean", "rot_max", "rot_al", "floor%", "points",
+              "track", "reproj", "seconds");
   for (const Row& r : rows)
-    std::printf("%-16s %-8s %3d/%-3d %6zu %6s %7s %9s %9s %9s %8s %10s %7s %8.1f%s\n", r.scene.c_str(),
-                r.method.c_str(), r.registered, r.total, r.points, cell(r.track_length, "%.2f").c_str(),
-                cell(r.reproj_px, "%.3f").c_str(), cell(100 * r.ape_rel, "%.3f").c_str(),
+    std::printf("%-16s %-8s %3d/%-3d %4s %4s %8s %8s | %8s %8s %8s %7s %7s | %6zu %6s %6s %8.1f%s\n", r.scene.c_str(),
+                r.method.c_str(), r.registered, r.total, r.reference == "exposure_mean" ? "mean" : "mid",
+                r.pass ? "yes" : "no", cell(100 * r.headline_ape, "%.3f").c_str(),
+                cell(r.headline_rot_max, "%.3f").c_str(), cell(100 * r.ape_rel, "%.3f").c_str(),
                 cell(r.rot_mean, "%.3f").c_str(), cell(r.rot_max, "%.3f").c_str(), cell(r.rot_aligned, "%.3f").c_str(),
-                cell(100 * r.ape_mean_rel, "%.3f").c_str(), cell(100 * r.ape_floor_rel, "%.3f").c_str(), r.seconds,
-                r.error.empty() ? "" : "  (failed)");
+                cell(100 * r.ape_floor_rel, "%.3f").c_str(), r.points, cell(r.track_length, "%.2f").c_str(),
+                cell(r.reproj_px, "%.3f").c_str(), r.seconds, r.error.empty() ? "" : "  (failed)");
   return 0;
 }
 

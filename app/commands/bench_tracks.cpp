@@ -152,11 +152,11 @@ int bench_tracks(Args& a) {
   sfm::InitOptions o;
   add_init_options(a, o);
   o.quiet = true;
-  const std::string against = a.get_or("gt", "mid");
+  const std::string against = a.get_or("gt", "mean");
   const std::vector<std::string> sources = a.get_list("tracks", "half,full");
   a.finish();
   if (scenes.empty()) throw UsageError("bench tracks: give at least one scene folder");
-  if (against != "mid" && against != "mean") throw UsageError("--gt must be mid or mean");
+  if (against != "mid" && against != "mean") throw UsageError("--gt must be mean or mid");
   for (const auto& src : sources)
     if (src != "half" && src != "full" && src != "sift" && src != "half+sift" && src != "full+sift" &&
         src.rfind("model:", 0) != 0)
