@@ -47,7 +47,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
                                   " -> " + std::to_string(e.cost_end));
   }
   result.stats.blur_paths = !topt.blur_paths.empty();
-  TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed);
+  TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed, graph.sequence_offset);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
   if (!options.quiet) {
@@ -59,6 +59,10 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
       line += buf;
     }
     timer.log(line);
+    if (std::any_of(tracking.pairs.begin(), tracking.pairs.end(), [](const PairReport& p) { return p.wide_step; }))
+      timer.log(
+          "views far apart (pairs of offset 2 far less consistent than neighbours): only neighbouring views and "
+          "confirmed loop closures are paired");
     for (int v : tracking.unrelated_views)
       timer.log("view " + names[v] + " left out: its best pair is under " +
                 std::to_string(topt.min_view_consistency_ratio) + " x the consistency of the median view's");
@@ -118,7 +122,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
     // DIS stops at half resolution by default; the fine refit's flow runs down to full resolution.
     TrackingOptions fine = topt;
     fine.dis_finest_scale = 0;
-    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed);
+    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed, graph.sequence_offset);
     fine_tracks.tracks.insert(fine_tracks.tracks.end(), features.begin(), features.end());
     Candidate refit = fine_refit(model, std::move(fine_tracks.tracks), iopt, options.refit.fine_max_error_ratio);
     timer.stage("fine refit", std::string(refit.kept ? "kept" : "not kept") + ": " +
@@ -166,13 +170,14 @@ BuiltinTracks builtin_tracks(const std::vector<io::Image>& images, const InitOpt
   const TrackingInputs in = tracking_inputs(images, options);
   TrackingOptions t = builtin_tracking_options(options, in.work);
   if (full_resolution_flow) t.dis_finest_scale = 0;
-  return at_working_resolution(track_dense(in.work.grey, in.graph.edges, t, in.graph.guessed).tracks, in.work);
+  return at_working_resolution(
+      track_dense(in.work.grey, in.graph.edges, t, in.graph.guessed, in.graph.sequence_offset).tracks, in.work);
 }
 
 BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const InitOptions& options) {
   const TrackingInputs in = tracking_inputs(images, options);
-  const TrackingResult flow =
-      track_dense(in.work.grey, in.graph.edges, builtin_tracking_options(options, in.work), in.graph.guessed);
+  const TrackingResult flow = track_dense(in.work.grey, in.graph.edges, builtin_tracking_options(options, in.work),
+                                          in.graph.guessed, in.graph.sequence_offset);
   return at_working_resolution(weighted_feature_tracks(in.work.grey, feature_pairs(flow), options.features.weight),
                                in.work);
 }

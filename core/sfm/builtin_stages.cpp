@@ -31,7 +31,11 @@ ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions
     // around a scene comes back to where it started).
     g.edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
     std::set<std::pair<int, int>> in_order;
-    for (auto [a, b] : g.edges) in_order.insert({std::min(a, b), std::max(a, b)});
+    for (auto [a, b] : g.edges) {
+      in_order.insert({std::min(a, b), std::max(a, b)});
+      const int d = std::abs(a - b);
+      g.sequence_offset[{std::min(a, b), std::max(a, b)}] = std::min(d, n - d);
+    }
     const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
     for (auto [a, b] : extra)
       if (!in_order.count({std::min(a, b), std::max(a, b)})) g.guessed.insert({std::min(a, b), std::max(a, b)});

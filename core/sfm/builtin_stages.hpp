@@ -4,6 +4,7 @@
 // candidate model and whether it replaces the model before it.
 #include <functional>
 #include <opencv2/core.hpp>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -21,6 +22,8 @@ namespace prism3d::sfm {
 struct ViewGraph {
   std::vector<std::pair<int, int>> edges;
   std::set<std::pair<int, int>> guessed;  // loop closures by similarity (a < b), to be confirmed
+  // Sequential: the offset d of each pair (k, k + d) (a < b; across the end of a wrapped sequence too).
+  std::map<std::pair<int, int>, int> sequence_offset;
 };
 ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions::ViewGraphOptions& options);
 

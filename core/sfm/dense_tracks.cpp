@@ -88,6 +88,23 @@ std::vector<bool> unrelated_views(const std::vector<PairReport>& pairs, int n, d
 
 }  // namespace
 
+bool wide_sequence_steps(const std::vector<PairReport>& pairs, const std::map<std::pair<int, int>, int>& offset,
+                         double ratio) {
+  std::vector<double> near, next;
+  for (const auto& p : pairs) {
+    const auto it = offset.find({std::min(p.a, p.b), std::max(p.a, p.b)});
+    if (it == offset.end()) continue;
+    if (it->second == 1) near.push_back(p.consistent_fraction);
+    if (it->second == 2) next.push_back(p.consistent_fraction);
+  }
+  if (near.empty() || next.empty() || !(ratio > 0)) return false;
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return median(next) < ratio * median(near);
+}
+
 double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, const cv::Point2f& p,
                               cv::Point2f* moved) {
   const cv::Point2f q = p + sample_flow(forward, p);
@@ -98,7 +115,8 @@ double forward_backward_error(const cv::Mat& forward, const cv::Mat& backward, c
 }
 
 TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
-                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed) {
+                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed,
+                           const std::map<std::pair<int, int>, int>& sequence_offset) {
   TrackingResult result;
   const int n = static_cast<int>(grey.size());
   if (n < 2) return result;
@@ -120,6 +138,13 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
     if (computed.back().consistent_fraction < options.min_consistent_fraction)
       computed.back().forward.release(), computed.back().backward.release();  // not used below
   }
+  const bool wide_steps = wide_sequence_steps(result.pairs, sequence_offset, options.min_wide_step_ratio);
+  if (wide_steps)
+    for (size_t k = 0; k < computed.size(); ++k) {
+      const int a = result.pairs[k].a, b = result.pairs[k].b;
+      const auto it = sequence_offset.find({std::min(a, b), std::max(a, b)});
+      if (it != sequence_offset.end() && it->second >= 2) result.pairs[k].wide_step = true;
+    }
   const std::vector<bool> unrelated = unrelated_views(result.pairs, n, options.min_view_consistency_ratio);
   for (int i = 0; i < n; ++i)
     if (unrelated[i]) result.unrelated_views.push_back(i);
@@ -128,6 +153,7 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
     // A pair whose flow is mostly inconsistent links unrelated views: its few "consistent"
     // pixels are chance agreements that would only seed outlier tracks.
     if (result.pairs[k].consistent_fraction < options.min_consistent_fraction) continue;
+    if (result.pairs[k].wide_step) continue;
     if (unrelated[a] || unrelated[b]) continue;
     flows[{a, b}] = std::move(computed[k].forward);
     flows[{b, a}] = std::move(computed[k].backward);

@@ -4,6 +4,7 @@
 // frames are carried along the edges of a view graph; forward-backward consistency of every hop
 // is the per-observation confidence (the role of VGGSfM's track variance).
 #include <opencv2/core.hpp>
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -29,6 +30,11 @@ struct TrackingOptions {
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median
                                              // view's best pair is left out (unrelated image)
   TriangleCheckOptions triangles;            // loop verification of the remaining pairs
+  // Longer sequence baselines are left out when the offset-2 pairs' median consistent fraction is
+  // under this x the offset-1 pairs' (0: never). 18 degrees per view around an object on a checker
+  // floor: 0.26-0.37 (36 degree pairs flow consistently onto wrong periods, and no triangle can
+  // check them); room and forward paths: 0.56-0.97 (docs/benchmarks.md).
+  double min_wide_step_ratio = 0.45;
   // One per image (px at working resolution), or empty: each pair's flow is computed between
   // the two images each blurred along the other's path (core/sfm/cross_blur.hpp).
   std::vector<BlurPath> blur_paths;
@@ -39,6 +45,7 @@ struct PairReport {
   double consistent_fraction = 0;  // of a's pixels with FB error <= 1 px
   double triangle_score = -1;      // mean agreement of its flow triangles (-1: none)
   bool kept = false;               // used for tracking
+  bool wide_step = false;          // left out: beyond the next view of a sequence whose views are far apart
 };
 
 struct TrackingResult {
@@ -54,8 +61,18 @@ struct TrackingResult {
 // edges (a < b) that are only guesses (loop closures by image similarity): they are kept only
 // when a triangle of flows confirms them, since a scene seen from opposite sides (an orbit
 // around an object on a checker floor before a brick wall) looks alike and flows consistently.
+// sequence_offset: for a sequence, the offset d of its pairs (k, k + d) (a < b); when the pairs of
+// offset 2 keep, in the median, under options.min_wide_step_ratio x the FB-consistent fraction of
+// the neighbouring pairs (offset 1), the views are far apart (a wide orbit) and every pair of
+// offset 2 or more is left out.
 TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
-                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed = {});
+                           const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed = {},
+                           const std::map<std::pair<int, int>, int>& sequence_offset = {});
+
+// True when the median consistent fraction of the pairs of offset 2 (offset: pair (a < b) -> its
+// sequence offset) is under ratio x that of the pairs of offset 1; false when either is missing.
+bool wide_sequence_steps(const std::vector<PairReport>& pairs, const std::map<std::pair<int, int>, int>& offset,
+                         double ratio);
 
 // Forward-backward error of a flow pair at point p (px, OpenCV pixel-index convention); +inf when
 // p + forward(p) leaves the image.

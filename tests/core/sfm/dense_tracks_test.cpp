@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "core/sfm/dense_tracks.hpp"
@@ -73,6 +74,62 @@ TEST(DenseTracks, AGuessedEdgeNeedsATriangleToBeKept) {
   EXPECT_TRUE(verdict(trusted).kept);
   EXPECT_FALSE(verdict(guessed).kept);
   EXPECT_EQ(guessed.flows, trusted.flows - 2);
+}
+
+// Views far apart: the next-but-one pairs keep a small fraction of the neighbours' consistency
+// (an orbit of 18 degrees per view: 0.07-0.11 against 0.19-0.36), on a room or forward path they
+// keep more than half of it.
+TEST(DenseTracks, WideSequenceStepsFromTheMedianConsistencyOfOffsetTwoAgainstOne) {
+  auto reports = [](std::vector<double> near, std::vector<double> next, std::map<std::pair<int, int>, int>* offset) {
+    std::vector<PairReport> pairs;
+    offset->clear();
+    for (size_t k = 0; k < near.size(); ++k) {
+      pairs.push_back({int(k), int(k) + 1, near[k]});
+      (*offset)[{int(k), int(k) + 1}] = 1;
+    }
+    for (size_t k = 0; k < next.size(); ++k) {
+      pairs.push_back({int(k), int(k) + 2, next[k]});
+      (*offset)[{int(k), int(k) + 2}] = 2;
+    }
+    pairs.push_back({0, 9, 0.9});  // a loop closure by similarity: no offset, not counted
+    return pairs;
+  };
+  std::map<std::pair<int, int>, int> offset;
+  auto orbit = reports({0.27, 0.36, 0.19, 0.3}, {0.07, 0.11, 0.3, 0.05}, &offset);
+  EXPECT_TRUE(wide_sequence_steps(orbit, offset, 0.45));  // medians 0.3 and 0.11
+  EXPECT_FALSE(wide_sequence_steps(orbit, offset, 0.3));
+  EXPECT_FALSE(wide_sequence_steps(orbit, offset, 0));  // off
+  auto room = reports({0.71, 0.67, 0.7}, {0.4, 0.03, 0.39}, &offset);
+  EXPECT_FALSE(wide_sequence_steps(room, offset, 0.45));  // 0.39 / 0.70
+  auto only_near = reports({0.3, 0.3}, {}, &offset);
+  EXPECT_FALSE(wide_sequence_steps(only_near, offset, 0.45));
+}
+
+// On a room sweep the offset-2 pairs are as consistent as the neighbours and are used; with a
+// ratio no pair of offset 2 can reach they are left out, and only the neighbours' flows remain.
+TEST(DenseTracks, WideStepsLeaveTheLongerSequencePairsOut) {
+  constexpr int W = 160, H = 120, n = 6;
+  test::SyntheticRoom room;
+  const auto views = test::sweep_views(n);
+  std::vector<cv::Mat> grey;
+  for (const auto& v : views) grey.push_back(test::to_grey(room.render({v}, W, H, 170, 2)));
+  const auto edges = sequential_pairs(n, {1, 2});
+  std::map<std::pair<int, int>, int> offset;
+  for (auto [a, b] : edges) offset[{a, b}] = b - a;
+  TrackingOptions o;
+  o.query_frames = 2;
+  const TrackingResult near_steps = track_dense(grey, edges, o, {}, offset);
+  EXPECT_EQ(near_steps.flows, 2 * (5 + 4));
+  for (const auto& p : near_steps.pairs) EXPECT_FALSE(p.wide_step);
+  o.min_wide_step_ratio = 10;
+  const TrackingResult wide = track_dense(grey, edges, o, {}, offset);
+  EXPECT_EQ(wide.flows, 2 * 5);
+  for (const auto& p : wide.pairs) {
+    EXPECT_EQ(p.wide_step, p.b - p.a == 2);
+    if (p.wide_step) EXPECT_FALSE(p.kept);
+  }
+  ASSERT_FALSE(wide.tracks.empty());
+  for (const auto& t : wide.tracks) EXPECT_GE(t.obs.size(), 2u);
 }
 
 TEST(DenseTracks, ForwardBackwardErrorOfConsistentAndInconsistentFlows) {
