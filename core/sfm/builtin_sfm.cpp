@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
+#include <numbers>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <opencv2/core.hpp>
 
 #include "core/common/error.hpp"
@@ -49,6 +53,8 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   result.stats.blur_paths = !topt.blur_paths.empty();
   TrackingResult tracking = track_dense(work.grey, edges, topt, graph.guessed, graph.sequence_offset);
   result.stats.tracks = static_cast<int>(tracking.tracks.size());
+  result.stats.wide_steps = tracking.wide_steps;
+  result.stats.neighbours_only = tracking.wide_steps && topt.drop_wide_steps;
   result.stats.mean_fb_error_px = tracking.mean_fb_error;
   if (!options.quiet) {
     std::string line = "pair consistency:";
@@ -59,10 +65,9 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
       line += buf;
     }
     timer.log(line);
-    if (std::any_of(tracking.pairs.begin(), tracking.pairs.end(), [](const PairReport& p) { return p.wide_step; }))
-      timer.log(
-          "views far apart (pairs of offset 2 far less consistent than neighbours): only neighbouring views and "
-          "confirmed loop closures are paired");
+    if (tracking.wide_steps)
+      timer.log(std::string("views far apart (pairs of offset 2 far less consistent than neighbours)") +
+                (topt.drop_wide_steps ? ": only neighbouring views and confirmed loop closures are paired" : ""));
     for (int v : tracking.unrelated_views)
       timer.log("view " + names[v] + " left out: its best pair is under " +
                 std::to_string(topt.min_view_consistency_ratio) + " x the consistency of the median view's");
@@ -182,11 +187,12 @@ BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const
                                in.work);
 }
 
-InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
-                              const InitOptions& options) {
-  options.Check();
-  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
-  if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
+namespace {
+
+// The passes of the builtin SfM: the full working resolution, smaller ones while views are
+// missing, and the heavy-blur pass.
+InitResult builtin_passes(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                          const InitOptions& options) {
   cv::setNumThreads(init_threads(options));
   if (!options.quiet) log_line(LogLevel::kDebug, "[init] options: " + describe(options));
   const int n = static_cast<int>(images.size());
@@ -199,11 +205,13 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   summary.presmooth_px = options.flow.presmooth_px;
   std::exception_ptr first_error;
   double seconds = 0;
+  bool wide_steps = false;  // in any pass
   // A pass's model replaces the best so far as replaces_best() says.
   auto attempt = [&](int side, double sigma, bool on_tie, const InitOptions& o) {
     try {
       InitResult r = reconstruct_builtin(images, names, o, side, sigma);
       seconds += r.stats.seconds;
+      wide_steps = wide_steps || r.stats.wide_steps;
       if (replaces_best(r.stats.registered_images, summary, on_tie)) {
         best = std::move(r);
         summary.have_model = true;
@@ -273,7 +281,71 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   if (!summary.have_model) std::rethrow_exception(first_error);
   best.stats.seconds = seconds;
   best.stats.presmooth_px = summary.presmooth_px;
+  best.stats.wide_steps = best.stats.wide_steps || wide_steps;
   return best;
+}
+
+// Largest angle (degrees) between the camera rotations of two models of the same images, over
+// the images both registered, after the rotation between their frames (the chordal mean).
+double max_rotation_disagreement_deg(const io::ColmapModel& a, const io::ColmapModel& b) {
+  std::map<std::string, Eigen::Matrix3d> ra;
+  auto rotation = [](const io::ColmapImage& im) {  // world -> camera
+    return Eigen::Quaterniond(im.qvec[0], im.qvec[1], im.qvec[2], im.qvec[3]).normalized().toRotationMatrix();
+  };
+  for (const auto& [id, im] : a.images) ra[im.name] = rotation(im);
+  std::vector<Eigen::Matrix3d> rel;  // R_a^T R_b: b's world to a's, one per common image
+  for (const auto& [id, im] : b.images)
+    if (const auto it = ra.find(im.name); it != ra.end()) rel.push_back(it->second.transpose() * rotation(im));
+  if (rel.empty()) return 180.0;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const auto& r : rel) sum += r;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d mean = svd.matrixU() * D * svd.matrixV().transpose();
+  double worst = 0;
+  for (const auto& r : rel)
+    worst = std::max(worst, Eigen::AngleAxisd(r * mean.transpose()).angle() * 180.0 / std::numbers::pi);
+  return worst;
+}
+
+// Two models of wide-step views whose rotations disagree by more than this (degrees): the one
+// from all pairs is out of shape (docs/benchmarks.md).
+constexpr double kWideStepDisagreementDeg = 15.0;
+
+}  // namespace
+
+// Around an object in wide steps (an orbit of 18 degrees per view) the longer baselines help
+// where their flow is right and make wrong models where it locks onto the checker floor's
+// periods. So where the views are far apart the reconstruction runs again pairing neighbouring
+// views only; where the two models disagree by more than a few degrees, the one from all pairs
+// is out of shape and the neighbours' is kept.
+InitResult initialize_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                              const InitOptions& options) {
+  options.Check();
+  if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
+  if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
+  InitResult all = builtin_passes(images, names, options);
+  if (!all.stats.wide_steps || options.flow.drop_wide_steps) return all;
+  if (!options.quiet) log_line(LogLevel::kInfo, "[init] views far apart: again pairing only neighbouring views");
+  InitOptions near = options;
+  near.flow.drop_wide_steps = true;
+  InitResult neighbours;
+  try {
+    neighbours = builtin_passes(images, names, near);
+  } catch (const Error& e) {
+    if (!options.quiet) logf(LogLevel::kInfo, "[init] neighbouring views only: %s", e.what());
+    return all;
+  }
+  const double disagreement = max_rotation_disagreement_deg(all.model, neighbours.model);
+  const bool keep =
+      neighbours.stats.registered_images >= all.stats.registered_images && disagreement > kWideStepDisagreementDeg;
+  if (!options.quiet)
+    logf(LogLevel::kInfo, "[init] the two models' rotations disagree by up to %.2f deg: %s kept", disagreement,
+         keep ? "neighbouring views only" : "all pairs");
+  InitResult& kept = keep ? neighbours : all;
+  kept.stats.seconds = all.stats.seconds + neighbours.stats.seconds;
+  return kept;
 }
 
 }  // namespace prism3d::sfm

@@ -82,6 +82,7 @@ TrackingOptions builtin_tracking_options(const InitOptions& options, const Worki
   t.query_frames = flow.query_frames;
   t.grid_spacing = flow.grid_spacing;
   t.fb_threshold = flow.fb_threshold_px;
+  t.drop_wide_steps = flow.drop_wide_steps;
   t.dis_preset = flow.dis_preset;
   return t;
 }

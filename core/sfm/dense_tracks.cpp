@@ -138,8 +138,8 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
     if (computed.back().consistent_fraction < options.min_consistent_fraction)
       computed.back().forward.release(), computed.back().backward.release();  // not used below
   }
-  const bool wide_steps = wide_sequence_steps(result.pairs, sequence_offset, options.min_wide_step_ratio);
-  if (wide_steps)
+  result.wide_steps = wide_sequence_steps(result.pairs, sequence_offset, options.min_wide_step_ratio);
+  if (result.wide_steps && options.drop_wide_steps)
     for (size_t k = 0; k < computed.size(); ++k) {
       const int a = result.pairs[k].a, b = result.pairs[k].b;
       const auto it = sequence_offset.find({std::min(a, b), std::max(a, b)});

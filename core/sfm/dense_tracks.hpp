@@ -30,11 +30,11 @@ struct TrackingOptions {
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median
                                              // view's best pair is left out (unrelated image)
   TriangleCheckOptions triangles;            // loop verification of the remaining pairs
-  // Longer sequence baselines are left out when the offset-2 pairs' median consistent fraction is
-  // under this x the offset-1 pairs' (0: never). 18 degrees per view around an object on a checker
-  // floor: 0.26-0.37 (36 degree pairs flow consistently onto wrong periods, and no triangle can
-  // check them); room and forward paths: 0.56-0.97 (docs/benchmarks.md).
+  // A sequence's views are far apart (wide steps) when its offset-2 pairs' median consistent
+  // fraction is under this x the offset-1 pairs' (0: never). 18 degrees per view around an object
+  // on a checker floor: 0.26-0.37; room and forward paths: 0.56-0.97 (docs/benchmarks.md).
   double min_wide_step_ratio = 0.45;
+  bool drop_wide_steps = false;  // then pair only neighbours (offset 1) and confirmed loop closures
   // One per image (px at working resolution), or empty: each pair's flow is computed between
   // the two images each blurred along the other's path (core/sfm/cross_blur.hpp).
   std::vector<BlurPath> blur_paths;
@@ -45,7 +45,7 @@ struct PairReport {
   double consistent_fraction = 0;  // of a's pixels with FB error <= 1 px
   double triangle_score = -1;      // mean agreement of its flow triangles (-1: none)
   bool kept = false;               // used for tracking
-  bool wide_step = false;          // left out: beyond the next view of a sequence whose views are far apart
+  bool wide_step = false;          // left out (drop_wide_steps): beyond the next view of a wide-step sequence
 };
 
 struct TrackingResult {
@@ -54,6 +54,7 @@ struct TrackingResult {
   std::vector<PairReport> pairs;     // every edge tried, in order
   double mean_fb_error = 0;          // over kept observations
   std::vector<int> unrelated_views;  // views left out: their best pair is far below the others'
+  bool wide_steps = false;           // the sequence's views are far apart (TrackingOptions::min_wide_step_ratio)
 };
 
 // grey: 8-bit single-channel images of one size (working resolution). edges: undirected image
@@ -61,10 +62,9 @@ struct TrackingResult {
 // edges (a < b) that are only guesses (loop closures by image similarity): they are kept only
 // when a triangle of flows confirms them, since a scene seen from opposite sides (an orbit
 // around an object on a checker floor before a brick wall) looks alike and flows consistently.
-// sequence_offset: for a sequence, the offset d of its pairs (k, k + d) (a < b); when the pairs of
-// offset 2 keep, in the median, under options.min_wide_step_ratio x the FB-consistent fraction of
-// the neighbouring pairs (offset 1), the views are far apart (a wide orbit) and every pair of
-// offset 2 or more is left out.
+// sequence_offset: for a sequence, the offset d of its pairs (k, k + d) (a < b), to tell wide steps
+// (TrackingResult::wide_steps) and, with options.drop_wide_steps, leave every pair of offset 2 or
+// more out.
 TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<std::pair<int, int>>& edges,
                            const TrackingOptions& options, const std::set<std::pair<int, int>>& guessed = {},
                            const std::map<std::pair<int, int>, int>& sequence_offset = {});

@@ -55,6 +55,9 @@ struct InitOptions {
     // Estimate them from the blurry images from the first pass on (by default only the heavy pass
     // does: at light blur they cost accuracy, docs/benchmarks.md).
     bool estimate_blur_paths = false;
+    // Pair only neighbours (and confirmed loop closures) when a sequence's views are far apart
+    // (TrackingOptions::drop_wide_steps); the builtin driver sets it for its second reconstruction.
+    bool drop_wide_steps = false;
     void Check() const;
   };
 

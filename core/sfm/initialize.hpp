@@ -31,6 +31,8 @@ struct InitStats {
   double presmooth_px = 0;                // builtin: low-pass sigma of the model kept (working px)
   bool fine_refit = false;                // builtin: the model was refit with full-resolution flow tracks
   bool blur_paths = false;                // builtin: its flow ran between blur-equalised pairs
+  bool wide_steps = false;                // builtin: the sequence's views are far apart (an orbit's wide steps)
+  bool neighbours_only = false;           // builtin: ... and the model kept paired only neighbouring views
   double edi_median_c = 0;                // initialize_from_events: median EDI contrast threshold (0: none)
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
   double seconds = 0;

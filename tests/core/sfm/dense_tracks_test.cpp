@@ -105,8 +105,9 @@ TEST(DenseTracks, WideSequenceStepsFromTheMedianConsistencyOfOffsetTwoAgainstOne
   EXPECT_FALSE(wide_sequence_steps(only_near, offset, 0.45));
 }
 
-// On a room sweep the offset-2 pairs are as consistent as the neighbours and are used; with a
-// ratio no pair of offset 2 can reach they are left out, and only the neighbours' flows remain.
+// On a room sweep the offset-2 pairs are as consistent as the neighbours: no wide steps. With a
+// ratio no pair of offset 2 can reach, the steps are wide, and with drop_wide_steps those pairs
+// are left out and only the neighbours' flows remain.
 TEST(DenseTracks, WideStepsLeaveTheLongerSequencePairsOut) {
   constexpr int W = 160, H = 120, n = 6;
   test::SyntheticRoom room;
@@ -121,8 +122,14 @@ TEST(DenseTracks, WideStepsLeaveTheLongerSequencePairsOut) {
   const TrackingResult near_steps = track_dense(grey, edges, o, {}, offset);
   EXPECT_EQ(near_steps.flows, 2 * (5 + 4));
   for (const auto& p : near_steps.pairs) EXPECT_FALSE(p.wide_step);
+  EXPECT_FALSE(near_steps.wide_steps);
   o.min_wide_step_ratio = 10;
+  const TrackingResult kept = track_dense(grey, edges, o, {}, offset);
+  EXPECT_TRUE(kept.wide_steps);
+  EXPECT_EQ(kept.flows, 2 * (5 + 4));  // told, not dropped
+  o.drop_wide_steps = true;
   const TrackingResult wide = track_dense(grey, edges, o, {}, offset);
+  EXPECT_TRUE(wide.wide_steps);
   EXPECT_EQ(wide.flows, 2 * 5);
   for (const auto& p : wide.pairs) {
     EXPECT_EQ(p.wide_step, p.b - p.a == 2);
