@@ -33,11 +33,13 @@ struct Row {
   size_t points = 0;
   double track_length = 0, reproj_px = 0, ape_rel = NAN, rot_mean = NAN, rot_max = NAN, rot_aligned = NAN;
   double seconds = 0, focal = 0;
-  int working_side = 0;     // builtin: longest side of the working images (px)
-  double presmooth = 0;     // builtin: low-pass sigma of the model kept (working px)
-  bool fine_refit = false;  // builtin: refit with full-resolution flow tracks
-  bool blur_paths = false;  // builtin: blur-equalised flow
-  int feature_tracks = 0;   // builtin: SIFT tracks added
+  int working_side = 0;          // builtin: longest side of the working images (px)
+  double presmooth = 0;          // builtin: low-pass sigma of the model kept (working px)
+  bool fine_refit = false;       // builtin: refit with full-resolution flow tracks
+  bool blur_paths = false;       // builtin: blur-equalised flow
+  int feature_tracks = 0;        // builtin: SIFT tracks added
+  bool wide_steps = false;       // builtin: the views are far apart (an orbit's wide steps)
+  bool neighbours_only = false;  // builtin: ... and the model kept paired only neighbouring views
   // With gt/subframes.txt: the same errors against each exposure's mean pose, and the APE of those
   // mean poses against the mid-exposure GT, the floor of any method giving one pose per image.
   double ape_mean_rel = NAN, rot_mean_mean = NAN, rot_mean_max = NAN, ape_floor_rel = NAN;
@@ -175,7 +177,7 @@ void print_json(const Row& r) {
       "\"rot_err_aligned_mean_deg\":%s,\"ape_floor_rel\":%s,\"points\":%zu,\"mean_track_length\":%s,"
       "\"mean_reprojection_error_px\":%s,\"focal_px\":%s,"
       "\"working_side_px\":%d,\"presmooth_px\":%s,\"fine_refit\":%s,\"blur_paths\":%s,\"feature_tracks\":%d,"
-      "\"seconds\":%s%s}\n",
+      "\"wide_steps\":%s,\"neighbours_only\":%s,\"seconds\":%s%s}\n",
       json_string(r.scene).c_str(), json_string(r.method).c_str(), r.registered, r.total,
       json_string(r.reference).c_str(), r.pass ? "true" : "false", json_number(r.ape_mean_rel).c_str(),
       json_number(r.rot_mean_mean).c_str(), json_number(r.rot_mean_max).c_str(), json_number(r.ape_rel).c_str(),
@@ -183,7 +185,8 @@ void print_json(const Row& r) {
       json_number(r.ape_floor_rel).c_str(), r.points, json_number(r.track_length).c_str(),
       json_number(r.reproj_px).c_str(), json_number(r.focal).c_str(), r.working_side, json_number(r.presmooth).c_str(),
       r.fine_refit ? "true" : "false", r.blur_paths ? "true" : "false", r.feature_tracks,
-      json_number(r.seconds, "%.2f").c_str(), r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
+      r.wide_steps ? "true" : "false", r.neighbours_only ? "true" : "false", json_number(r.seconds, "%.2f").c_str(),
+      r.error.empty() ? "" : (",\"error\":" + json_string(r.error)).c_str());
   std::fflush(stdout);
 }
 
@@ -255,6 +258,8 @@ int bench_init(Args& a) {
         row.fine_refit = r.stats.fine_refit;
         row.blur_paths = r.stats.blur_paths;
         row.feature_tracks = r.stats.feature_tracks;
+        row.wide_steps = r.stats.wide_steps;
+        row.neighbours_only = r.stats.neighbours_only;
         row.seconds = r.stats.seconds;
         fill_pose_errors(row, r.model, gt, limits, verbose);
         if (!out_dir.empty()) {
