@@ -32,7 +32,11 @@ ViewGraph builtin_view_graph(const std::vector<cv::Mat>& grey, const InitOptions
     // around a scene comes back to where it started).
     g.edges = sequential_pairs(n, options.sequence_offsets, options.sequence_wrap);
     std::set<std::pair<int, int>> in_order;
-    for (auto [a, b] : g.edges) in_order.insert({std::min(a, b), std::max(a, b)});
+    for (auto [a, b] : g.edges) {
+      in_order.insert({std::min(a, b), std::max(a, b)});
+      const int d = std::abs(a - b);
+      g.sequence_offset[{std::min(a, b), std::max(a, b)}] = std::min(d, n - d);
+    }
     const auto extra = similarity_pairs(similarity, options.sequence_extra_neighbours, false, options.min_similarity);
     for (auto [a, b] : extra)
       if (!in_order.count({std::min(a, b), std::max(a, b)})) g.guessed.insert({std::min(a, b), std::max(a, b)});
@@ -90,6 +94,7 @@ TrackingOptions builtin_tracking_options(const InitOptions& options, const Worki
   t.query_frames = flow.query_frames;
   t.grid_spacing = flow.grid_spacing;
   t.fb_threshold = flow.fb_threshold_px;
+  t.drop_wide_steps = flow.drop_wide_steps;
   t.dis_preset = flow.dis_preset;
   return t;
 }
