@@ -12,6 +12,8 @@ const std::vector<Command>& commands() {
     std::vector<Command> c;
     c.push_back({"bench", "benchmarks (raster, train, init, tracks); one JSON line per configuration", bench_usage(),
                  bench_command});
+    c.push_back({"blur", "real-texture blur scenes: real photos blurred along curved shake paths", blur_usage(),
+                 blur_command});
     c.push_back(
         {"demo", "synthesise a blurred scene, train PRISM3D on it, report the gain", demo_usage(), demo_command});
     c.push_back({"edi", "event-based deblurring of every image (pseudo-sharp images, EDI)", edi_usage(), edi_command});

@@ -9,6 +9,8 @@ namespace prism3d::app {
 
 int bench_command(Args& a);
 std::string bench_usage();
+int blur_command(Args& a);
+std::string blur_usage();
 int demo_command(Args& a);
 std::string demo_usage();
 int edi_command(Args& a);

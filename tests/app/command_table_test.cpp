@@ -25,7 +25,7 @@ TEST(CommandTable, EveryCommandHasANameSummaryUsageAndEntryOnce) {
     EXPECT_TRUE(names.insert(c.name).second) << "listed twice";
     EXPECT_EQ(app::find_command(c.name), &c);
   }
-  for (const char* name : {"bench", "demo", "edi", "eval", "info", "init", "render", "synth", "train"})
+  for (const char* name : {"bench", "blur", "demo", "edi", "eval", "info", "init", "render", "synth", "train"})
     EXPECT_TRUE(names.count(name)) << name;
   EXPECT_EQ(app::find_command("nope"), nullptr);
 }
