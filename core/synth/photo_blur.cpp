@@ -12,6 +12,7 @@
 #include "core/io/byte_reader.hpp"
 #include "core/io/colour.hpp"
 #include "core/io/file_extension.hpp"
+#include "core/io/image_mat.hpp"
 #include "core/io/scene.hpp"
 
 namespace prism3d::synth {
@@ -108,10 +109,7 @@ PhotoBlurResult blur_photo_folder(const fs::path& photos, const fs::path& out, c
     rgb.convertTo(cv::Mat(img.height, img.width, CV_32FC3, img.data.data()), CV_32F, 1.0 / 255.0);
     const KernelPath path = random_kernel_path(rng, o.length_px, o.bend);
     const io::Image blurred = blur_in_linear_light(img, rasterize_kernel(path));
-    cv::Mat b8;
-    cv::Mat(blurred.height, blurred.width, CV_32FC3, const_cast<float*>(blurred.data.data()))
-        .convertTo(b8, CV_8UC3, 255.0);
-    cv::cvtColor(b8, b8, cv::COLOR_RGB2BGR);
+    const cv::Mat b8 = io::to_bgr_mat(blurred);
     std::vector<unsigned char> enc;
     if (jpeg) {
       cv::imencode(".jpg", b8, enc, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality});
