@@ -106,7 +106,7 @@ RasterTime raster_seconds(train::TrainingSession& s, int image, int reps) {
 }
 
 struct Row {
-  int width = 0, height = 0, n = 0;
+  int width = 0, height = 0, n = 0, backward_views = 0;
   std::size_t gaussians = 0;
   double iteration = 0, raster = 0, snapshot = 0, checkpoint = 0, pairs_per_tile = 0;
   train::StageTimes mean;
@@ -123,6 +123,7 @@ int bench_train(Args& a) {
   base.backend = render::resolve_backend(a.get_choice("backend", render::Backend::kCpu));
   const std::vector<int> downsamples = parse_int_list("downsample", a.get_or("downsample", "2"), 1);
   const std::vector<int> views = parse_int_list("views", a.get_or("views", "15,5,1"), 1);
+  const std::vector<int> backward_views = parse_int_list("backward-views", a.get_or("backward-views", "0"), 0);
   const auto from = a.get("gaussians");  // a trained model: point_cloud.ply or checkpoint.p3d
   const std::vector<int> counts =
       from ? parse_int_list("counts", a.get_or("counts", "5000,50000,200000"), 1, true) : std::vector<int>{};
@@ -140,53 +141,58 @@ int bench_train(Args& a) {
     const std::vector<int> cs = from ? counts : std::vector<int>{0};
     for (int count : cs) {
       const render::Gaussians g = from ? resample(trained, std::size_t(count), 7) : render::Gaussians{};
-      for (int n : views) {
-        train::TrainConfig cfg = base;
-        cfg.downsample = ds;
-        cfg.virtual_views = n;
-        if (from) cfg.cap_max = count;  // relocation only: the count stays what is measured
-        train::TrainingSession s(cfg, dataset);
-        if (from) s.reset_gaussians(g, at);
-        for (int i = 0; i < warmup; ++i) s.run_iteration();
-        Row row;
-        row.n = n;
-        std::vector<double> total;
-        std::vector<double> snap;
-        for (int i = 0; i < iters; ++i) {
-          const train::IterationStats st = s.run_iteration();
-          row.mean += st.times;
-          total.push_back(st.times.total);
+      for (int n : views)
+        for (int kb : backward_views) {
+          if (kb >= n) continue;  // the same as every view
+          train::TrainConfig cfg = base;
+          cfg.downsample = ds;
+          cfg.virtual_views = n;
+          cfg.backward_views = kb;
+          if (from) cfg.cap_max = count;  // relocation only: the count stays what is measured
+          train::TrainingSession s(cfg, dataset);
+          if (from) s.reset_gaussians(g, at);
+          for (int i = 0; i < warmup; ++i) s.run_iteration();
+          Row row;
+          row.n = n;
+          row.backward_views = kb;
+          std::vector<double> total;
+          std::vector<double> snap;
+          for (int i = 0; i < iters; ++i) {
+            const train::IterationStats st = s.run_iteration();
+            row.mean += st.times;
+            total.push_back(st.times.total);
+            const auto t0 = Clock::now();
+            auto sn = s.make_snapshot(train::TrainerState::kRunning, true);  // what the trainer publishes
+            snap.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+          }
           const auto t0 = Clock::now();
-          auto sn = s.make_snapshot(train::TrainerState::kRunning, true);  // what the trainer publishes
-          snap.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+          s.save_checkpoint(tmp);
+          row.checkpoint = std::chrono::duration<double>(Clock::now() - t0).count();
+          std::filesystem::remove(tmp);
+          row.snapshot = median(snap);
+          row.iteration = median(total);
+          const RasterTime rt = raster_seconds(s, 0, std::max(3, iters / 2));
+          row.raster = rt.seconds, row.pairs_per_tile = rt.pairs_per_tile;
+          row.width = s.dataset().camera.width, row.height = s.dataset().camera.height;
+          row.gaussians = s.gaussians().size();
+          const double inv = 1.0 / iters;
+          const train::StageTimes& m = row.mean;
+          rusage ru{};
+          getrusage(RUSAGE_SELF, &ru);
+          std::printf(
+              "{\"bench\":\"train\",\"scene\":\"%s\",\"width\":%d,\"height\":%d,\"gaussians\":%zu,\"virtual_views\":%d,"
+              "\"backward_views\":%d,\"iterations\":%d,\"median_s_per_iteration\":%.5f,\"raster_s\":%.5f,\"ratio\":%."
+              "3f,\"forward_s\":%.5f,"
+              "\"blur_mean_s\":%.5f,\"loss_s\":%.5f,\"regularisers_s\":%.5f,\"event_loss_s\":%.5f,\"backward_s\":%.5f,"
+              "\"trajectory_s\":%.5f,\"checks_s\":%.5f,\"adam_s\":%.5f,\"strategy_s\":%.5f,\"snapshot_s\":%.5f,"
+              "\"checkpoint_s\":%.5f,\"pairs_per_tile\":%.1f,\"peak_rss_mb\":%.1f}\n",
+              scene.c_str(), row.width, row.height, row.gaussians, n, kb, iters, row.iteration, row.raster,
+              row.iteration / std::max(1e-12, row.raster), m.forward * inv, m.blur_mean * inv, m.loss * inv,
+              m.regularisers * inv, m.event_loss * inv, m.backward * inv, m.trajectory * inv, m.checks * inv,
+              m.adam * inv, m.strategy * inv, row.snapshot, row.checkpoint, row.pairs_per_tile, ru.ru_maxrss / 1024.0);
+          std::fflush(stdout);
+          rows.push_back(row);
         }
-        const auto t0 = Clock::now();
-        s.save_checkpoint(tmp);
-        row.checkpoint = std::chrono::duration<double>(Clock::now() - t0).count();
-        std::filesystem::remove(tmp);
-        row.snapshot = median(snap);
-        row.iteration = median(total);
-        const RasterTime rt = raster_seconds(s, 0, std::max(3, iters / 2));
-        row.raster = rt.seconds, row.pairs_per_tile = rt.pairs_per_tile;
-        row.width = s.dataset().camera.width, row.height = s.dataset().camera.height;
-        row.gaussians = s.gaussians().size();
-        const double inv = 1.0 / iters;
-        const train::StageTimes& m = row.mean;
-        rusage ru{};
-        getrusage(RUSAGE_SELF, &ru);
-        std::printf(
-            "{\"bench\":\"train\",\"scene\":\"%s\",\"width\":%d,\"height\":%d,\"gaussians\":%zu,\"virtual_views\":%d,"
-            "\"iterations\":%d,\"median_s_per_iteration\":%.5f,\"raster_s\":%.5f,\"ratio\":%.3f,\"forward_s\":%.5f,"
-            "\"blur_mean_s\":%.5f,\"loss_s\":%.5f,\"regularisers_s\":%.5f,\"event_loss_s\":%.5f,\"backward_s\":%.5f,"
-            "\"trajectory_s\":%.5f,\"checks_s\":%.5f,\"adam_s\":%.5f,\"strategy_s\":%.5f,\"snapshot_s\":%.5f,"
-            "\"checkpoint_s\":%.5f,\"pairs_per_tile\":%.1f,\"peak_rss_mb\":%.1f}\n",
-            scene.c_str(), row.width, row.height, row.gaussians, n, iters, row.iteration, row.raster,
-            row.iteration / std::max(1e-12, row.raster), m.forward * inv, m.blur_mean * inv, m.loss * inv,
-            m.regularisers * inv, m.event_loss * inv, m.backward * inv, m.trajectory * inv, m.checks * inv,
-            m.adam * inv, m.strategy * inv, row.snapshot, row.checkpoint, row.pairs_per_tile, ru.ru_maxrss / 1024.0);
-        std::fflush(stdout);
-        rows.push_back(row);
-      }
     }
   }
   // The table of docs/benchmarks.md: milliseconds per iteration (stage means, iteration median).
@@ -197,13 +203,16 @@ int bench_train(Args& a) {
   for (const Row& r : rows) {
     const double s = 1e3 / iters;
     const auto& m = r.mean;
-    std::fprintf(stderr,
-                 "| %dx%d | %zu | %d | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
-                 "%.2f | %.2f | %.0f |\n",
-                 r.width, r.height, r.gaussians, r.n, r.iteration * 1e3, r.raster * 1e3,
-                 r.iteration / std::max(1e-12, r.raster), m.forward * s, m.backward * s, m.loss * s, m.blur_mean * s,
-                 m.regularisers * s, m.adam * s, m.strategy * s, m.trajectory * s, m.checks * s, r.snapshot * 1e3,
-                 r.checkpoint * 1e3);
+    std::fprintf(
+        stderr,
+        "| %dx%d | %zu | %s | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
+        "%.2f | %.2f | %.0f |\n",
+        r.width, r.height, r.gaussians,
+        (std::to_string(r.n) + (r.backward_views > 0 ? " (" + std::to_string(r.backward_views) + " back)" : ""))
+            .c_str(),
+        r.iteration * 1e3, r.raster * 1e3, r.iteration / std::max(1e-12, r.raster), m.forward * s, m.backward * s,
+        m.loss * s, m.blur_mean * s, m.regularisers * s, m.adam * s, m.strategy * s, m.trajectory * s, m.checks * s,
+        r.snapshot * 1e3, r.checkpoint * 1e3);
   }
   return 0;
 }

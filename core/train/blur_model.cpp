@@ -32,24 +32,33 @@ void average_views(BlurRender& out) {
 BlurBackward backward_blurred(render::Rasterizer& rasterizer, const render::Gaussians& g,
                               std::span<const render::Camera> views, const render::RenderOptions& opt,
                               const BlurRender& fwd, std::span<const float> d_blurred, render::GaussianGrads& grads,
-                              render::ScreenStats* stats, std::span<const std::vector<float>> d_views) {
+                              render::ScreenStats* stats, std::span<const std::vector<float>> d_views,
+                              std::span<const float> weights) {
   if (d_blurred.size() != fwd.blurred.size())
     throw Error("backward_blurred: the image gradient does not match the blurred image's size");
   if (!d_views.empty() && d_views.size() != views.size())
     throw Error("backward_blurred: one extra gradient per virtual view expected");
+  if (!weights.empty() && weights.size() != views.size())
+    throw Error("backward_blurred: one weight per virtual view expected");
   const float inv_n = 1.0f / static_cast<float>(views.size());
   std::vector<float> d_view(d_blurred.size());
-  // Without per-view terms every view gets the same (1/n) dL/dI_blur: fill the buffer once.
-  if (d_views.empty())
+  // Without per-view terms or weights every view gets the same (1/n) dL/dI_blur: fill it once.
+  const bool per_view = !d_views.empty() || !weights.empty();
+  if (!per_view)
     for (size_t i = 0; i < d_view.size(); ++i) d_view[i] = d_blurred[i] * inv_n;
   BlurBackward out;
   out.d_pose.reserve(views.size());
   for (size_t k = 0; k < views.size(); ++k) {
-    if (!d_views.empty()) {
-      if (d_views[k].size() != d_view.size())
-        throw Error("backward_blurred: view gradient " + std::to_string(k) + " has the wrong size");
-      for (size_t i = 0; i < d_view.size(); ++i) d_view[i] = d_blurred[i] * inv_n + d_views[k][i];
+    const float w = weights.empty() ? 1.0f : weights[k];
+    if (w == 0.0f) {
+      out.d_pose.push_back(Eigen::Matrix<double, 6, 1>::Zero());
+      continue;
     }
+    if (!d_views.empty() && d_views[k].size() != d_view.size())
+      throw Error("backward_blurred: view gradient " + std::to_string(k) + " has the wrong size");
+    if (per_view)
+      for (size_t i = 0; i < d_view.size(); ++i)
+        d_view[i] = w * (d_blurred[i] * inv_n + (d_views.empty() ? 0.0f : d_views[k][i]));
     render::RenderGradIn in;
     in.d_color = d_view.data();
     auto r = rasterizer.backward(g, views[k], opt, fwd.views[k], in, grads, stats);

@@ -25,6 +25,10 @@ const OptionTable<TrainConfig>& train_options() {
           .at_least(0, "(0: --downsample as given)"),
       option("virtual-views", "virtual_views", &C::virtual_views, "N", "sharp renders averaged per blurry image")
           .live_set([](C& c, double v, const LiveContext&) { c.virtual_views = std::max(1, static_cast<int>(v)); }),
+      option("backward-views", "backward_views", &C::backward_views, "K",
+             "backpropagate K of the virtual views (one per run of n/K, drawn each iteration, gradient scaled "
+             "by the run length), 0: all")
+          .at_least(0, "(0: every virtual view)"),
       option("traj", "traj", &C::traj, "KIND", "exposure trajectory"),
       option("control-points", "control_points", &C::control_points, "N", "Bezier knots"),
       option("recentre", "recentre", &C::recentre, "", "pin mid-exposure to the initial pose"),

@@ -31,6 +31,7 @@ struct TrainConfig {
   int downsample = 2;
   int max_train_side = 1000;  // the downsampling factor is raised until the longest side fits; 0: no cap
   int virtual_views = 15;
+  int backward_views = 0;  // 0: every virtual view is backpropagated
   math::TrajectoryKind traj = math::TrajectoryKind::kBezier;
   int control_points = 9;
   bool recentre = false;

@@ -230,8 +230,13 @@ IterationStats TrainingSession::run_iteration() {
     event_grads = std::move(el.d_renders);
   }
   clock.lap(tm.event_loss);
-  BlurBackward bb =
-      backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats, event_grads);
+  // A strategy that reads screen statistics (ADC) needs every view's backward; MCMC does not.
+  std::vector<float> view_weights;
+  if (config_.backward_views > 0 && config_.backward_views < config_.virtual_views && stats == nullptr)
+    view_weights = stratified_view_weights(config_.virtual_views, config_.backward_views,
+                                           [this](int m) { return static_cast<int>(rng_.next_u64() % unsigned(m)); });
+  BlurBackward bb = backward_blurred(*rasterizer_, gaussians_, cams, opt, fwd, loss.d_image, grads_, stats, event_grads,
+                                     view_weights);
   clock.lap(tm.backward);
   std::vector<math::Vector6d> deps;
   for (const auto& d : bb.d_pose) deps.push_back(math::world_to_camera_left_to_c2w_right(d));

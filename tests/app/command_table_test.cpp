@@ -107,7 +107,8 @@ TEST(TrainOptions, ConfigJsonKeysAndRoundTrip) {
   std::string keys;
   for (const auto& [k, v] : j.as_object()) keys += k + " ";
   EXPECT_EQ(keys,
-            "scene out iterations downsample max_train_side virtual_views traj control_points recentre densify cap_max "
+            "scene out iterations downsample max_train_side virtual_views backward_views traj control_points recentre "
+            "densify cap_max "
             "min_init_points max_gaussians max_image_mb init events event_loss event_c event_weight init_model "
             "sh_degree seed threads checkpoint_every eval_every publish_every pose_lr straight_warmup "
             "nvs_pose_steps bg backend ");
