@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <fstream>
+#include <vector>
 
 namespace prism3d::io {
 namespace {
@@ -146,6 +148,15 @@ ExifInfo read_exif(const unsigned char* data, std::size_t size) {
     pos += 2 + len;
   }
   return info;
+}
+
+ExifInfo read_exif_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::vector<unsigned char> buf(1 << 16);
+  in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
+  buf.resize(static_cast<std::size_t>(in.gcount()));
+  return read_exif(buf.data(), buf.size());
 }
 
 }  // namespace prism3d::io

@@ -3,6 +3,7 @@
 // focal length (35 mm equivalent, or in mm with the sensor's pixel pitch). Reading never throws:
 // malformed, truncated or missing EXIF gives the fields it could read, the others empty.
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -23,6 +24,10 @@ struct ExifInfo {
 // EXIF of a JPEG file's bytes: the APP1 "Exif" segment before the first start of scan. Bytes that
 // are not a JPEG give a default ExifInfo (found = false). Safe on any input.
 ExifInfo read_exif(const unsigned char* data, std::size_t size);
+
+// The same from a file's leading bytes (EXIF sits in the first 64 KiB). A default ExifInfo for
+// files without EXIF (PNG included) or that cannot be read.
+ExifInfo read_exif_file(const std::filesystem::path& path);
 
 // The size of the focal plane unit in mm (inch 25.4, cm 10, mm 1, um 0.001); nullopt for others.
 std::optional<double> focal_plane_unit_mm(int unit);

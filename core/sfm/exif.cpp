@@ -3,8 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <vector>
 
 namespace prism3d::sfm {
 
@@ -35,12 +33,7 @@ std::optional<FocalPrior> focal_prior(const io::ExifInfo& exif, int width, int h
 }
 
 std::optional<FocalPrior> focal_prior_from_file(const std::filesystem::path& image, int width, int height) {
-  std::ifstream in(image, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::vector<unsigned char> buf(1 << 16);
-  in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
-  buf.resize(static_cast<size_t>(in.gcount()));
-  return focal_prior(io::read_exif(buf.data(), buf.size()), width, height);
+  return focal_prior(io::read_exif_file(image), width, height);
 }
 
 }  // namespace prism3d::sfm

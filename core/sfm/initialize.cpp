@@ -10,6 +10,7 @@
 #include "core/sfm/import_model.hpp"
 #include "core/sfm/init_images.hpp"
 #include "core/sfm/model_conversion.hpp"
+#include "core/sfm/model_orientation.hpp"
 #include "core/sfm/stage_timer.hpp"
 
 namespace prism3d::sfm {
@@ -21,6 +22,14 @@ std::vector<fs::path> scene_image_paths(const fs::path& scene) {
   if (paths.empty()) throw Error(scene.string() + ": no PNG/JPEG images in images/ or in the folder itself");
   return paths;
 }
+
+namespace {
+void log_rotated(const OrientationReport& r, const InitOptions& options) {
+  if (r.images_rotated > 0 && !options.quiet)
+    logf(LogLevel::kInfo, "[init] %d image(s) rotated to their EXIF Orientation (%d camera(s) added)", r.images_rotated,
+         r.cameras_added);
+}
+}  // namespace
 
 InitResult initialize(const fs::path& scene, const InitOptions& options) {
   options.Check();
@@ -70,6 +79,7 @@ InitResult initialize(const fs::path& scene, const InitOptions& options) {
       StageTimer timer(result.stats.timings, options.quiet);
       c.log = [&](const std::string& line) { timer.log(line); };
       result.model = run_colmap(paths.front().parent_path(), c);
+      log_rotated(orient_model_to_exif(result.model, paths.front().parent_path(), ModelFrame::kStored), options);
       result.stats.method = "colmap";
       result.stats.total_images = static_cast<int>(paths.size());
       fill_model_stats(result);
@@ -84,6 +94,7 @@ InitResult initialize(const fs::path& scene, const InitOptions& options) {
         throw Error("import: no COLMAP model in " + (dir.empty() ? (scene / "sparse").string() : dir.string()) +
                     " (give one with --model DIR)");
       result.model = io::read_colmap_model(dir);
+      log_rotated(orient_model_to_exif(result.model, paths.front().parent_path(), ModelFrame::kDetected), options);
       const ImportReport rep = fit_model_to_images(result.model, paths.front().parent_path());
       result.stats.method = "import";
       result.stats.total_images = static_cast<int>(paths.size());
