@@ -54,8 +54,8 @@ double normalised_cross_correlation(const std::vector<float>& a, const std::vect
 // Pixels with fewer than min_events events get 0.
 std::vector<float> far_event_weights(const PixelEvents& events, double t_ref, double near_s, int min_events = 1);
 
-enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient, kSparsity, kEndsFlatness };
-PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kFarGradient, "far"},
+enum class ContrastEnergyKind { kEventCorrelation, kEdgeAgreement, kFarGradient, kSparsity, kEndsFlatness, kWarp };
+PRISM3D_ENUM_NAMES(ContrastEnergyKind, {ContrastEnergyKind::kWarp, "warp"}, {ContrastEnergyKind::kFarGradient, "far"},
                    {ContrastEnergyKind::kEventCorrelation, "ncc"}, {ContrastEnergyKind::kEdgeAgreement, "edges"},
                    {ContrastEnergyKind::kSparsity, "sparsity"}, {ContrastEnergyKind::kEndsFlatness, "ends"})
 

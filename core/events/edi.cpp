@@ -8,9 +8,11 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <cstdlib>
 
 #include "core/common/error.hpp"
 #include "core/events/contrast_search.hpp"
+#include "core/events/warp_consistency.hpp"
 #include "core/io/scene.hpp"
 
 namespace prism3d::events {
@@ -195,13 +197,31 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     };
   };
   const bool ends = options.energy == ContrastEnergyKind::kEndsFlatness;
-  const ContrastEnergy energy = make_energy(ends ? ContrastEnergyKind::kFarGradient : options.energy);
-  const std::function<double(double)> phi = ends ? ends_phi() : std::function<double(double)>(phi_of(energy));
+  const bool warp = options.energy == ContrastEnergyKind::kWarp;
+  const ContrastEnergy energy = make_energy(ends || warp ? ContrastEnergyKind::kFarGradient : options.energy);
+  auto warp_phi = [&]() -> std::function<double(double)> {
+    auto wc = std::make_shared<WarpConsistency>(pe, t_ref, mask);
+    return [&, wc](double c) {
+      const std::vector<double> d = denominators(c);
+      std::vector<float> latent(grey.size());
+      for (std::size_t i = 0; i < grey.size(); ++i)
+        latent[i] = mask[i] ? static_cast<float>(edi_latent(grey[i], d[i], options.log_eps)) : grey[i];
+      return wc->evaluate(latent, c);
+    };
+  };
+  const std::function<double(double)> phi =
+      ends ? ends_phi() : warp ? warp_phi() : std::function<double(double)>(phi_of(energy));
   if (options.c) {
     result.c = *options.c;
     result.energy = phi(result.c);
   } else {
     auto search = [&](const std::function<double(double)>& f) {
+      if (getenv("EV_LOGC")) {
+        SearchResult r = golden_section_minimise([&](double lc) { return f(std::exp(lc)); }, std::log(options.c_min),
+                                                 std::log(options.c_max), options.search_evaluations);
+        r.x = std::exp(r.x);
+        return r;
+      }
       return golden_section_minimise(f, options.c_min, options.c_max, options.search_evaluations);
     };
     SearchResult s = search(phi);
@@ -210,7 +230,7 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     // motion almost none do and it keeps falling to the bottom of the range. A minimum at the
     // range end is no estimate: search the event-correlation energy instead
     // (docs/benchmarks.md#measurements-behind-the-codes-choices).
-    if (options.energy == ContrastEnergyKind::kFarGradient &&
+    if (!getenv("EV_NOFB") && options.energy == ContrastEnergyKind::kFarGradient &&
         s.x <= options.c_min + 0.02 * (options.c_max - options.c_min)) {
       const ContrastEnergy ncc = make_energy(ContrastEnergyKind::kEventCorrelation);
       s = search(phi_of(ncc));
