@@ -280,7 +280,7 @@ std::string bench_usage() {
          "usage: prism3d bench edi --out DIR [--c 0.1,0.2,0.3,0.5] [--presets room,forward,object]\n"
          "                         [--levels 7,9,11] [--noise off,on] [--views 10] [--size 120x90]\n"
          "                         [--seed 1] [--energy KIND] [--sweep C,C,...] [--markdown]\n"
-         "                         [--c-min 0.1] [--c-max 0.5] [--near 0.1667] [--smooth 0]\n"
+         "                         [--c-min 0.05] [--c-max 1] [--near 0.1667] [--smooth 0]\n"
          "                         [--log-eps 0] [--log-energy] [--far-min-events 1] [--zero-phase]\n"
          "                         [--curves]\n"
          "  The contrast-threshold estimate against known sensors: per true c, preset and noise\n"

@@ -20,17 +20,19 @@ namespace fs = std::filesystem;
 
 const char* kUsage =
     "usage: prism3d edi SCENE --out DIR [--bins 13] [--c auto|scene|VALUE] [--exact|--binned] [--display]\n"
-    "                         [--c-range 0.1,0.5] [--energy far|ncc|edges] [--quiet]\n"
+    "                         [--c-range 0.05,1] [--energy warp|far|ncc|edges|sparsity|ends] [--quiet]\n"
     "  Deblurs every image of SCENE with its events (events/events.h5|txt + events/exposures.txt)\n"
     "  by the event-based double integral at mid-exposure, and writes DIR/NAME (the names of\n"
     "  images/) plus DIR/edi.json (per image: c, energy, events; PSNR/SSIM when gt/sharp exists).\n"
     "  --exact       integrate each pixel's raw events exactly (default)\n"
     "  --binned      E2NeRF-style: E at the --bins+1 bin boundaries\n"
     "  --c           contrast threshold; 'auto' (default) estimates it per image by a golden-section\n"
-    "                search of the --energy over --c-range; 'scene' estimates per image\n"
+    "                search (in log c) of the --energy over --c-range; 'scene' estimates per image\n"
     "                and then uses the median for every image\n"
-    "  --energy      far (default): mean |grad L| on pixels whose events are all far from mid-exposure\n"
-    "                (flat there when c is right); ncc: correlation with the event density; edges: §10.3\n"
+    "  --energy      warp (default): the latents at the exposure's ends, l + c E, must be shifts of the\n"
+    "                mid-exposure latent l (per tile); far: mean |grad L| on pixels whose events are all\n"
+    "                far from mid-exposure; ncc: correlation with the event density; edges: §10.3;\n"
+    "                sparsity, ends: see docs/method.md#contrast-threshold\n"
     "  --display     apply EDI to the sRGB-encoded values (default: decode to linear light first)\n";
 
 double parse_c(const std::string& v, const std::string& option) {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <cstdlib>
 
 #include "core/common/error.hpp"
 
@@ -175,17 +174,6 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
       }
     r.tv = l1;
     r.energy = l2 > 0 ? l1 / std::sqrt(l2) : 0;
-    if (getenv("EV_CONC")) {
-      const double p = atof(getenv("EV_CONC"));
-      const double s = getenv("EV_S") ? atof(getenv("EV_S")) : 0.0;
-      double acc = 0, n = 0;
-      for (std::size_t i = 0; i < mag.size(); ++i)
-        if (region_[i]) {
-          acc += s > 0 ? std::log1p(mag[i] / s) : std::pow(mag[i] + 1e-6, p);
-          n += 1;
-        }
-      r.energy = n > 0 ? acc / n : 0;
-    }
     return r;
   }
   if (kind_ == ContrastEnergyKind::kFarGradient) {
@@ -196,11 +184,8 @@ ContrastEnergyTerms ContrastEnergy::evaluate(const std::vector<float>& latent_gr
       if (mask_[i]) {
         tv += mag[i];
         ++count;
-        static const double wpow = getenv("EV_WPOW") ? atof(getenv("EV_WPOW")) : 1.0;
-        static const double q = getenv("EV_Q") ? atof(getenv("EV_Q")) : 1.0;
-        const double wi = std::pow(event_img_[i], wpow);
-        far += wi * std::pow(mag[i], q);
-        weight += wi;
+        far += event_img_[i] * mag[i];
+        weight += event_img_[i];
       }
     r.tv = count > 0 ? tv / count : 0;
     r.energy = weight > 0 ? far / weight : 0;

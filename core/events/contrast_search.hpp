@@ -1,13 +1,15 @@
 #pragma once
 // Contrast-threshold estimation for EDI (docs/method.md#contrast-threshold): energies of the latent
-// image L_c that are low when its edges agree with the events around the reference time, and a
-// golden-section search of the minimum over an interval of c.
-//   kFarGradient (the default of EdiOptions::energy): phi = sum_x w(x) |grad L_c(x)| / sum_x w(x)
+// image L_c that are low at the true threshold, and a golden-section search of the minimum over an
+// interval of c. The default, kWarp (core/events/warp_consistency.hpp), asks that the latents at
+// the exposure's ends be shifts of the latent at t_ref; the others judge the latent at t_ref alone:
+//   kFarGradient: phi = sum_x w(x) |grad L_c(x)| / sum_x w(x)
 //     over the pixels that have no event within near_s of t_ref, w(x) = their event count. At t_ref
 //     such a pixel lies between edges (every edge crossed it at another time), so the true latent
 //     is flat there: residual blur (c too small: ramps of the jump's sign) and overshoot (c too
-//     large: ramps of the other sign) both raise phi, and it has its minimum at the true threshold.
-//   kEventCorrelation (the fallback: deblur_image searches it when the kFarGradient minimum lies at
+//     large: ramps of the other sign) both raise phi. On textured scenes the per-pixel quantisation
+//     of the events adds gradients that grow with c, and its minimum falls below the truth.
+//   kEventCorrelation (kFarGradient's fallback: deblur_image searches it when that minimum lies at
 //     the bottom of the range): phi = -NCC(|grad L_c|, M+), M+ the unsigned event density with a
 //     short decay (a fraction of the exposure). Events near t_ref fire exactly where the edges are
 //     at t_ref, so the correlation peaks when L_c is neither under- nor over-compensated; it is
@@ -18,7 +20,7 @@
 //     pixels with events and their neighbours.
 //   kEndsFlatness: the kFarGradient energy of the latent images at the exposure's start and end
 //     (there every swept pixel lies on one side of its edge, the mid-exposure crossings included).
-//   Why kFarGradient is the default, and how far each is from the truth on synthesised sensors:
+//   Why kWarp is the default, and how far each is from the truth on synthesised sensors:
 //   docs/benchmarks.md#contrast-threshold-estimate.
 #include <cstdint>
 #include <functional>

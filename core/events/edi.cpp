@@ -8,7 +8,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <cstdlib>
 
 #include "core/common/error.hpp"
 #include "core/events/contrast_search.hpp"
@@ -198,7 +197,6 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
   };
   const bool ends = options.energy == ContrastEnergyKind::kEndsFlatness;
   const bool warp = options.energy == ContrastEnergyKind::kWarp;
-  const ContrastEnergy energy = make_energy(ends || warp ? ContrastEnergyKind::kFarGradient : options.energy);
   auto warp_phi = [&]() -> std::function<double(double)> {
     auto wc = std::make_shared<WarpConsistency>(pe, t_ref, mask);
     return [&, wc](double c) {
@@ -209,20 +207,20 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
       return wc->evaluate(latent, c);
     };
   };
+  std::unique_ptr<ContrastEnergy> energy;
+  if (!ends && !warp) energy = std::make_unique<ContrastEnergy>(make_energy(options.energy));
   const std::function<double(double)> phi =
-      ends ? ends_phi() : warp ? warp_phi() : std::function<double(double)>(phi_of(energy));
+      ends ? ends_phi() : warp ? warp_phi() : std::function<double(double)>(phi_of(*energy));
   if (options.c) {
     result.c = *options.c;
     result.energy = phi(result.c);
   } else {
     auto search = [&](const std::function<double(double)>& f) {
-      if (getenv("EV_LOGC")) {
-        SearchResult r = golden_section_minimise([&](double lc) { return f(std::exp(lc)); }, std::log(options.c_min),
-                                                 std::log(options.c_max), options.search_evaluations);
-        r.x = std::exp(r.x);
-        return r;
-      }
-      return golden_section_minimise(f, options.c_min, options.c_max, options.search_evaluations);
+      // In log c: the threshold is a scale, and real sensors span an order of magnitude.
+      SearchResult r = golden_section_minimise([&](double lc) { return f(std::exp(lc)); }, std::log(options.c_min),
+                                               std::log(options.c_max), options.search_evaluations);
+      r.x = std::exp(r.x);
+      return r;
     };
     SearchResult s = search(phi);
     result.energy_kind = options.energy;
@@ -230,8 +228,8 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
     // motion almost none do and it keeps falling to the bottom of the range. A minimum at the
     // range end is no estimate: search the event-correlation energy instead
     // (docs/benchmarks.md#measurements-behind-the-codes-choices).
-    if (!getenv("EV_NOFB") && options.energy == ContrastEnergyKind::kFarGradient &&
-        s.x <= options.c_min + 0.02 * (options.c_max - options.c_min)) {
+    if (options.energy == ContrastEnergyKind::kFarGradient &&
+        s.x <= options.c_min * std::pow(options.c_max / options.c_min, 0.02)) {
       const ContrastEnergy ncc = make_energy(ContrastEnergyKind::kEventCorrelation);
       s = search(phi_of(ncc));
       result.energy_kind = ContrastEnergyKind::kEventCorrelation;

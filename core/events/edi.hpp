@@ -36,13 +36,13 @@ struct EdiOptions {
   EdiMethod method = EdiMethod::kExact;
   int bins = 13;            // kBinned only
   std::optional<double> c;  // fixed contrast threshold; empty: estimated per image (see contrast_search.hpp)
-  double c_min = 0.1;       // search interval of the estimate
-  double c_max = 0.5;
+  double c_min = 0.05;      // search interval of the estimate (searched in log c; real sensors
+  double c_max = 1.0;       // are set anywhere from about 0.1 to 0.5)
   // Scenes only, with c empty: estimate per image, then deblur every image with the median of the
   // estimates (one sensor has one threshold; the per-image estimates scatter with the content).
   bool share_c = false;
   int search_evaluations = 15;                                   // golden-section evaluations of the energy
-  ContrastEnergyKind energy = ContrastEnergyKind::kFarGradient;  // see contrast_search.hpp
+  ContrastEnergyKind energy = ContrastEnergyKind::kWarp;  // see contrast_search.hpp, warp_consistency.hpp
   double tv_weight = 0.15;              // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
@@ -98,7 +98,7 @@ struct EdiImageResult {
   double energy = 0;  // the search's energy at c (computed also for a fixed c)
   // The energy the estimate came from: options.energy, or kEventCorrelation when the far-gradient
   // search ended at the bottom of the range.
-  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kWarp;
   std::size_t events = 0;  // events inside the exposure
 };
 // One blurry image (encoded as options.srgb says) with the scene's event stream and its exposure.
@@ -112,7 +112,7 @@ struct EdiImage {
   io::Image image;   // pseudo-sharp, same encoding as images/
   double c = 0;
   double energy = 0;
-  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kWarp;
   std::size_t events = 0;
   double exposure_s = 0;
 };
