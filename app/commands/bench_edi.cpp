@@ -106,6 +106,8 @@ int bench_edi(Args& a) {
   edi.energy = a.get_choice("energy", edi.energy);
   edi.log_eps = a.get_double("log-eps", edi.log_eps);
   edi.smooth_px = a.get_double("smooth", edi.smooth_px);
+  edi.warp.smooth_px = a.get_double("warp-smooth", edi.warp.smooth_px);
+  edi.warp.tile = a.get_int("warp-tile", edi.warp.tile);
   edi.c_min = a.get_double("c-min", edi.c_min);
   edi.near_fraction = a.get_double("near", edi.near_fraction);
   edi.c_max = a.get_double("c-max", edi.c_max);
@@ -131,7 +133,8 @@ int bench_edi(Args& a) {
     for (const std::string& noise : noises)
       for (double c : cs) {
         char tag[64];
-        std::snprintf(tag, sizeof tag, "c%.3g_%s_s%d%s", c, noise.c_str(), seed, zero_phase ? "_z" : "");
+        std::snprintf(tag, sizeof tag, "c%.3g_%s_s%d_%dx%d_v%d%s", c, noise.c_str(), seed, w, h, views,
+                      zero_phase ? "_z" : "");
         const fs::path dir = fs::path(*out) / tag;
         bool have = true;
         for (int l : levels) have = have && fs::exists(dir / (preset + "_L" + std::to_string(l)) / "scene.json");

@@ -198,7 +198,7 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
   const bool ends = options.energy == ContrastEnergyKind::kEndsFlatness;
   const bool warp = options.energy == ContrastEnergyKind::kWarp;
   auto warp_phi = [&]() -> std::function<double(double)> {
-    auto wc = std::make_shared<WarpConsistency>(pe, t_ref, mask);
+    auto wc = std::make_shared<WarpConsistency>(pe, t_ref, mask, options.warp);
     return [&, wc](double c) {
       const std::vector<double> d = denominators(c);
       std::vector<float> latent(grey.size());

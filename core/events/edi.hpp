@@ -20,6 +20,7 @@
 #include "core/events/binning.hpp"
 #include "core/common/enum_names.hpp"
 #include "core/events/contrast_search.hpp"
+#include "core/events/warp_consistency.hpp"
 #include "core/io/events.hpp"
 #include "core/io/colour.hpp"
 #include "core/io/image.hpp"
@@ -50,6 +51,7 @@ struct EdiOptions {
   int far_min_events = 1;               // kFarGradient: pixels with fewer events are left out
   bool log_energy = false;              // the energy sees log(1e-3 + L) instead of L
   double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
+  WarpConsistencyOptions warp;          // kWarp: tiles, shift range, smoothing
   // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
   // exp(c E): L = (B + eps) / D - eps. 0: the plain L = B / D.
   double log_eps = 0;

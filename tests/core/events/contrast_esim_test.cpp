@@ -125,7 +125,9 @@ TEST(ContrastSearch, FarMinimumAtTheRangeBottomFallsBackToCorrelation) {
   const EsimScene s = make_esim_scene(0.2, 28, 25, 5);
   EdiOptions opt;
   opt.srgb = false;
+  opt.energy = ContrastEnergyKind::kFarGradient;
   opt.c_min = 0.05;
+  opt.c_max = 0.5;
   const auto interior = deblur_image(s.blurry, s.events, s.exposure, opt);
   EXPECT_EQ(interior.energy_kind, ContrastEnergyKind::kFarGradient);
   EXPECT_GT(interior.c, opt.c_min + 0.02);

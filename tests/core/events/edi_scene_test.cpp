@@ -96,8 +96,8 @@ TEST(EdiScene, SharedThresholdIsTheMedianOfTheEstimates) {
   // b.png is a sharp frame (no estimate): the median of one estimate is a's own.
   EXPECT_DOUBLE_EQ(shared.images[0].c, per_image.images[0].c);
   EXPECT_DOUBLE_EQ(shared.images[1].c, per_image.images[0].c);
-  EXPECT_GE(per_image.images[0].c, 0.1);
-  EXPECT_LE(per_image.images[0].c, 0.5);
+  EXPECT_GE(per_image.images[0].c, opt.c_min);
+  EXPECT_LE(per_image.images[0].c, opt.c_max);
 }
 
 TEST(EdiScene, InconsistentExposuresAreClearErrors) {
