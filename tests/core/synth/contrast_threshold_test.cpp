@@ -31,14 +31,12 @@ bool have_display() {
 synth::SynthOptions scene_options(const fs::path& out, double c) {
   synth::SynthOptions o;
   o.out = out;
-  o.preset = "room";
+  o.preset = "forward";
   o.views = 3;
   o.test_views = 0;
   o.levels = {9};
   o.width = 96;
   o.height = 72;
-  o.supersample = 1;
-  o.texture_size = 256;
   o.points = 100;
   o.events = true;
   o.seed = 7;
@@ -67,7 +65,7 @@ TEST(ContrastThresholdOnRenderedScenes, FollowsTheSensorFromLowToHighThresholds)
   for (const double c_true : {0.15, 0.45}) {
     const fs::path dir = root / ("c" + std::to_string(c_true));
     synth::generate(scene_options(dir, c_true));
-    const fs::path scene = dir / "room_L9";
+    const fs::path scene = dir / "forward_L9";
     events::EdiOptions opt;  // the defaults: --c auto
     std::vector<double> cs;
     for (const auto& img : events::deblur_scene_with_events(scene, opt).images) cs.push_back(img.c);
