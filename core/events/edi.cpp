@@ -209,8 +209,9 @@ EdiImageResult deblur_image(const io::Image& blurry, const io::EventStream& even
   };
   std::unique_ptr<ContrastEnergy> energy;
   if (!ends && !warp) energy = std::make_unique<ContrastEnergy>(make_energy(options.energy));
-  const std::function<double(double)> phi =
-      ends ? ends_phi() : warp ? warp_phi() : std::function<double(double)>(phi_of(*energy));
+  const std::function<double(double)> phi = ends   ? ends_phi()
+                                            : warp ? warp_phi()
+                                                   : std::function<double(double)>(phi_of(*energy));
   if (options.c) {
     result.c = *options.c;
     result.energy = phi(result.c);

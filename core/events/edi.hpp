@@ -42,7 +42,7 @@ struct EdiOptions {
   // Scenes only, with c empty: estimate per image, then deblur every image with the median of the
   // estimates (one sensor has one threshold; the per-image estimates scatter with the content).
   bool share_c = false;
-  int search_evaluations = 15;                                   // golden-section evaluations of the energy
+  int search_evaluations = 15;                            // golden-section evaluations of the energy
   ContrastEnergyKind energy = ContrastEnergyKind::kWarp;  // see contrast_search.hpp, warp_consistency.hpp
   double tv_weight = 0.15;              // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M

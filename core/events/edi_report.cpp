@@ -98,4 +98,26 @@ EdiReport write_edi_report(const fs::path& scene, const fs::path& out_dir, const
   return r;
 }
 
+EdiThresholds read_edi_thresholds(const fs::path& json_path) {
+  const io::Json j = io::read_json_file(json_path);
+  EdiThresholds t;
+  if (const io::Json* images = j.find("images"))
+    for (const io::Json& e : images->as_array()) {
+      const io::Json *c = e.find("c"), *name = e.find("name");
+      if (c && name && c->is_number() && std::isfinite(c->as_number()))
+        t.per_image.emplace_back(name->as_string(), c->as_number());
+    }
+  if (const io::Json* mean = j.find("mean")) {
+    auto get = [&](const char* key, double& v) {
+      if (const io::Json* x = mean->find(key); x && x->is_number()) v = x->as_number();
+    };
+    get("median_c", t.median_c);
+    get("c_q25", t.q25_c);
+    get("c_q75", t.q75_c);
+    get("c_min", t.min_c);
+    get("c_max", t.max_c);
+  }
+  return t;
+}
+
 }  // namespace prism3d::events

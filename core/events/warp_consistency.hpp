@@ -6,8 +6,8 @@
 // change C E_k that no shift explains:
 //   phi(c) = sum_tiles min_u sum_x (l_c(x) + c E_k(x) - l_c(x + u))^2 / sum_tiles sum_x (c E_k(x))^2,
 // summed over both ends (the shift search: every shift on a quarter of the tile's pixels, the full
-// tile around the best, then a parabolic sub-pixel step). Per-pixel quantization errors of the events scale with c in the numerator
-// and the denominator alike, so unlike sharpness energies it is not pulled towards small c by them.
+// tile around the best, then a parabolic sub-pixel step). Per-pixel quantization errors of the events scale with c in
+// the numerator and the denominator alike, so unlike sharpness energies it is not pulled towards small c by them.
 #include <cstdint>
 #include <vector>
 
@@ -16,8 +16,8 @@
 namespace prism3d::events {
 
 struct WarpConsistencyOptions {
-  int tile = 16;          // tile side (px); each tile has its own shift
-  int max_shift = 16;     // shifts searched in [-r, r]^2, r = min(max_shift, shift_fraction * max(w, h))
+  int tile = 16;       // tile side (px); each tile has its own shift
+  int max_shift = 16;  // shifts searched in [-r, r]^2, r = min(max_shift, shift_fraction * max(w, h))
   double shift_fraction = 0.1;
   double smooth_px = 2.0;    // Gaussian sigma (px) of the log latents before they are compared
   double log_offset = 1e-3;  // l = log(log_offset + L)

@@ -180,6 +180,7 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
       // The model beside the EDI images it came from, as `init --events` leaves them.
       io::write_colmap_model_binary(r.model, so.events.edi_dir / "sparse");
       ds.edi_median_c = r.stats.edi_median_c;
+      ds.edi_thresholds = events::read_edi_thresholds(so.events.edi_dir / "edi.json");
       if (!so.quiet)
         logf(LogLevel::kInfo, "train: initialized from EDI images (%s): %d/%d registered", r.stats.method.c_str(),
              r.stats.registered_images, r.stats.total_images);
@@ -310,9 +311,11 @@ TrainDataset load_dataset(const fs::path& scene, InitSource init, int downsample
     }
   }
   if (source.edi_threshold) {
-    if (!source.events)
+    if (!source.events) {
       ds.edi_median_c =
           events::write_edi_scene(scene, source.sfm.events.edi_dir, source.sfm.events.edi, source.sfm.quiet).median_c;
+      ds.edi_thresholds = events::read_edi_thresholds(source.sfm.events.edi_dir / "edi.json");
+    }
     if (!source.sfm.quiet && ds.edi_median_c > 0)
       logf(LogLevel::kInfo, "train: event loss with c = %.4f (median EDI estimate)", ds.edi_median_c);
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/events/edi_report.hpp"
 #include "core/io/colmap_model.hpp"
 #include "core/io/image.hpp"
 #include "core/render/camera.hpp"
@@ -46,9 +47,10 @@ struct TrainDataset {
   std::vector<TrainView> views;
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<std::uint8_t, 3>> colors;
-  std::string init_method;     // what produced poses and points ("import", "gt-oracle", ...)
-  io::ColmapModel init_model;  // the initial model as loaded (written to RUN/sparse)
-  double edi_median_c = 0;     // PRISM3D-E: median contrast threshold of the EDI images (0: none made)
+  std::string init_method;               // what produced poses and points ("import", "gt-oracle", ...)
+  io::ColmapModel init_model;            // the initial model as loaded (written to RUN/sparse)
+  double edi_median_c = 0;               // PRISM3D-E: median contrast threshold of the EDI images (0: none made)
+  events::EdiThresholds edi_thresholds;  // PRISM3D-E: the EDI images' thresholds (their edi.json), if made
   GroundTruth gt;
 };
 

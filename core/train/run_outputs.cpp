@@ -131,6 +131,24 @@ io::Json metrics_to_json(const Metrics& m, const TrainingSession& s, double rss)
     per.push_back(e);
   }
   if (per.size()) j["deblur_per_image"] = per;
+  // PRISM3D-E: the EDI images' contrast thresholds (RUN/edi/edi.json) and their spread.
+  const events::EdiThresholds& t = s.dataset().edi_thresholds;
+  if (!t.per_image.empty()) {
+    io::Json edi = io::Json::object();
+    edi["median_c"] = t.median_c;
+    edi["c_q25"] = t.q25_c;
+    edi["c_q75"] = t.q75_c;
+    edi["c_min"] = t.min_c;
+    edi["c_max"] = t.max_c;
+    io::Json cs = io::Json::array();
+    for (const auto& [name, c] : t.per_image) {
+      io::Json e = io::Json::object();
+      e["name"] = name, e["c"] = c;
+      cs.push_back(e);
+    }
+    edi["per_image"] = cs;
+    j["edi"] = edi;
+  }
   return j;
 }
 

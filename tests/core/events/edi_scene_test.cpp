@@ -172,6 +172,16 @@ TEST(EdiScene, ReportCarriesTheThresholdsAndTheirSpread) {
   EXPECT_NEAR(j["mean"]["c_q75"].as_number(), 0.4, 1e-12);
   EXPECT_NEAR(j["mean"]["c_min"].as_number(), 0.1, 1e-12);
   EXPECT_NEAR(j["mean"]["c_max"].as_number(), 0.5, 1e-12);
+  // What a PRISM3D-E run's metrics.json copies from it.
+  const EdiThresholds t = read_edi_thresholds(dir / "edi.json");
+  ASSERT_EQ(t.per_image.size(), 5u);
+  EXPECT_EQ(t.per_image[1].first, "v1.png");
+  EXPECT_DOUBLE_EQ(t.per_image[1].second, 0.1);
+  EXPECT_DOUBLE_EQ(t.median_c, 0.3);
+  EXPECT_NEAR(t.q25_c, 0.2, 1e-12);
+  EXPECT_NEAR(t.q75_c, 0.4, 1e-12);
+  EXPECT_NEAR(t.min_c, 0.1, 1e-12);
+  EXPECT_NEAR(t.max_c, 0.5, 1e-12);
 }
 
 }  // namespace
