@@ -53,7 +53,7 @@ int edi_main(Args& a) {
     opt.share_c = true;
   else if (c_arg != "auto")
     opt.c = parse_c(c_arg, "c");
-  opt.energy = a.get_choice("energy", events::ContrastEnergyKind::kFarGradient);
+  opt.energy = a.get_choice("energy", opt.energy);
   if (auto range = a.get("c-range")) {
     const auto comma = range->find(',');
     if (comma == std::string::npos) throw UsageError("--c-range expects LO,HI");
