@@ -20,6 +20,7 @@
 #include "core/events/binning.hpp"
 #include "core/common/enum_names.hpp"
 #include "core/events/contrast_search.hpp"
+#include "core/events/warp_consistency.hpp"
 #include "core/io/events.hpp"
 #include "core/io/colour.hpp"
 #include "core/io/image.hpp"
@@ -36,13 +37,13 @@ struct EdiOptions {
   EdiMethod method = EdiMethod::kExact;
   int bins = 13;            // kBinned only
   std::optional<double> c;  // fixed contrast threshold; empty: estimated per image (see contrast_search.hpp)
-  double c_min = 0.1;       // search interval of the estimate
-  double c_max = 0.5;
+  double c_min = 0.05;      // search interval of the estimate (searched in log c; real sensors
+  double c_max = 1.0;       // are set anywhere from about 0.1 to 0.5)
   // Scenes only, with c empty: estimate per image, then deblur every image with the median of the
   // estimates (one sensor has one threshold; the per-image estimates scatter with the content).
   bool share_c = false;
-  int search_evaluations = 15;                                   // golden-section evaluations of the energy
-  ContrastEnergyKind energy = ContrastEnergyKind::kFarGradient;  // see contrast_search.hpp
+  int search_evaluations = 15;                            // golden-section evaluations of the energy
+  ContrastEnergyKind energy = ContrastEnergyKind::kWarp;  // see contrast_search.hpp, warp_consistency.hpp
   double tv_weight = 0.15;              // kEdgeAgreement: phi = w * sum|grad L| - sum edges(L) * edges(M)
   double event_decay_s = 1.0;           // kEdgeAgreement: temporal decay of the event image M
   double event_decay_fraction = 0.125;  // kEventCorrelation: decay of M+ as a fraction of T
@@ -50,6 +51,7 @@ struct EdiOptions {
   int far_min_events = 1;               // kFarGradient: pixels with fewer events are left out
   bool log_energy = false;              // the energy sees log(1e-3 + L) instead of L
   double smooth_px = 0;                 // kFarGradient: Gaussian sigma (px) of the latent before its gradient
+  WarpConsistencyOptions warp;          // kWarp: tiles, shift range, smoothing
   // The sensor's log offset: events count changes of log(eps + Y), so (Y + eps) is what scales by
   // exp(c E): L = (B + eps) / D - eps. 0: the plain L = B / D.
   double log_eps = 0;
@@ -98,7 +100,7 @@ struct EdiImageResult {
   double energy = 0;  // the search's energy at c (computed also for a fixed c)
   // The energy the estimate came from: options.energy, or kEventCorrelation when the far-gradient
   // search ended at the bottom of the range.
-  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kWarp;
   std::size_t events = 0;  // events inside the exposure
 };
 // One blurry image (encoded as options.srgb says) with the scene's event stream and its exposure.
@@ -112,7 +114,7 @@ struct EdiImage {
   io::Image image;   // pseudo-sharp, same encoding as images/
   double c = 0;
   double energy = 0;
-  ContrastEnergyKind energy_kind = ContrastEnergyKind::kFarGradient;
+  ContrastEnergyKind energy_kind = ContrastEnergyKind::kWarp;
   std::size_t events = 0;
   double exposure_s = 0;
 };
