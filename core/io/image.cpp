@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <cctype>
@@ -37,6 +38,8 @@ void check_png_chunks(std::string_view bytes, const fs::path& path) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kSig, 8) != 0) return;  // not a PNG: OpenCV decides
   const auto* d = reinterpret_cast<const unsigned char*>(bytes.data());
   size_t pos = 8;
+  unsigned width = 0, height = 0, bits = 8, channels = 1;
+  size_t idat = 0;
   while (true) {
     if (bytes.size() - pos < 12)
       throw Error(path.string() + ": byte offset " + std::to_string(pos) + ": truncated PNG (expected a chunk, " +
@@ -51,9 +54,25 @@ void check_png_chunks(std::string_view bytes, const fs::path& path) {
     if (png_crc(d + pos + 4, len + 4) != be32(d + pos + 8 + len))
       throw Error(path.string() + ": byte offset " + std::to_string(pos) + ": corrupt PNG (chunk '" + type +
                   "' fails its CRC check)");
+    if (type == "IHDR" && len >= 10) {
+      width = be32(d + pos + 8);
+      height = be32(d + pos + 12);
+      bits = d[pos + 16];
+      const unsigned colour = d[pos + 17];
+      channels = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+    }
+    if (type == "IDAT") idat += len;
     pos += 12 + len;
-    if (type == "IEND") return;
+    if (type == "IEND") break;
   }
+  // Deflate packs at most 1032 bytes into one (a 258-byte match in 2 bits), so IDAT chunks of M
+  // bytes hold at most ~1032 M bytes of pixels: a small file whose header claims a huge image is
+  // corrupt, and is refused before anything is allocated for its pixels.
+  const double pixel_bytes = double(width) * double(height) * channels * bits / 8.0;
+  if (pixel_bytes > 1032.0 * double(idat) + 4096.0)
+    throw Error(path.string() + ": corrupt PNG: its header says " + std::to_string(width) + "x" +
+                std::to_string(height) + ", which cannot be compressed into the " + std::to_string(idat) +
+                " bytes of its IDAT chunks");
 }
 }  // namespace
 
@@ -76,21 +95,48 @@ void check_jpeg_end(std::string_view bytes, const fs::path& path) {
   if (!is_jpeg(bytes)) return;
   // The main image's start of scan: walk the marker segments (an EXIF thumbnail inside APP1 has
   // its own scan and end marker).
+  const auto* d = reinterpret_cast<const unsigned char*>(bytes.data());
   size_t pos = 2;
-  while (pos + 4 <= bytes.size() && static_cast<unsigned char>(bytes[pos]) == 0xFF) {
-    const unsigned marker = static_cast<unsigned char>(bytes[pos + 1]);
+  unsigned width = 0, height = 0;
+  bool huffman = false;
+  while (pos + 4 <= bytes.size()) {
+    if (d[pos] != 0xFF) {  // libjpeg skips bytes between segments (with a warning): so does this walk
+      ++pos;
+      continue;
+    }
+    const unsigned marker = d[pos + 1];
     if (marker == 0xFF) {
       ++pos;
       continue;
     }
+    // FF 00 is no marker (libjpeg skips it as it skips other bytes); TEM, RSTn, SOI have no length.
+    if (marker == 0x00 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) {
+      pos += 2;
+      continue;
+    }
     if (marker == 0xDA) break;
-    pos += 2 + be16(reinterpret_cast<const unsigned char*>(bytes.data()) + pos + 2);
+    // Start of frame (not DHT C4, JPG C8, DAC CC): C0-C3 and C5-C7 are Huffman-coded.
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC &&
+        pos + 9 <= bytes.size()) {
+      height = be16(d + pos + 5);
+      width = be16(d + pos + 7);
+      huffman = marker <= 0xC7;
+    }
+    pos += 2 + be16(d + pos + 2);
   }
-  if (pos + 4 > bytes.size() || static_cast<unsigned char>(bytes[pos + 1]) != 0xDA)
-    return;  // no well-formed headers: the decoder names what is wrong
+  if (pos + 4 > bytes.size() || d[pos + 1] != 0xDA) return;  // no well-formed headers: the decoder names what is wrong
   const size_t eoi = bytes.rfind("\xFF\xD9");
   if (eoi == std::string_view::npos || eoi < pos)
     throw Error(path.string() + ": truncated JPEG: the file ends inside the image data (no end-of-image marker)");
+  // Huffman coding spends at least one bit on the DC coefficient of every 8x8 block, so the data
+  // after the first start of scan holds at least (blocks / 8) bytes. A small file whose header
+  // claims a huge image would otherwise be decoded as a full-size grey image (libjpeg fills what
+  // is missing), allocating for pixels it does not have.
+  const double min_bytes = std::ceil(width / 8.0) * std::ceil(height / 8.0) / 8.0;
+  if (huffman && double(bytes.size() - pos) < min_bytes)
+    throw Error(path.string() + ": truncated JPEG: its header says " + std::to_string(width) + "x" +
+                std::to_string(height) + ", which needs at least " + std::to_string(size_t(min_bytes)) +
+                " bytes of image data, but only " + std::to_string(bytes.size() - pos) + " follow the headers");
 }
 
 // EXIF Orientation as OpenCV's own decoder applies it (the test compares the two).
