@@ -20,6 +20,12 @@ endif()
 # compiled per function with target attributes and chosen at run time.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+# The ASan + UBSan build (CI's sanitized subset): -O1 and line tables (-g1) compile in about 40 %
+# of the CPU time of -O2 -g (sampled on SfM, trainer and test files) and reports still give
+# file:line for every frame.
+if(PRISM3D_SANITIZE AND NOT PRISM3D_SANITIZE STREQUAL "thread")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+endif()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=x86-64-v3)
 endif()

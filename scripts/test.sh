@@ -27,14 +27,22 @@ fi
 # and its gtest filter: the parsers (test_core_io) and the maths (test_core_math); the CPU
 # rasterizer against its reference, forward and gradients (test_core_render without the Vulkan
 # tests: the GPU driver is not instrumented); the event code, EDI and the simulator
-# (test_core_events). PRISM3D_SANITIZE_TARGETS overrides the subset (space-separated test
-# binaries, run whole).
+# (test_core_events); the trainer (test_core_train: short training runs with MCMC and ADC,
+# resume, edits, checkpoints, losses and their gradients; without the 1,000-checkpoint soak and
+# the end-to-end deblurring run, 20 to 50 s each under ASan); the SfM (test_core_sfm: one small
+# synthetic reconstruction by the builtin SfM, and the stage tests without the builtin runs, COLMAP,
+# and the focal-search, blur-path, lens and incremental tests that take 45 to 160 s each under
+# ASan). The sanitized build is -O1 -g1 (CMakeLists.txt). PRISM3D_SANITIZE_TARGETS overrides the
+# subset (space-separated test binaries, run whole).
 if [ "${PRISM3D_CI_SANITIZE:-0}" = 1 ]; then
   if [ -n "${PRISM3D_SANITIZE_TARGETS:-}" ]; then
     runs=()
     for t in $PRISM3D_SANITIZE_TARGETS; do runs+=("$t *"); done
   else
-    runs=("test_core_io *" "test_core_math *" "test_core_render -*Vulkan*:RasterizerFactory.*" "test_core_events *")
+    runs=("test_core_io *" "test_core_math *" "test_core_render -*Vulkan*:RasterizerFactory.*" "test_core_events *"
+          "test_core_train -EndToEnd.*:CheckpointSoak.*"
+          "test_core_sfm BuiltinSfm.SharpSequence*"
+          "test_core_sfm -BuiltinSfm.*:ColmapRunner.*:LensDistortion.*:FocalStarts.*:BlurPathEstimation.*:Incremental.*")
   fi
   targets=()
   for r in "${runs[@]}"; do targets+=("${r%% *}"); done
