@@ -6,7 +6,7 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 PKGS=(
   build-essential cmake pkg-config git
-  libeigen3-dev libopencv-dev libceres-dev libglm-dev libnanoflann-dev libhdf5-dev
+  libeigen3-dev libopencv-dev libjpeg-dev libceres-dev libglm-dev libnanoflann-dev libhdf5-dev
   libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
   libimgui-dev python3-glad libglfw3-dev
   libvtk9-dev libx11-dev xvfb xauth xdotool

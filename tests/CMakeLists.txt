@@ -3,6 +3,10 @@ include(GoogleTest)
 prism3d_add_tests(core/common prism3d_common)
 prism3d_add_tests(core/math prism3d_math Ceres::ceres)
 prism3d_add_tests(core/io prism3d_io)
+# The CMYK JPEG of tests/core/io/image_test.cpp is written with libjpeg itself (OpenCV writes grey
+# and BGR JPEGs only).
+find_package(JPEG REQUIRED)
+target_link_libraries(test_core_io PRIVATE JPEG::JPEG)
 prism3d_add_tests(core/render prism3d_render prism3d_io)
 if(PRISM3D_HAVE_VULKAN)
   target_compile_definitions(test_core_render PRIVATE PRISM3D_HAVE_VULKAN=1)  # the Vulkan backend's tests

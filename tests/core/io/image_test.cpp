@@ -1,5 +1,13 @@
-// Image files: 8/16-bit PNG and JPEG round trips, channel handling, header-only size, errors.
+// Image files: 8/16-bit PNG and JPEG round trips, channel handling (grey, RGBA, grey and CMYK
+// JPEGs), header-only size, errors.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+// jpeglib.h needs FILE and size_t declared first.
+#include <jpeglib.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -73,6 +81,62 @@ TEST(Image, GrayAndRgbaAreConvertedToRgb) {
   EXPECT_FLOAT_EQ(r.pixel(0, 0)[1], 0.0f);
   EXPECT_EQ(read_image_size(dir / "r.png").width, 6);
   EXPECT_EQ(read_image_size(dir / "r.png").height, 4);
+}
+
+// A CMYK JPEG (print workflows, some scanners) as libjpeg writes it: Adobe marker, inverted
+// channels as Photoshop stores them. OpenCV writes only grey and BGR JPEGs, hence libjpeg here.
+std::vector<unsigned char> cmyk_jpeg(int w, int h, const unsigned char cmyk_inverted[4]) {
+  jpeg_compress_struct c{};
+  jpeg_error_mgr err{};
+  c.err = jpeg_std_error(&err);
+  jpeg_create_compress(&c);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&c, &out, &size);
+  c.image_width = JDIMENSION(w);
+  c.image_height = JDIMENSION(h);
+  c.input_components = 4;
+  c.in_color_space = JCS_CMYK;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, 95, TRUE);
+  jpeg_start_compress(&c, TRUE);
+  std::vector<unsigned char> row(size_t(w) * 4);
+  for (int x = 0; x < w; ++x) std::copy(cmyk_inverted, cmyk_inverted + 4, row.data() + size_t(x) * 4);
+  while (c.next_scanline < c.image_height) {
+    JSAMPROW r = row.data();
+    jpeg_write_scanlines(&c, &r, 1);
+  }
+  jpeg_finish_compress(&c);
+  std::vector<unsigned char> bytes(out, out + size);
+  jpeg_destroy_compress(&c);
+  std::free(out);
+  return bytes;
+}
+
+TEST(Image, CmykAndGreyJpegsAreReadAsRgb) {
+  ScratchDir dir;
+  // Pure red in inverted CMYK (C=0, M=Y=100 %, K=0 stored as 255 - value).
+  const unsigned char red[4] = {255, 0, 0, 255};
+  const std::vector<unsigned char> j = cmyk_jpeg(24, 16, red);
+  {
+    std::FILE* f = std::fopen((dir / "cmyk.jpg").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fwrite(j.data(), 1, j.size(), f);
+    std::fclose(f);
+  }
+  const Image r = read_image(dir / "cmyk.jpg");
+  ASSERT_EQ(r.width, 24);
+  ASSERT_EQ(r.height, 16);
+  EXPECT_NEAR(r.pixel(5, 5)[0], 1.0f, 0.03f);
+  EXPECT_NEAR(r.pixel(5, 5)[1], 0.0f, 0.03f);
+  EXPECT_NEAR(r.pixel(5, 5)[2], 0.0f, 0.03f);
+  EXPECT_EQ(read_image_size(dir / "cmyk.jpg").width, 24);
+  EXPECT_EQ(read_image_reduced(dir / "cmyk.jpg", 2).width, 12);
+  // A greyscale (one-component) JPEG: the grey in all three channels.
+  cv::imwrite((dir / "grey.jpg").string(), cv::Mat(16, 24, CV_8UC1, cv::Scalar(102)));
+  const Image g = read_image(dir / "grey.jpg");
+  ASSERT_EQ(g.width, 24);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.pixel(3, 7)[c], 0.4f, 0.01f) << c;
 }
 
 TEST(Image, ValuesAreClampedOnWrite) {
