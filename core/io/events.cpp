@@ -8,13 +8,12 @@
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/events_h5.hpp"
 #include "core/io/file_extension.hpp"
 #include "core/io/byte_reader.hpp"
 
 namespace prism3d::io {
 namespace fs = std::filesystem;
-
-EventStream read_events_h5(const fs::path& path);  // events_h5.cpp
 
 namespace {
 

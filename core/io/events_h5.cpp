@@ -3,12 +3,15 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 
 #include "core/common/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/child_process.hpp"
 #include "core/io/events.hpp"
+#include "core/io/events_h5.hpp"
 
 namespace prism3d::io {
 namespace fs = std::filesystem;
@@ -128,9 +131,58 @@ std::vector<std::uint16_t> read_coords(hid_t group, const char* name, const std:
   return out;
 }
 
+// The child's answer to read_events_h5: width, height, count, then t, x, y and p as stored in
+// memory (parent and child are the same binary).
+template <class T>
+void put_bytes(std::string& out, const T* data, size_t n) {
+  out.append(reinterpret_cast<const char*>(data), n * sizeof(T));
+}
+
+template <class T>
+void take_bytes(const std::string& in, size_t& pos, T* data, size_t n) {
+  if (in.size() - pos < n * sizeof(T)) throw Error("events.h5 reader: short answer from its child process");
+  if (n > 0) std::memcpy(data, in.data() + pos, n * sizeof(T));
+  pos += n * sizeof(T);
+}
+
+std::string serialize(const EventStream& ev) {
+  std::string out;
+  const std::int64_t head[3] = {ev.width, ev.height, static_cast<std::int64_t>(ev.size())};
+  put_bytes(out, head, 3);
+  put_bytes(out, ev.t.data(), ev.size());
+  put_bytes(out, ev.x.data(), ev.size());
+  put_bytes(out, ev.y.data(), ev.size());
+  put_bytes(out, ev.p.data(), ev.size());
+  return out;
+}
+
+EventStream deserialize(const std::string& in) {
+  size_t pos = 0;
+  std::int64_t head[3] = {};
+  take_bytes(in, pos, head, 3);
+  const auto n = static_cast<size_t>(head[2]);
+  if (head[2] < 0 || (in.size() - pos) / 13 < n) throw Error("events.h5 reader: short answer from its child process");
+  EventStream ev;
+  ev.width = static_cast<int>(head[0]);
+  ev.height = static_cast<int>(head[1]);
+  ev.t.resize(n);
+  ev.x.resize(n);
+  ev.y.resize(n);
+  ev.p.resize(n);
+  take_bytes(in, pos, ev.t.data(), n);
+  take_bytes(in, pos, ev.x.data(), n);
+  take_bytes(in, pos, ev.y.data(), n);
+  take_bytes(in, pos, ev.p.data(), n);
+  return ev;
+}
+
 }  // namespace
 
 EventStream read_events_h5(const fs::path& path) {
+  return deserialize(run_in_child([&] { return serialize(read_events_h5_in_process(path)); }, path.string()));
+}
+
+EventStream read_events_h5_in_process(const fs::path& path) {
   silence_hdf5();
   const std::string file = path.string();
   std::error_code ec;

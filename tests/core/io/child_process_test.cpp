@@ -1,0 +1,82 @@
+// run_in_child: bytes, errors and crashes of the child come back to the parent; the events.h5
+// reader survives the files that crash libhdf5 1.10 (found by fuzz_events_h5).
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <string>
+
+#include "core/common/error.hpp"
+#include "core/io/child_process.hpp"
+#include "core/io/events.hpp"
+#include "core/io/events_h5.hpp"
+#include "io_test_util.hpp"
+
+namespace prism3d::io {
+namespace {
+using test::ScratchDir;
+
+TEST(ChildProcess, ReturnsTheChildsBytesThroughMoreThanOnePipeBuffer) {
+  std::string big(300000, '\0');
+  for (size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>(i * 7 + 3);
+  EXPECT_EQ(run_in_child([&] { return big; }, "work"), big);
+  EXPECT_EQ(run_in_child([] { return std::string(); }, "work"), "");
+}
+
+TEST(ChildProcess, AnErrorInTheChildIsRethrownWithItsMessage) {
+  test::expect_error([] { run_in_child([]() -> std::string { throw Error("f.h5: bad group"); }, "f.h5"); },
+                     {"f.h5: bad group"});
+}
+
+TEST(ChildProcess, ACrashInTheChildIsAnErrorNamingTheFile) {
+  test::expect_error(
+      [] {
+        run_in_child(
+            []() -> std::string {
+              std::raise(SIGSEGV);
+              return "unreachable";
+            },
+            "dir/events.h5");
+      },
+      {"dir/events.h5", "corrupt file", "crashed"});
+}
+
+TEST(ChildProcess, TheChildsMemoryIsItsOwn) {
+  int value = 1;
+  run_in_child(
+      [&] {
+        value = 2;
+        return std::string();
+      },
+      "work");
+  EXPECT_EQ(value, 1);  // it ran in another process, not here
+}
+
+TEST(EventsH5, FilesThatCrashLibhdf5AreErrorsNamingTheFile) {
+  for (const char* name : {"events_h5_libhdf5_segv_1.h5", "events_h5_libhdf5_segv_2.h5"}) {
+    const auto path = std::filesystem::path(PRISM3D_TESTS_DIR) / "fuzz/regressions" / name;
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    test::expect_error([&] { read_events(path); }, {name});
+  }
+  // The process is fine afterwards: a good file reads back.
+  ScratchDir dir;
+  EventStream ev;
+  ev.width = 8;
+  ev.height = 6;
+  ev.t = {0.5, 0.75, 1.0};
+  ev.x = {1, 7, 3};
+  ev.y = {0, 5, 2};
+  ev.p = {1, -1, 1};
+  write_events_h5(dir / "good.h5", ev);
+  const EventStream back = read_events(dir / "good.h5");
+  EXPECT_EQ(back.width, 8);
+  EXPECT_EQ(back.height, 6);
+  EXPECT_EQ(back.t, ev.t);
+  EXPECT_EQ(back.x, ev.x);
+  EXPECT_EQ(back.y, ev.y);
+  EXPECT_EQ(back.p, ev.p);
+  const EventStream here = read_events_h5_in_process(dir / "good.h5");
+  EXPECT_EQ(here.t, ev.t);
+}
+
+}  // namespace
+}  // namespace prism3d::io
