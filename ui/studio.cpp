@@ -80,7 +80,7 @@ void Studio::frame() {
 
   place(left, d.y - strip, centre, strip);
   ImGui::Begin("Exposure", nullptr, kPanelFlags);
-  strip_.draw(*snap, state_, source_->scene_dir());
+  strip_.draw(*snap, state_, source_->scene_dir(), source_->run_dir());
   ImGui::End();
 
   place(left + centre, 0, right, d.y);
@@ -125,7 +125,7 @@ io::Image render_exposure_image(std::shared_ptr<SceneSource> source, int width, 
     layer.begin_frame();
     place(0, 0, float(width), float(height));
     ImGui::Begin("Exposure", nullptr, kPanelFlags);
-    strip.draw(*snap, state, source->scene_dir());
+    strip.draw(*snap, state, source->scene_dir(), source->run_dir());
     ImGui::End();
     target.bind();
     layer.end_frame(width, height);

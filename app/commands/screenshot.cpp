@@ -107,8 +107,9 @@ std::string screenshot_usage() {
          "  viewport: the 3-D view alone (default 800x600); with --image, through that\n"
          "  training view at exposure time u. studio: the whole UI (default 1280x800;\n"
          "  --ui-scale 2 draws it as a 200 % HiDPI screen would, e.g. with --size 2560x1600).\n"
-         "  exposure: the exposure scrubber and image strip alone (input, re-blurred,\n"
-         "  sharp at u, GT, error) of --image (default: the first view).\n"
+         "  exposure: the exposure scrubber and image strip alone (input, its EDI image\n"
+         "  in a run made with --events, re-blurred, sharp at u, GT, error) of --image\n"
+         "  (default: the first view).\n"
          "  --live-train ITER (SCENE folder, --panel studio): trains on the scene while\n"
          "  drawing the studio, saves the frame at iteration ITER (still training) and\n"
          "  prints the frame times measured meanwhile. Defaults: --init gt-oracle --iters 3000.";

@@ -1,5 +1,5 @@
 // Runs a parser in a forked child process, so that a crash inside a third-party library on a
-// corrupt file becomes an Error instead of taking the program down (docs/reliability.md#fuzzing).
+// corrupt file becomes an Error instead of taking the program down (docs/reliability.md, fuzz_events_h5).
 #pragma once
 
 #include <functional>

@@ -24,6 +24,8 @@ class SceneSource {
   virtual bool trainable() const { return false; }
   // The scene folder (for the blurry inputs images/ and gt/sharp/), empty when unknown.
   virtual std::filesystem::path scene_dir() const { return {}; }
+  // The run folder (RUN/edi/images/ for the EDI images of PRISM3D-E), empty when unknown.
+  virtual std::filesystem::path run_dir() const { return {}; }
 
   // Per-view deblurred PSNR / SSIM by image name, once a run has them (metrics.json); else empty.
   virtual std::map<std::string, ViewScore> view_scores() const { return {}; }

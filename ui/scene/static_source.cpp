@@ -31,6 +31,8 @@ class StaticSource final : public SceneSource {
   std::string label() const override { return label_; }
   fs::path scene_dir() const override { return scene_dir_; }
   void set_scene_dir(fs::path dir) { scene_dir_ = std::move(dir); }
+  fs::path run_dir() const override { return run_dir_; }
+  void set_run_dir(fs::path dir) { run_dir_ = std::move(dir); }
   std::map<std::string, ViewScore> view_scores() const override { return scores_; }
   void set_view_scores(std::map<std::string, ViewScore> scores) { scores_ = std::move(scores); }
 
@@ -68,6 +70,7 @@ class StaticSource final : public SceneSource {
   std::shared_ptr<const train::Snapshot> snap_;
   std::string label_;
   fs::path scene_dir_;
+  fs::path run_dir_;
   std::map<std::string, ViewScore> scores_;
 };
 
@@ -183,6 +186,7 @@ std::shared_ptr<SceneSource> open_static_source(const fs::path& path) {
     }
     auto src = make_static_source(std::move(pg.gaussians), pg.sh_degree, path.string(), std::move(trajectories), intr);
     static_cast<StaticSource&>(*src).set_scene_dir(scene_of_run(path));
+    static_cast<StaticSource&>(*src).set_run_dir(path);
     try {
       static_cast<StaticSource&>(*src).set_view_scores(read_view_scores(path / "metrics.json"));
     } catch (const std::exception& e) {

@@ -16,6 +16,7 @@ class TrainerSource final : public SceneSource {
   std::string label() const override { return label_; }
   bool trainable() const override { return true; }
   std::filesystem::path scene_dir() const override { return label_; }
+  std::filesystem::path run_dir() const override { return out_; }
 
   void start() override { trainer_->start(); }
   void pause() override { trainer_->pause(); }

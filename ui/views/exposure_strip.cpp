@@ -55,7 +55,8 @@ io::Image heatmap(const io::Image& a, const io::Image& b, double& mean) {
 
 }  // namespace
 
-StripImages compute_strip(const train::Snapshot& snap, int image, float u, const fs::path& scene_dir, int max_width) {
+StripImages compute_strip(const train::Snapshot& snap, int image, float u, const fs::path& scene_dir, int max_width,
+                          const fs::path& run_dir) {
   StripImages out;
   if (image < 0 || image >= int(snap.trajectories.size()) || !snap.gaussians) return out;
   const auto& tr = snap.trajectories[image];
@@ -93,11 +94,13 @@ StripImages compute_strip(const train::Snapshot& snap, int image, float u, const
     out.blurry = load_resized(scene_dir / "images" / tr.name, w, h);
     out.gt = load_resized(scene_dir / "gt" / "sharp" / tr.name, w, h);
   }
+  if (!run_dir.empty()) out.edi = load_resized(run_dir / "edi" / "images" / tr.name, w, h);
   if (out.blurry && out.reblurred) out.error = heatmap(*out.reblurred, *out.blurry, out.error_mean);
   return out;
 }
 
-void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const fs::path& scene_dir) {
+void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const fs::path& scene_dir,
+                         const fs::path& run_dir) {
   const int n_images = int(snap.trajectories.size());
   if (n_images == 0) {
     ImGui::TextDisabled("No training views in this scene: open a run or a scene folder to scrub exposures.");
@@ -128,9 +131,9 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
       cached_image_ != state.selected_image || cached_u_ != state.u || cached_version_ != snap.gaussians_version;
   // On demand, never more than twice a second: the CPU renders n+1 views.
   if (refresh || (changed && auto_refresh_ && now - last_compute_time_ > 0.5) || cached_image_ == -2) {
-    const StripImages s = compute_strip(snap, state.selected_image, state.u, scene_dir, 200);
-    const std::optional<io::Image>* imgs[5] = {&s.blurry, &s.reblurred, &s.sharp, &s.gt, &s.error};
-    for (int i = 0; i < 5; ++i) {
+    const StripImages s = compute_strip(snap, state.selected_image, state.u, scene_dir, 200, run_dir);
+    const std::optional<io::Image>* imgs[kImages] = {&s.blurry, &s.edi, &s.reblurred, &s.sharp, &s.gt, &s.error};
+    for (int i = 0; i < kImages; ++i) {
       have_[i] = imgs[i]->has_value();
       if (have_[i]) tex_[i].upload(**imgs[i]);
     }
@@ -140,13 +143,18 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
     cached_version_ = snap.gaussians_version;
     last_compute_time_ = now;
   }
-  static const char* kTitles[5] = {"input", "re-blurred", "sharp at u", "GT sharp", "error"};
+  static const char* kTitles[kImages] = {"input", "EDI (events)", "re-blurred", "sharp at u", "GT sharp", "error"};
+  // The EDI column is there only for runs that made EDI images (train --events): other runs keep
+  // five columns.
+  const int columns = have_[1] ? kImages : kImages - 1;
   const float avail = ImGui::GetContentRegionAvail().x;
   const float rows_left = ImGui::GetContentRegionAvail().y - 2.5f * ImGui::GetTextLineHeightWithSpacing();
   const float cell =
-      std::max(40.0f * ui_scale(), std::min((avail - 4 * ImGui::GetStyle().ItemSpacing.x) / 5.0f, rows_left / 0.75f));
-  for (int i = 0; i < 5; ++i) {
-    if (i) ImGui::SameLine();
+      std::max(40.0f * ui_scale(),
+               std::min((avail - (columns - 1) * ImGui::GetStyle().ItemSpacing.x) / float(columns), rows_left / 0.75f));
+  for (int i = 0, shown = 0; i < kImages; ++i) {
+    if (i == 1 && !have_[1]) continue;
+    if (shown++) ImGui::SameLine();
     ImGui::BeginGroup();
     ImGui::TextUnformatted(kTitles[i]);
     if (have_[i]) {
@@ -159,7 +167,7 @@ void ExposureStrip::draw(const train::Snapshot& snap, StudioState& state, const 
     }
     ImGui::EndGroup();
   }
-  if (have_[4]) ImGui::Text("mean abs error %.4f", error_mean_);
+  if (have_[5]) ImGui::Text("mean abs error %.4f", error_mean_);
 }
 
 }  // namespace prism3d::ui
