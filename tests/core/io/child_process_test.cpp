@@ -32,6 +32,7 @@ TEST(ChildProcess, ACrashInTheChildIsAnErrorNamingTheFile) {
       [] {
         run_in_child(
             []() -> std::string {
+              std::signal(SIGSEGV, SIG_DFL);  // not a sanitizer's handler: die as a release build would
               std::raise(SIGSEGV);
               return "unreachable";
             },
