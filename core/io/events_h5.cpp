@@ -2,6 +2,7 @@
 // width/height attributes on the events group.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -68,13 +69,21 @@ DatasetInfo inspect(hid_t ds, const std::string& where, bool scalar_ok) {
   info.cls = H5Tget_class(type.get());
   info.type_size = H5Tget_size(type.get());
   if (info.cls != H5T_INTEGER) throw Error(where + ": expected an integer dataset");
+  if (info.type_size == 0 || info.type_size > 16)
+    throw Error(where + ": integer type of " + std::to_string(info.type_size) + " bytes (corrupt file?)");
   info.is_signed = H5Tget_sign(type.get()) == H5T_SGN_2;
-  // A contiguous dataset must have the bytes its shape claims (guards a corrupt header from
-  // making us allocate far more than the file holds).
-  H5Id plist(H5Dget_create_plist(ds), H5Pclose);
-  if (plist.ok() && H5Pget_layout(plist.get()) == H5D_CONTIGUOUS && info.n > 0) {
-    const hsize_t stored = H5Dget_storage_size(ds);
-    if (stored / info.type_size < info.n)
+  // The elements must fit in the bytes the file holds, whatever the layout, so that a corrupt
+  // header cannot make us allocate far more than the file has: contiguous and compact data are
+  // stored as they are, chunked data at most 1032x deflated (deflate's largest ratio).
+  if (info.n > 0) {
+    H5Id plist(H5Dget_create_plist(ds), H5Pclose);
+    const H5D_layout_t layout = plist.ok() ? H5Pget_layout(plist.get()) : H5D_LAYOUT_ERROR;
+    H5Id fid(H5Iget_file_id(ds), H5Fclose);
+    hsize_t file_bytes = 0;
+    if (fid.ok()) H5Fget_filesize(fid.get(), &file_bytes);
+    const hsize_t stored = std::min<hsize_t>(H5Dget_storage_size(ds), file_bytes);
+    const double ratio = layout == H5D_CHUNKED ? 1032.0 : 1.0;
+    if (double(info.n) * double(info.type_size) > ratio * double(stored) + (layout == H5D_CHUNKED ? 4096.0 : 0.0))
       throw Error(where + ": dataset claims " + std::to_string(info.n) + " elements but stores only " +
                   std::to_string(stored) + " bytes");
   }

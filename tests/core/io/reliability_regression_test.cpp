@@ -13,6 +13,7 @@
 
 #include "core/common/crc32.hpp"
 #include "core/io/events.hpp"
+#include "core/io/events_h5.hpp"
 #include "core/io/image.hpp"
 #include "core/io/llff.hpp"
 #include "core/io/npy.hpp"
@@ -178,6 +179,18 @@ TEST(ReliabilityRegression, EventsH5TimeOffsetOverflowIsAnError) {
     H5Fclose(f);
   }
   test::expect_error([&] { read_events(dir / "e.h5"); }, {"e.h5", "event 0", "overflows"});
+}
+
+// Found by fuzz_events_h5: an integer dataset whose type claims 0 bytes divided by zero in the
+// storage check (SIGFPE), and a chunked dataset claiming 5.7e16 elements in a 5 kB file was
+// allocated for. Both are errors now, in this process (not only in read_events' child process).
+TEST(ReliabilityRegression, EventsH5ZeroSizeTypeAndHugeLengthAreErrors) {
+  const auto dir = std::filesystem::path(PRISM3D_TESTS_DIR) / "fuzz" / "regressions";
+  test::expect_error([&] { read_events_h5_in_process(dir / "events_h5_zero_size_type.h5"); },
+                     {"events_h5_zero_size_type.h5", "dataset events/t", "integer type of 0 bytes"});
+  test::expect_error(
+      [&] { read_events_h5_in_process(dir / "events_h5_huge_length.h5"); },
+      {"events_h5_huge_length.h5", "dataset events/t", "claims 56576470318841876 elements", "stores only"});
 }
 
 }  // namespace
