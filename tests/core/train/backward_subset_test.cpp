@@ -11,6 +11,7 @@
 #include "core/train/blur_model.hpp"
 #include "core/train/dataset.hpp"
 #include "core/train/init_gaussians.hpp"
+#include "session_test_util.hpp"
 
 namespace prism3d::train {
 namespace {
@@ -70,18 +71,11 @@ struct BlurFixture {
 BlurFixture make_fixture() {
   BlurFixture s;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> U(-1, 1);
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<std::array<std::uint8_t, 3>> rgb;
-  for (int i = 0; i < 400; ++i) {
-    pts.emplace_back(1.2 * U(rng), 0.9 * U(rng), 3.0 + 0.3 * U(rng));
-    rgb.push_back(
-        {std::uint8_t(128 + 120 * U(rng)), std::uint8_t(128 + 120 * U(rng)), std::uint8_t(128 + 120 * U(rng))});
-  }
+  const fixtures::RandomPoints cloud = fixtures::random_points(rng, 400, 1.2, 0.9, 3.0, 0.3, 120);
   InitOptions io;
   io.init_opacity = 0.8f;
   io.init_scale = 0.5f;
-  s.scene = gaussians_from_points(pts, rgb, io);
+  s.scene = gaussians_from_points(cloud.points, cloud.colours, io);
   s.K.width = 48, s.K.height = 32, s.K.fx = s.K.fy = 45, s.K.cx = 24, s.K.cy = 16;
   for (int v = 0; v < 6; ++v) {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();

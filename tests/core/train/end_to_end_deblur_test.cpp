@@ -13,6 +13,7 @@
 #include "core/train/dataset.hpp"
 #include "core/train/init_gaussians.hpp"
 #include "core/train/training_session.hpp"
+#include "session_test_util.hpp"
 
 namespace prism3d::train {
 namespace {
@@ -33,13 +34,9 @@ BlurScene make_scene() {
   ds.camera.cy = kH / 2.0;
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> U(-1, 1);
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<std::array<std::uint8_t, 3>> rgb;
-  for (int i = 0; i < 600; ++i) {
-    pts.emplace_back(1.5 * U(rng), 1.1 * U(rng), 3.5 + 0.4 * U(rng));
-    rgb.push_back({static_cast<std::uint8_t>(128 + 125 * U(rng)), static_cast<std::uint8_t>(128 + 125 * U(rng)),
-                   static_cast<std::uint8_t>(128 + 125 * U(rng))});
-  }
+  const fixtures::RandomPoints cloud = fixtures::random_points(rng, 600, 1.5, 1.1, 3.5, 0.4, 125);
+  std::vector<Eigen::Vector3d> pts = cloud.points;
+  const std::vector<std::array<std::uint8_t, 3>> rgb = cloud.colours;
   const render::Gaussians truth = gaussians_from_points(pts, rgb, {0.9f, 0.5f});
   auto rast = render::make_rasterizer(render::Backend::kCpu, 1);
   for (int v = 0; v < kViews; ++v) {

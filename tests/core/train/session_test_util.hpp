@@ -2,6 +2,9 @@
 // A tiny synthetic blurry dataset with a known answer, built in memory: random Gaussians in
 // front of a few cameras, blurred by averaging renders along a short sideways motion.
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
 #include <cmath>
 #include <random>
 
@@ -10,6 +13,26 @@
 #include "core/train/init_gaussians.hpp"
 
 namespace prism3d::train::fixtures {
+
+struct RandomPoints {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint8_t, 3>> colours;
+};
+
+// n points uniform in [-sx, sx] x [-sy, sy] x [z - dz, z + dz], each colour channel uniform in
+// 128 +- amplitude; the draws are those of the scenes' own loops, in the same order.
+inline RandomPoints random_points(std::mt19937& rng, int n, double sx, double sy, double z, double dz,
+                                  double amplitude) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  RandomPoints out;
+  for (int i = 0; i < n; ++i) {
+    out.points.emplace_back(sx * U(rng), sy * U(rng), z + dz * U(rng));
+    out.colours.push_back({static_cast<std::uint8_t>(128 + amplitude * U(rng)),
+                           static_cast<std::uint8_t>(128 + amplitude * U(rng)),
+                           static_cast<std::uint8_t>(128 + amplitude * U(rng))});
+  }
+  return out;
+}
 
 inline TrainDataset make_tiny_dataset(int views = 3, int width = 48, int height = 32) {
   TrainDataset ds;
