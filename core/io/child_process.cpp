@@ -82,7 +82,8 @@ std::string run_in_child(const std::function<std::string()>& work, const std::st
     throw Error(what + ": corrupt file: its reader crashed on it (" + how + ")");
   }
   if (answer[0] == 'E') throw Error(answer.substr(1));
-  return answer.substr(1);
+  answer.erase(0, 1);  // in place: the answer can be the whole events file
+  return answer;
 }
 
 }  // namespace prism3d::io

@@ -170,7 +170,9 @@ EventStream deserialize(const std::string& in) {
   std::int64_t head[3] = {};
   take_bytes(in, pos, head, 3);
   const auto n = static_cast<size_t>(head[2]);
-  if (head[2] < 0 || (in.size() - pos) / 13 < n) throw Error("events.h5 reader: short answer from its child process");
+  constexpr size_t kBytesPerEvent = sizeof(double) + 2 * sizeof(std::uint16_t) + sizeof(std::int8_t);
+  if (head[2] < 0 || (in.size() - pos) / kBytesPerEvent < n)
+    throw Error("events.h5 reader: short answer from its child process");
   EventStream ev;
   ev.width = static_cast<int>(head[0]);
   ev.height = static_cast<int>(head[1]);
