@@ -88,34 +88,43 @@ cv::Mat to_u8(const cv::Mat& f) {
 }
 
 std::vector<AlignedPair> align(const std::vector<cv::Mat>& img, const std::vector<std::pair<int, int>>& edges,
-                               const std::vector<BlurPath>& paths, cv::DISOpticalFlow& dis,
-                               const BlurPathEstimationOptions& o) {
-  std::vector<AlignedPair> pairs;
+                               const std::vector<BlurPath>& paths, const BlurPathEstimationOptions& o) {
   const int H = img[0].rows, W = img[0].cols;
-  for (auto [a, b] : edges) {
-    const cv::Mat A = to_u8(blur_along(img[a], paths[b])), B = to_u8(blur_along(img[b], paths[a]));
-    cv::Mat f, g;
-    dis.calc(A, B, f);
-    dis.calc(B, A, g);
-    cv::Mat consistent = forward_backward_errors(f, g) < o.fb_threshold_px;  // CV_8U, 255 where kept
-    cv::Mat map(H, W, CV_32FC2);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) {
-        const cv::Vec2f v = f.at<cv::Vec2f>(y, x);
-        map.at<cv::Vec2f>(y, x) = cv::Vec2f(x + v[0], y + v[1]);
-      }
-    if (o.erode_px > 1) cv::erode(consistent, consistent, cv::Mat::ones(o.erode_px, o.erode_px, CV_8U));
-    AlignedPair p;
-    p.a = a, p.b = b;
-    p.first = side_of(img[a]);
-    cv::Mat warped;
-    cv::remap(img[b], warped, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    p.second = side_of(warped);
-    for (int y = 0; y < H; y += o.stride)
-      for (int x = 0; x < W; x += o.stride)
-        if (consistent.at<std::uint8_t>(y, x)) p.pixels.emplace_back(float(x), float(y));
-    if (p.pixels.size() >= 100) pairs.push_back(std::move(p));
+  const int count = static_cast<int>(edges.size());
+  std::vector<AlignedPair> aligned(count);
+  // The pairs are independent and DIS is deterministic: `threads` at a time, a DIS each.
+#pragma omp parallel num_threads(std::max(1, std::min(o.threads, count)))
+  {
+    auto dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+#pragma omp for schedule(dynamic, 1)
+    for (int k = 0; k < count; ++k) {
+      const auto [a, b] = edges[k];
+      const cv::Mat A = to_u8(blur_along(img[a], paths[b])), B = to_u8(blur_along(img[b], paths[a]));
+      cv::Mat f, g;
+      dis->calc(A, B, f);
+      dis->calc(B, A, g);
+      cv::Mat consistent = forward_backward_errors(f, g) < o.fb_threshold_px;  // CV_8U, 255 where kept
+      cv::Mat map(H, W, CV_32FC2);
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          const cv::Vec2f v = f.at<cv::Vec2f>(y, x);
+          map.at<cv::Vec2f>(y, x) = cv::Vec2f(x + v[0], y + v[1]);
+        }
+      if (o.erode_px > 1) cv::erode(consistent, consistent, cv::Mat::ones(o.erode_px, o.erode_px, CV_8U));
+      AlignedPair& p = aligned[k];
+      p.a = a, p.b = b;
+      p.first = side_of(img[a]);
+      cv::Mat warped;
+      cv::remap(img[b], warped, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      p.second = side_of(warped);
+      for (int y = 0; y < H; y += o.stride)
+        for (int x = 0; x < W; x += o.stride)
+          if (consistent.at<std::uint8_t>(y, x)) p.pixels.emplace_back(float(x), float(y));
+    }
   }
+  std::vector<AlignedPair> pairs;
+  for (auto& p : aligned)
+    if (p.pixels.size() >= 100) pairs.push_back(std::move(p));
   return pairs;
 }
 
@@ -204,8 +213,7 @@ BlurPathEstimate estimate_blur_paths(const std::vector<cv::Mat>& grey, const std
   }
   std::vector<BlurPath> paths(n);
   for (int i = 0; i < n; ++i) paths[i] = path_of(params[i], o.samples);
-  auto dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
-  std::vector<AlignedPair> pairs = align(img, edges, paths, *dis, o);
+  std::vector<AlignedPair> pairs = align(img, edges, paths, o);
   BlurPathEstimate out;
   out.cost_start = total_cost(pairs, paths);
   std::vector<std::vector<int>> of_view(n);
@@ -230,7 +238,7 @@ BlurPathEstimate estimate_blur_paths(const std::vector<cv::Mat>& grey, const std
       params[i] = nelder_mead(cost, params[i], o.simplex_step_px, o.simplex_iterations);
       paths[i] = path_of(params[i], o.samples);
     }
-    pairs = align(img, edges, paths, *dis, o);
+    pairs = align(img, edges, paths, o);
     of_view.assign(n, {});
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k)
       of_view[pairs[k].a].push_back(k), of_view[pairs[k].b].push_back(k);

@@ -27,6 +27,7 @@ struct BlurPathEstimationOptions {
   int stride = 3;                // px between the pixels the cost is evaluated on
   double fb_threshold_px = 1.0;  // alignment flow: pixels with larger forward-backward error
   int erode_px = 9;              // ... and this close to them are left out
+  int threads = 1;               // pairs aligned at a time (the paths are the same for any count)
 };
 
 struct BlurPathEstimate {

@@ -7,6 +7,7 @@
 #include <exception>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <opencv2/core.hpp>
@@ -25,11 +26,26 @@
 namespace prism3d::sfm {
 namespace {
 
-// One complete builtin reconstruction (tracking, focal starts, bundle adjustment, refits) at the
-// working resolution whose longest side is max_side.
-InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
-                               const InitOptions& options, int max_side, double presmooth) {
-  InitResult result;
+// One pass's model before the fine refit, and what the fine refit needs to run on it: the
+// passes are compared on their first models, and only the model kept is refit (docs/method.md).
+struct BuiltinPass {
+  InitResult result;  // the model and its statistics, without the fine refit
+  Candidate model;    // at the working resolution
+  WorkingImages work;
+  ViewGraph graph;
+  TrackingOptions tracking;
+  std::vector<SfmTrack> features;
+  IncrementalOptions iopt;    // without its log, which was the pass's
+  int width = 0, height = 0;  // full resolution
+  bool refit_done = false;    // the fine refit already ran on it
+};
+
+// One builtin reconstruction up to its fine refit (tracking, focal starts, bundle adjustment,
+// feature refit) at the working resolution whose longest side is max_side.
+BuiltinPass reconstruct_builtin(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                                const InitOptions& options, int max_side, double presmooth) {
+  BuiltinPass pass;
+  InitResult& result = pass.result;
   result.stats.method = "builtin";
   result.stats.total_images = static_cast<int>(images.size());
   StageTimer timer(result.stats.timings, options.quiet);
@@ -45,7 +61,9 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   timer.stage("view graph", std::to_string(edges.size()) + " pairs");
   TrackingOptions topt = builtin_tracking_options(options, work);
   if (options.flow.estimate_blur_paths && topt.blur_paths.empty()) {
-    const BlurPathEstimate e = estimate_blur_paths(work.grey, edges);
+    BlurPathEstimationOptions bopt;
+    bopt.threads = init_threads(options);
+    const BlurPathEstimate e = estimate_blur_paths(work.grey, edges, bopt);
     topt.blur_paths = e.paths;
     timer.stage("blur paths", "estimated for " + std::to_string(n) + " views, cost " + std::to_string(e.cost_start) +
                                   " -> " + std::to_string(e.cost_end));
@@ -98,7 +116,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   base.tracks = std::move(tracking.tracks);
 
   if (recon.focal_px <= 0) {
-    base.camera.f = estimate_focal(base);
+    base.camera.f = estimate_focal(base, 6, 0.5, init_threads(options));
     timer.stage("focal", "estimated " + std::to_string(base.camera.f * 0.5 * (work.sx + work.sy)) +
                              " px (full resolution) from the essential matrices of the best pairs");
   }
@@ -108,7 +126,7 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
   iopt.bundle.refine_distortion = recon.camera_model == math::CameraModel::kSimpleRadial;
   iopt.log = [&](const std::string& line) { timer.log(line); };
   FocalStartReport passes;
-  Candidate model = initial_reconstruction(base, iopt, recon, &passes);
+  Candidate model = initial_reconstruction(base, iopt, init_threads(options), recon, &passes);
   if (passes.passes > 1)
     timer.log("kept the model started from focal " + std::to_string(passes.start_focal * 0.5 * (work.sx + work.sy)) +
               " px (full resolution) of " + std::to_string(passes.passes) + " starts");
@@ -123,28 +141,55 @@ InitResult reconstruct_builtin(const std::vector<io::Image>& images, const std::
                                      std::to_string(r.mean_error_px) + " px");
     if (refit.kept) model = std::move(refit);
   }
-  if (options.refit.fine_flow) {
-    // DIS stops at half resolution by default; the fine refit's flow runs down to full resolution.
-    TrackingOptions fine = topt;
-    fine.dis_finest_scale = 0;
-    TrackingResult fine_tracks = track_dense(work.grey, edges, fine, graph.guessed, graph.sequence_offset);
-    fine_tracks.tracks.insert(fine_tracks.tracks.end(), features.begin(), features.end());
-    Candidate refit = fine_refit(model, std::move(fine_tracks.tracks), iopt, options.refit.fine_max_error_ratio);
-    timer.stage("fine refit", std::string(refit.kept ? "kept" : "not kept") + ": " +
-                                  std::to_string(refit.report.registered) + " images, mean error " +
-                                  std::to_string(refit.report.mean_error_px) + " px vs " +
-                                  std::to_string(model.report.mean_error_px) + " px");
-    if (refit.kept) {
-      model.state = std::move(refit.state);
-      result.stats.fine_refit = true;
-    }
-  }
-
   result.model = to_colmap(model.state, work, names, W, H, recon.camera_model);
   fill_model_stats(result);
   result.stats.working_side_px = std::max(work.grey[0].cols, work.grey[0].rows);
   result.stats.seconds = timer.total();
-  return result;
+  pass.model = std::move(model);
+  pass.work = work;
+  pass.graph = graph;
+  pass.tracking = std::move(topt);
+  pass.features = std::move(features);
+  pass.iopt = iopt;
+  pass.iopt.log = nullptr;
+  pass.width = W;
+  pass.height = H;
+  return pass;
+}
+
+// The pass's model refit with full-resolution flow tracks where that explains them better.
+void fine_refit_pass(BuiltinPass& pass, const std::vector<std::string>& names, const InitOptions& options) {
+  if (pass.refit_done || !options.refit.fine_flow) return;
+  pass.refit_done = true;
+  InitResult& result = pass.result;
+  StageTimer timer(result.stats.timings, options.quiet);
+  // DIS stops at half resolution by default; the fine refit's flow runs down to full resolution.
+  TrackingOptions fine = pass.tracking;
+  fine.dis_finest_scale = 0;
+  TrackingResult fine_tracks =
+      track_dense(pass.work.grey, pass.graph.edges, fine, pass.graph.guessed, pass.graph.sequence_offset);
+  fine_tracks.tracks.insert(fine_tracks.tracks.end(), pass.features.begin(), pass.features.end());
+  IncrementalOptions iopt = pass.iopt;
+  iopt.log = [&](const std::string& line) { timer.log(line); };
+  const Candidate& model = pass.model;
+  Candidate refit = fine_refit(model, std::move(fine_tracks.tracks), iopt, options.refit.fine_max_error_ratio);
+  timer.stage("fine refit", std::string(refit.kept ? "kept" : "not kept") + ": " +
+                                std::to_string(refit.report.registered) + " images, mean error " +
+                                std::to_string(refit.report.mean_error_px) + " px vs " +
+                                std::to_string(model.report.mean_error_px) + " px");
+  if (refit.kept) {
+    result.model = to_colmap(refit.state, pass.work, names, pass.width, pass.height,
+                             options.reconstruction.camera_model);
+    fill_model_stats(result);
+    result.stats.fine_refit = true;
+  }
+  result.stats.seconds += timer.total();
+}
+
+// The kept pass's result, refit.
+InitResult finish_builtin(BuiltinPass pass, const std::vector<std::string>& names, const InitOptions& options) {
+  fine_refit_pass(pass, names, options);
+  return std::move(pass.result);
 }
 
 // What the builtin SfM's first stages see, for the track benchmarks: its working images and view graph.
@@ -190,15 +235,16 @@ BuiltinTracks builtin_feature_tracks(const std::vector<io::Image>& images, const
 namespace {
 
 // The passes of the builtin SfM: the full working resolution, smaller ones while views are
-// missing, and the heavy-blur pass.
-InitResult builtin_passes(const std::vector<io::Image>& images, const std::vector<std::string>& names,
-                          const InitOptions& options) {
+// missing, and the heavy-blur pass. The best pass is returned before its fine refit. `first`:
+// the first pass (full working side, options.flow.presmooth_px), already run.
+BuiltinPass builtin_passes(const std::vector<io::Image>& images, const std::vector<std::string>& names,
+                           const InitOptions& options, std::optional<BuiltinPass> first = std::nullopt) {
   cv::setNumThreads(init_threads(options));
   if (!options.quiet) log_line(LogLevel::kDebug, "[init] options: " + describe(options));
   const int n = static_cast<int>(images.size());
   const int image_side = std::max(images.front().width, images.front().height);
   const int full_side = std::min(options.flow.max_side, image_side);
-  InitResult best;
+  BuiltinPass best;
   PassSummary summary;
   summary.views = n;
   summary.full_side_px = image_side;
@@ -207,19 +253,25 @@ InitResult builtin_passes(const std::vector<io::Image>& images, const std::vecto
   double seconds = 0;
   bool wide_steps = false;  // in any pass
   // A pass's model replaces the best so far as replaces_best() says.
+  auto consider = [&](BuiltinPass r, double sigma, bool on_tie, const InitOptions& o) {
+      // The fine refit can register views, and views missing decide the retries: such a pass is
+      // refit at once; the others only if they are kept.
+      if (r.result.stats.registered_images < n) fine_refit_pass(r, names, o);
+      const InitStats& stats = r.result.stats;
+      seconds += stats.seconds;
+      wide_steps = wide_steps || stats.wide_steps;
+      if (replaces_best(stats.registered_images, summary, on_tie)) {
+        summary.have_model = true;
+        summary.registered = stats.registered_images;
+        summary.mean_error_px = stats.mean_reprojection_error_px;
+        summary.working_side_px = stats.working_side_px;
+        summary.presmooth_px = sigma;
+        best = std::move(r);
+      }
+  };
   auto attempt = [&](int side, double sigma, bool on_tie, const InitOptions& o) {
     try {
-      InitResult r = reconstruct_builtin(images, names, o, side, sigma);
-      seconds += r.stats.seconds;
-      wide_steps = wide_steps || r.stats.wide_steps;
-      if (replaces_best(r.stats.registered_images, summary, on_tie)) {
-        best = std::move(r);
-        summary.have_model = true;
-        summary.registered = best.stats.registered_images;
-        summary.mean_error_px = best.stats.mean_reprojection_error_px;
-        summary.working_side_px = best.stats.working_side_px;
-        summary.presmooth_px = sigma;
-      }
+      consider(reconstruct_builtin(images, names, o, side, sigma), sigma, on_tie, o);
     } catch (const Error& e) {
       if (!first_error) first_error = std::current_exception();
       if (!options.quiet) logf(LogLevel::kInfo, "[init] working side %d px: %s", side, e.what());
@@ -231,7 +283,12 @@ InitResult builtin_passes(const std::vector<io::Image>& images, const std::vecto
   const auto& retries = options.retries;
   auto with_retries = [&](double sigma) {
     int side = full_side;
-    attempt(side, sigma, false, options);
+    if (first) {
+      consider(std::move(*first), sigma, false, options);
+      first.reset();
+    } else {
+      attempt(side, sigma, false, options);
+    }
     for (int k = 0; k < retries.resolutions && (!summary.have_model || summary.registered < n); ++k) {
       side = static_cast<int>(std::lround(side * retries.side_factor));
       if (side < retries.min_side) break;
@@ -279,9 +336,9 @@ InitResult builtin_passes(const std::vector<io::Image>& images, const std::vecto
     }
   }
   if (!summary.have_model) std::rethrow_exception(first_error);
-  best.stats.seconds = seconds;
-  best.stats.presmooth_px = summary.presmooth_px;
-  best.stats.wide_steps = best.stats.wide_steps || wide_steps;
+  best.result.stats.seconds = seconds;
+  best.result.stats.presmooth_px = summary.presmooth_px;
+  best.result.stats.wide_steps = best.result.stats.wide_steps || wide_steps;
   return best;
 }
 
@@ -325,27 +382,51 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   options.Check();
   if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
   if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
-  InitResult all = builtin_passes(images, names, options);
-  if (!all.stats.wide_steps || options.flow.drop_wide_steps) return all;
+  BuiltinPass all = builtin_passes(images, names, options);
+  if (!all.result.stats.wide_steps || options.flow.drop_wide_steps) return finish_builtin(std::move(all), names, options);
   if (!options.quiet) log_line(LogLevel::kInfo, "[init] views far apart: again pairing only neighbouring views");
   InitOptions near = options;
   near.flow.drop_wide_steps = true;
-  InitResult neighbours;
+  // The neighbours' first pass already tells a model out of shape from a right one: where it
+  // places at least half the views the all-pairs model placed and agrees with it, the further
+  // passes would only refine a model that is then not kept (docs/method.md).
+  std::optional<BuiltinPass> probe;
   try {
-    neighbours = builtin_passes(images, names, near);
+    const int full_side = std::min(near.flow.max_side, std::max(images.front().width, images.front().height));
+    probe = reconstruct_builtin(images, names, near, full_side, near.flow.presmooth_px);
+  } catch (const Error& e) {
+    if (!options.quiet) logf(LogLevel::kInfo, "[init] neighbouring views only, first pass: %s", e.what());
+  }
+  if (probe) {
+    const InitResult &a = all.result, &p = probe->result;
+    const double disagreement = max_rotation_disagreement_deg(a.model, p.model);
+    if (2 * p.stats.registered_images >= a.stats.registered_images && disagreement <= kWideStepDisagreementDeg) {
+      if (!options.quiet)
+        logf(LogLevel::kInfo,
+             "[init] neighbouring views only, first pass: %d/%d views, rotations within %.2f deg of the all-pairs "
+             "model's: all pairs kept",
+             p.stats.registered_images, static_cast<int>(images.size()), disagreement);
+      all.result.stats.seconds += p.stats.seconds;
+      return finish_builtin(std::move(all), names, options);
+    }
+  }
+  BuiltinPass neighbours;
+  try {
+    neighbours = builtin_passes(images, names, near, std::move(probe));
   } catch (const Error& e) {
     if (!options.quiet) logf(LogLevel::kInfo, "[init] neighbouring views only: %s", e.what());
-    return all;
+    return finish_builtin(std::move(all), names, options);
   }
-  const double disagreement = max_rotation_disagreement_deg(all.model, neighbours.model);
-  const bool keep =
-      neighbours.stats.registered_images >= all.stats.registered_images && disagreement > kWideStepDisagreementDeg;
+  const InitResult &a = all.result, &b = neighbours.result;
+  const double disagreement = max_rotation_disagreement_deg(a.model, b.model);
+  const bool keep = b.stats.registered_images >= a.stats.registered_images && disagreement > kWideStepDisagreementDeg;
   if (!options.quiet)
     logf(LogLevel::kInfo, "[init] the two models' rotations disagree by up to %.2f deg: %s kept", disagreement,
          keep ? "neighbouring views only" : "all pairs");
-  InitResult& kept = keep ? neighbours : all;
-  kept.stats.seconds = all.stats.seconds + neighbours.stats.seconds;
-  return kept;
+  const double seconds = a.stats.seconds + b.stats.seconds;
+  BuiltinPass& kept = keep ? neighbours : all;
+  kept.result.stats.seconds = seconds;
+  return finish_builtin(std::move(kept), names, options);
 }
 
 }  // namespace prism3d::sfm

@@ -96,13 +96,15 @@ TrackingOptions builtin_tracking_options(const InitOptions& options, const Worki
   t.fb_threshold = flow.fb_threshold_px;
   t.drop_wide_steps = flow.drop_wide_steps;
   t.dis_preset = flow.dis_preset;
+  t.threads = init_threads(options);
   return t;
 }
 
-Candidate initial_reconstruction(const SfmState& base, const IncrementalOptions& iopt,
+Candidate initial_reconstruction(const SfmState& base, const IncrementalOptions& iopt, int threads,
                                  const InitOptions::ReconstructionOptions& options, FocalStartReport* passes) {
   // A given focal length is trusted as it is; an estimated one is only a starting point.
   FocalStartOptions starts;
+  starts.threads = threads;
   if (options.focal_px > 0 || !options.refine_focal) {
     starts.factors = {1.0};
     starts.retry_refined = false;

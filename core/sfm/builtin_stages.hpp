@@ -47,8 +47,8 @@ struct Candidate {
 using StageLog = std::function<void(const std::string&)>;
 
 // The first model: incremental reconstruction from `base` (camera, views, flow tracks) started
-// from several focal lengths unless the focal is given or fixed.
-Candidate initial_reconstruction(const SfmState& base, const IncrementalOptions& iopt,
+// from several focal lengths unless the focal is given or fixed, `threads` starts at a time.
+Candidate initial_reconstruction(const SfmState& base, const IncrementalOptions& iopt, int threads,
                                  const InitOptions::ReconstructionOptions& options, FocalStartReport* passes);
 
 // The features added to the model's points; where views are still unregistered, also all tracks

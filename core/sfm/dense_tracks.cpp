@@ -120,24 +120,35 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
   TrackingResult result;
   const int n = static_cast<int>(grey.size());
   if (n < 2) return result;
-  auto dis = cv::DISOpticalFlow::create(options.dis_preset);
-  if (options.dis_finest_scale >= 0) dis->setFinestScale(options.dis_finest_scale);
   std::map<std::pair<int, int>, cv::Mat> flows;  // (from, to) -> flow
   std::vector<std::vector<int>> adjacent(n);
-  std::vector<PairFlow> computed;  // one per result.pairs entry
   std::set<std::pair<int, int>> done;
   for (auto [a, b] : edges) {
     if (a == b || a < 0 || b < 0 || a >= n || b >= n) continue;
     if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
-    if (options.blur_paths.size() == grey.size())
-      computed.push_back(compute_pair_flow(*dis, blur_along(grey[a], options.blur_paths[b]),
-                                           blur_along(grey[b], options.blur_paths[a])));
-    else
-      computed.push_back(compute_pair_flow(*dis, grey[a], grey[b]));
-    result.pairs.push_back({a, b, computed.back().consistent_fraction});
-    if (computed.back().consistent_fraction < options.min_consistent_fraction)
-      computed.back().forward.release(), computed.back().backward.release();  // not used below
+    result.pairs.push_back({a, b, 0.0});
   }
+  // The pairs' flows are independent and DIS is deterministic: they are computed `threads` at a
+  // time, each thread with its own DIS instance.
+  const int count = static_cast<int>(result.pairs.size());
+  std::vector<PairFlow> computed(count);  // one per result.pairs entry
+#pragma omp parallel num_threads(std::max(1, std::min(options.threads, count)))
+  {
+    auto dis = cv::DISOpticalFlow::create(options.dis_preset);
+    if (options.dis_finest_scale >= 0) dis->setFinestScale(options.dis_finest_scale);
+#pragma omp for schedule(dynamic, 1)
+    for (int k = 0; k < count; ++k) {
+      const int a = result.pairs[k].a, b = result.pairs[k].b;
+      PairFlow& f = computed[k];
+      if (options.blur_paths.size() == grey.size())
+        f = compute_pair_flow(*dis, blur_along(grey[a], options.blur_paths[b]), blur_along(grey[b], options.blur_paths[a]));
+      else
+        f = compute_pair_flow(*dis, grey[a], grey[b]);
+      if (f.consistent_fraction < options.min_consistent_fraction)
+        f.forward.release(), f.backward.release();  // not used below
+    }
+  }
+  for (int k = 0; k < count; ++k) result.pairs[k].consistent_fraction = computed[k].consistent_fraction;
   result.wide_steps = wide_sequence_steps(result.pairs, sequence_offset, options.min_wide_step_ratio);
   if (result.wide_steps && options.drop_wide_steps)
     for (size_t k = 0; k < computed.size(); ++k) {

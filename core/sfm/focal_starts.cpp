@@ -4,6 +4,8 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/common/error.hpp"
 
@@ -28,44 +30,80 @@ SfmState reconstruct_from_focal_starts(const SfmState& base, const IncrementalOp
   FocalStartReport out;
   bool have = false;
   std::exception_ptr first_error;
-  auto run = [&](double f0) {
-    tried.push_back(f0);
+  // One start's reconstruction, with its progress lines held back so that starts run side by
+  // side log as if they had run one after the other.
+  struct Start {
+    double f0 = 0;
     SfmState state;
-    state.camera = base.camera;
-    state.camera.f = f0;
-    state.poses.assign(base.poses.size(), SfmPose{});
-    state.tracks = base.tracks;
-    IncrementalReport rep;
+    IncrementalReport report;
+    std::exception_ptr error;  // prism3d::Error: this start gave no model
+    std::exception_ptr fatal;  // anything else, rethrown outside the parallel loop
+    std::vector<std::string> lines;
+  };
+  auto reconstruct = [&](Start& s) {
+    s.state.camera = base.camera;
+    s.state.camera.f = s.f0;
+    s.state.poses.assign(base.poses.size(), SfmPose{});
+    s.state.tracks = base.tracks;
+    IncrementalOptions o = options;
+    if (options.log) o.log = [&s](const std::string& line) { s.lines.push_back(line); };
     try {
-      rep = reconstruct_incremental(state, options);
+      s.report = reconstruct_incremental(s.state, o);
     } catch (const Error&) {
-      if (!first_error) first_error = std::current_exception();
+      s.error = std::current_exception();
+    } catch (...) {
+      s.fatal = std::current_exception();
+    }
+  };
+  // Starts are judged in the order they were listed, whatever order they finished in.
+  auto judge = [&](Start& s) {
+    if (s.fatal) std::rethrow_exception(s.fatal);
+    if (options.log)
+      for (const auto& line : s.lines) options.log(line);
+    if (s.error) {
+      if (!first_error) first_error = s.error;
       return;
     }
     ++out.passes;
-    const double f1 = state.camera.f;
+    const double f1 = s.state.camera.f;
     const bool sane = f1 >= starts.min_focal_side * side && f1 <= starts.max_focal_side * side &&
-                      focal_within(f0, f1, starts.max_focal_change);
-    const bool kept = sane && (!have || better(rep, out.best));
+                      focal_within(s.f0, f1, starts.max_focal_change);
+    const bool kept = sane && (!have || better(s.report, out.best));
     if (options.log) {
       std::ostringstream line;
-      line << "focal start " << f0 << " px: " << rep.registered << " images, " << rep.observations
+      line << "focal start " << s.f0 << " px: " << s.report.registered << " images, " << s.report.observations
            << " observations, focal " << f1 << " px" << (sane ? "" : " (ran away)") << (kept ? ", best so far" : "");
       options.log(line.str());
     }
     if (kept) {
-      best = std::move(state);
-      out.best = rep;
-      out.start_focal = f0;
+      best = std::move(s.state);
+      out.best = s.report;
+      out.start_focal = s.f0;
       have = true;
     }
   };
+  // The listed starts are independent: they run `threads` at a time (each reconstruction is
+  // single-threaded, and RANSAC seeds its thread's own RNG), with the same result for any count.
+  std::vector<Start> first;
   for (double k : starts.factors)
-    if (!seen(k * base.camera.f)) run(k * base.camera.f);
+    if (!seen(k * base.camera.f)) {
+      tried.push_back(k * base.camera.f);
+      first.emplace_back().f0 = k * base.camera.f;
+    }
+  const int count = static_cast<int>(first.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(starts.threads, count)))
+  for (int i = 0; i < count; ++i) reconstruct(first[i]);
+  for (auto& s : first) judge(s);
+  first.clear();
   // The two-view start shapes the model more than the focal it ends at: start again from where
   // bundle adjustment took the best model, until that focal has been a start.
-  for (int k = 0; k < starts.max_refined_starts && starts.retry_refined && have && !seen(best.camera.f); ++k)
-    run(best.camera.f);
+  for (int k = 0; k < starts.max_refined_starts && starts.retry_refined && have && !seen(best.camera.f); ++k) {
+    Start s;
+    s.f0 = best.camera.f;
+    tried.push_back(s.f0);
+    reconstruct(s);
+    judge(s);
+  }
   if (!have) {
     if (first_error) std::rethrow_exception(first_error);
     throw Error("builtin SfM: every focal length start ran away (focal outside " +

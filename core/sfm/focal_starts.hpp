@@ -24,6 +24,7 @@ struct FocalStartOptions {
   // So did models whose focal moved more than this factor from their start: the starts are 1.4x
   // apart, so a right model is reached from a start near it.
   double max_focal_change = 2.0;
+  int threads = 1;  // the listed starts run this many at a time; the model is the same for any count
 };
 
 // Whether a focal length `to` stays within `factor` x (either way) of `from`: the run-away test of

@@ -289,7 +289,7 @@ std::vector<int> far_cameras(const SfmState& state, double factor) {
   return out;
 }
 
-double estimate_focal(const SfmState& state, int pairs, double px) {
+double estimate_focal(const SfmState& state, int pairs, double px, int threads) {
   const int n = static_cast<int>(state.poses.size());
   std::vector<int> common(n * n, 0);
   for (const auto& track : state.tracks)
@@ -304,23 +304,27 @@ double estimate_focal(const SfmState& state, int pairs, double px) {
   if (best.size() > static_cast<size_t>(pairs)) best.resize(pairs);
   if (best.empty()) return state.camera.f;
   const double side = std::max(state.camera.width, state.camera.height);
-  auto score = [&](double f) {
-    long sum = 0;
-    for (auto [a, b] : best) sum += essential_inliers(state, a, b, f, px);
-    return sum;
+  // Each candidate's score is independent of the others (RANSAC seeds its thread's RNG): they
+  // are computed `threads` at a time and compared in order, the same for any thread count.
+  auto best_of = [&](const std::vector<double>& candidates, double* f_best, long* s_best) {
+    const int count = static_cast<int>(candidates.size());
+    std::vector<long> scores(count, 0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
+    for (int i = 0; i < count; ++i)
+      for (auto [a, b] : best) scores[i] += essential_inliers(state, a, b, candidates[i], px);
+    for (int i = 0; i < count; ++i)
+      if (scores[i] > *s_best) *s_best = scores[i], *f_best = candidates[i];
   };
   // Coarse geometric sweep (hfov ~ 110 .. 20 deg), then a finer one around the best value.
   double f_best = state.camera.f;
   long s_best = -1;
-  for (double m = 0.35; m <= 2.85; m *= 1.1) {
-    const long s = score(m * side);
-    if (s > s_best) s_best = s, f_best = m * side;
-  }
+  std::vector<double> coarse;
+  for (double m = 0.35; m <= 2.85; m *= 1.1) coarse.push_back(m * side);
+  best_of(coarse, &f_best, &s_best);
   const double centre = f_best;
-  for (double m = 0.95; m <= 1.051; m += 0.01) {
-    const long s = score(m * centre);
-    if (s > s_best) s_best = s, f_best = m * centre;
-  }
+  std::vector<double> fine;
+  for (double m = 0.95; m <= 1.051; m += 0.01) fine.push_back(m * centre);
+  best_of(fine, &f_best, &s_best);
   return f_best;
 }
 

@@ -64,8 +64,8 @@ IncrementalReport extend_with_tracks(SfmState& state, std::vector<SfmTrack> trac
 // Focal length (px, working resolution) that lets the essential matrices of the `pairs` pairs
 // with most common tracks explain the most correspondences within px: without EXIF, a default
 // focal length far from the truth sends the initial two-view geometry into a wrong minimum
-// that bundle adjustment does not leave.
-double estimate_focal(const SfmState& state, int pairs = 6, double px = 0.5);
+// that bundle adjustment does not leave. The candidates are scored `threads` at a time.
+double estimate_focal(const SfmState& state, int pairs = 6, double px = 0.5, int threads = 1);
 
 // Registered images (other than the gauge and scale images) whose distance to the nearest other
 // registered camera exceeds factor x the median of that distance; empty with fewer than 4.
