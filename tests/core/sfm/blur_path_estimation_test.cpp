@@ -53,5 +53,25 @@ TEST(BlurPathEstimation, RecoversTheCurvedPathsOfFourViews) {
   EXPECT_LT(err[3], 0.8);
 }
 
+// The alignments computed two pairs at a time give exactly the paths of one at a time.
+TEST(BlurPathEstimation, TwoThreadsGiveThePathsOfOne) {
+  test::SyntheticRoom room;
+  cv::Mat big = test::to_grey(room.render({test::sweep_views(1)[0]}, 200, 140, 140, 1));
+  std::vector<cv::Mat> views;
+  for (int i = 0; i < 3; ++i)
+    views.push_back(blur_along(big(cv::Rect(8 + 6 * i, 8 + 2 * i, 160, 110)).clone(), test::curved(10, 40 * i, 5)));
+  const std::vector<std::pair<int, int>> edges = {{0, 1}, {1, 2}, {0, 2}};
+  BlurPathEstimationOptions one;
+  one.sweeps = 1;
+  one.simplex_iterations = 10;
+  BlurPathEstimationOptions two = one;
+  two.threads = 2;
+  const BlurPathEstimate a = estimate_blur_paths(views, edges, one), b = estimate_blur_paths(views, edges, two);
+  EXPECT_EQ(a.cost_start, b.cost_start);
+  EXPECT_EQ(a.cost_end, b.cost_end);
+  ASSERT_EQ(a.paths.size(), b.paths.size());
+  for (size_t i = 0; i < a.paths.size(); ++i) EXPECT_EQ(a.paths[i], b.paths[i]);
+}
+
 }  // namespace
 }  // namespace prism3d::sfm

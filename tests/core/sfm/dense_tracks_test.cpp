@@ -48,6 +48,30 @@ TEST(DenseTracks, FollowTheTrueProjectionsWithFbConfidence) {
   EXPECT_LT(errors[errors.size() * 9 / 10], 1.0);
 }
 
+// The pairs' flows computed two at a time give exactly the tracks of one at a time.
+TEST(DenseTracks, TwoThreadsGiveTheTracksOfOne) {
+  constexpr int W = 160, H = 120, n = 5;
+  test::SyntheticRoom room;
+  std::vector<cv::Mat> grey;
+  for (const auto& v : test::sweep_views(n)) grey.push_back(test::to_grey(room.render({v}, W, H, 170, 2)));
+  TrackingOptions one;
+  TrackingOptions two = one;
+  two.threads = 2;
+  const auto edges = sequential_pairs(n, {1, 2});
+  const TrackingResult a = track_dense(grey, edges, one), b = track_dense(grey, edges, two);
+  ASSERT_GT(a.tracks.size(), 100u);
+  ASSERT_EQ(a.tracks.size(), b.tracks.size());
+  ASSERT_EQ(a.pairs.size(), b.pairs.size());
+  for (size_t k = 0; k < a.pairs.size(); ++k) EXPECT_EQ(a.pairs[k].consistent_fraction, b.pairs[k].consistent_fraction);
+  for (size_t i = 0; i < a.tracks.size(); ++i) {
+    ASSERT_EQ(a.tracks[i].obs.size(), b.tracks[i].obs.size());
+    for (size_t j = 0; j < a.tracks[i].obs.size(); ++j) {
+      EXPECT_EQ(a.tracks[i].obs[j].image, b.tracks[i].obs[j].image);
+      EXPECT_EQ(a.tracks[i].obs[j].xy, b.tracks[i].obs[j].xy);
+    }
+  }
+}
+
 // A guessed edge (loop closure by similarity) that no triangle of flows confirms is not used,
 // while the same edge given as a sequence edge is: with offsets {1} plus (0, 3), no third view
 // is linked to both 0 and 3.
@@ -133,7 +157,9 @@ TEST(DenseTracks, WideStepsLeaveTheLongerSequencePairsOut) {
   EXPECT_EQ(wide.flows, 2 * 5);
   for (const auto& p : wide.pairs) {
     EXPECT_EQ(p.wide_step, p.b - p.a == 2);
-    if (p.wide_step) EXPECT_FALSE(p.kept);
+    if (p.wide_step) {
+      EXPECT_FALSE(p.kept);
+    }
   }
   ASSERT_FALSE(wide.tracks.empty());
   for (const auto& t : wide.tracks) EXPECT_GE(t.obs.size(), 2u);

@@ -40,6 +40,41 @@ TEST(FocalStarts, KeepsTheModelThatExplainsTheMostObservations) {
   EXPECT_NEAR(best.camera.f, truth_f, 0.03 * truth_f);
 }
 
+// The listed starts run two at a time give the model, report and progress lines of one at a time.
+TEST(FocalStarts, TwoThreadsGiveTheModelAndLogOfOne) {
+  SfmState base = make_tracks(300, 10, 600, 3);
+  base.camera.f = 0.6 * 300;
+  auto run = [&](int threads, std::vector<std::string>* lines, FocalStartReport* report) {
+    IncrementalOptions options;
+    options.log = [lines](const std::string& line) { lines->push_back(line); };
+    FocalStartOptions starts;
+    starts.threads = threads;
+    return reconstruct_from_focal_starts(base, options, starts, report);
+  };
+  std::vector<std::string> log1, log2;
+  FocalStartReport r1, r2;
+  const SfmState a = run(1, &log1, &r1), b = run(2, &log2, &r2);
+  EXPECT_EQ(log1, log2);
+  EXPECT_EQ(r1.passes, r2.passes);
+  EXPECT_EQ(r1.start_focal, r2.start_focal);
+  EXPECT_EQ(a.camera.f, b.camera.f);
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  for (size_t i = 0; i < a.poses.size(); ++i) {
+    EXPECT_EQ(a.poses[i].registered, b.poses[i].registered);
+    EXPECT_EQ(a.poses[i].rotation, b.poses[i].rotation);
+    EXPECT_EQ(a.poses[i].translation, b.poses[i].translation);
+  }
+}
+
+// The focal sweep's candidates scored two at a time pick the focal of one at a time.
+TEST(FocalStarts, TheFocalSweepOnTwoThreadsPicksTheFocalOfOne) {
+  SfmState base = make_tracks(300, 8, 400, 7);
+  base.camera.f = 100;  // what the sweep returns when it finds no pair
+  const double one = estimate_focal(base, 6, 0.5, 1);
+  EXPECT_EQ(one, estimate_focal(base, 6, 0.5, 2));
+  EXPECT_NEAR(one, 300, 0.25 * 300);  // a start, not the answer: 352 here
+}
+
 TEST(FocalStarts, AGivenFocalIsOnePass) {
   SfmState base = make_tracks(300, 8, 400, 5);
   FocalStartOptions one;
