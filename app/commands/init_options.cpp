@@ -147,7 +147,8 @@ const std::vector<InitFlag>& init_flags() {
        }},
       {"keep-workspace", "", "keep COLMAP's temporary workspace", "colmap.keep_workspace", nullptr,
        [](Args& a, InitOptions& o) { o.colmap.keep_workspace = a.flag("keep-workspace") || o.colmap.keep_workspace; }},
-      {"threads", "N", "threads (0: all cores)", "threads", [](const InitOptions& o) { return number(o.threads); },
+      {"threads", "N", "threads (0: all cores; the builtin model is the same for any count)", "threads",
+       [](const InitOptions& o) { return number(o.threads); },
        [](Args& a, InitOptions& o) { o.threads = a.get_int("threads", o.threads); }},
   };
   return flags;

@@ -178,8 +178,8 @@ void fine_refit_pass(BuiltinPass& pass, const std::vector<std::string>& names, c
                                 std::to_string(refit.report.mean_error_px) + " px vs " +
                                 std::to_string(model.report.mean_error_px) + " px");
   if (refit.kept) {
-    result.model = to_colmap(refit.state, pass.work, names, pass.width, pass.height,
-                             options.reconstruction.camera_model);
+    result.model =
+        to_colmap(refit.state, pass.work, names, pass.width, pass.height, options.reconstruction.camera_model);
     fill_model_stats(result);
     result.stats.fine_refit = true;
   }
@@ -254,20 +254,20 @@ BuiltinPass builtin_passes(const std::vector<io::Image>& images, const std::vect
   bool wide_steps = false;  // in any pass
   // A pass's model replaces the best so far as replaces_best() says.
   auto consider = [&](BuiltinPass r, double sigma, bool on_tie, const InitOptions& o) {
-      // The fine refit can register views, and views missing decide the retries: such a pass is
-      // refit at once; the others only if they are kept.
-      if (r.result.stats.registered_images < n) fine_refit_pass(r, names, o);
-      const InitStats& stats = r.result.stats;
-      seconds += stats.seconds;
-      wide_steps = wide_steps || stats.wide_steps;
-      if (replaces_best(stats.registered_images, summary, on_tie)) {
-        summary.have_model = true;
-        summary.registered = stats.registered_images;
-        summary.mean_error_px = stats.mean_reprojection_error_px;
-        summary.working_side_px = stats.working_side_px;
-        summary.presmooth_px = sigma;
-        best = std::move(r);
-      }
+    // The fine refit can register views, and views missing decide the retries: such a pass is
+    // refit at once; the others only if they are kept.
+    if (r.result.stats.registered_images < n) fine_refit_pass(r, names, o);
+    const InitStats& stats = r.result.stats;
+    seconds += stats.seconds;
+    wide_steps = wide_steps || stats.wide_steps;
+    if (replaces_best(stats.registered_images, summary, on_tie)) {
+      summary.have_model = true;
+      summary.registered = stats.registered_images;
+      summary.mean_error_px = stats.mean_reprojection_error_px;
+      summary.working_side_px = stats.working_side_px;
+      summary.presmooth_px = sigma;
+      best = std::move(r);
+    }
   };
   auto attempt = [&](int side, double sigma, bool on_tie, const InitOptions& o) {
     try {
@@ -383,7 +383,8 @@ InitResult initialize_builtin(const std::vector<io::Image>& images, const std::v
   if (images.size() < 2) throw Error("builtin SfM: needs at least 2 images, got " + std::to_string(images.size()));
   if (names.size() != images.size()) throw Error("builtin SfM: one name per image expected");
   BuiltinPass all = builtin_passes(images, names, options);
-  if (!all.result.stats.wide_steps || options.flow.drop_wide_steps) return finish_builtin(std::move(all), names, options);
+  if (!all.result.stats.wide_steps || options.flow.drop_wide_steps)
+    return finish_builtin(std::move(all), names, options);
   if (!options.quiet) log_line(LogLevel::kInfo, "[init] views far apart: again pairing only neighbouring views");
   InitOptions near = options;
   near.flow.drop_wide_steps = true;

@@ -141,7 +141,8 @@ TrackingResult track_dense(const std::vector<cv::Mat>& grey, const std::vector<s
       const int a = result.pairs[k].a, b = result.pairs[k].b;
       PairFlow& f = computed[k];
       if (options.blur_paths.size() == grey.size())
-        f = compute_pair_flow(*dis, blur_along(grey[a], options.blur_paths[b]), blur_along(grey[b], options.blur_paths[a]));
+        f = compute_pair_flow(*dis, blur_along(grey[a], options.blur_paths[b]),
+                              blur_along(grey[b], options.blur_paths[a]));
       else
         f = compute_pair_flow(*dis, grey[a], grey[b]);
       if (f.consistent_fraction < options.min_consistent_fraction)

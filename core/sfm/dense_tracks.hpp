@@ -25,7 +25,7 @@ struct TrackingOptions {
   int dis_preset = 2;                   // cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium (fast drifts on
                                         // strongly foreshortened surfaces such as floors)
   int dis_finest_scale = -1;            // finest pyramid level DIS computes (0: full resolution; -1: the preset's)
-  int threads = 1;                      // pairs whose flow is computed at a time (the tracks are the same for any count)
+  int threads = 1;  // pairs whose flow is computed at a time (the tracks are the same for any count)
   int min_track_length = 2;
   double min_consistent_fraction = 0.08;     // pairs with fewer FB-consistent pixels are dropped
   double min_view_consistency_ratio = 0.45;  // a view whose best pair is below this x the median

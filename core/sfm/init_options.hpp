@@ -135,7 +135,7 @@ struct InitOptions {
   ColmapOptions colmap;
   ImportOptions import;
   EventOptions events;
-  int threads = 2;     // OpenCV (flow) and COLMAP threads; 0: all cores
+  int threads = 2;     // flows, focal sweep and starts, COLMAP; 0: all cores (same builtin model for any count)
   bool quiet = false;  // no progress lines on stderr
 
   // Throws prism3d::Error naming the first field out of range (e.g. "init option flow.grid_spacing").
