@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -177,9 +178,13 @@ TEST_P(StudioOpenTest, FrameSceneStandsInsideARoom) {
   }
 }
 
-// Writes a run folder the studio opens: point_cloud.ply, trajectories.tum, metrics.json.
+// Writes a run folder the studio opens: point_cloud.ply, trajectories.tum, metrics.json. The
+// folder is named after the test instance too: ctest runs each backend's instance as its own
+// process, side by side, and a shared folder let one instance delete the other's metrics.json.
 fs::path write_run(const std::string& name, const std::string& metrics) {
-  const fs::path dir = fs::path(PRISM3D_BINARY_DIR) / name;
+  std::string instance = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::replace(instance.begin(), instance.end(), '/', '_');
+  const fs::path dir = fs::path(PRISM3D_BINARY_DIR) / (name + "_" + instance);
   fs::remove_all(dir);
   fs::create_directories(dir);
   io::write_gaussian_ply(dir / "point_cloud.ply", make_scene(300, 7));
