@@ -123,7 +123,11 @@ double max_depth_err(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 // Per-element relative error |a - b| / (|b| + 1e-3 max|b|): the 99th percentile and the worst.
-// The floor keeps entries that are zero up to rounding (sums that cancel) from dominating.
+// The floor keeps entries that are zero up to rounding (sums that cancel) from dominating. The
+// percentile is the lower one (index floor(0.99 (n - 1)) of the sorted errors): with fewer than
+// 100 non-zero entries (view 9 of the batch test: 52 quaternion entries, 13 of 300 Gaussians) the upper
+// one is the worst entry, and the worst of a cancelling sum differs between two runs of the
+// Vulkan path itself by as much as from the CPU (atomics add in another order each run).
 struct ElementErr {
   double p99 = 0, worst = 0;
 };
@@ -137,7 +141,7 @@ ElementErr element_err(const std::vector<float>& a, const std::vector<float>& b)
   }
   if (e.empty()) return {};
   std::sort(e.begin(), e.end());
-  return {e[std::min(e.size() - 1, std::size_t(0.99 * double(e.size())))], e.back()};
+  return {e[std::size_t(0.99 * double(e.size() - 1))], e.back()};
 }
 
 const std::pair<const char*, std::vector<float> Gaussians::*> kGroups[] = {
