@@ -1,9 +1,11 @@
 #include "core/io/child_process.hpp"
 
-#include <csignal>
 #include <cerrno>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -26,14 +28,65 @@ bool write_all(int fd, const char* data, size_t n) {
   return true;
 }
 
-[[noreturn]] void child_main(int fd, const std::function<std::string()>& work) {
+// The child's mapped bytes now (VmSize), 0 when /proc is not there.
+std::size_t mapped_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long pages = 0;
+  const bool ok = std::fscanf(f, "%lu", &pages) == 1;
+  std::fclose(f);
+  return ok ? std::size_t(pages) * std::size_t(::sysconf(_SC_PAGESIZE)) : 0;
+}
+
+// AddressSanitizer and ThreadSanitizer reserve terabytes of shadow memory and map more of it as
+// the program allocates, which an address-space limit would break.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kAddressSpaceLimitWorks = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kAddressSpaceLimitWorks = false;
+#else
+constexpr bool kAddressSpaceLimitWorks = true;
+#endif
+#else
+constexpr bool kAddressSpaceLimitWorks = true;
+#endif
+
+}  // namespace
+
+bool child_memory_limit_supported() { return kAddressSpaceLimitWorks; }
+
+namespace {
+
+void apply_limits(const ChildLimits& limits) {
+  if (limits.memory_bytes > 0 && kAddressSpaceLimitWorks) {
+    const std::size_t now = mapped_bytes();
+    if (now > 0) {
+      const rlimit as{now + limits.memory_bytes, now + limits.memory_bytes};
+      ::setrlimit(RLIMIT_AS, &as);
+    }
+  }
+  if (limits.cpu_seconds > 0) {
+    // The soft limit sends SIGXCPU, the hard one a second later SIGKILL.
+    const rlimit cpu{rlim_t(limits.cpu_seconds), rlim_t(limits.cpu_seconds) + 1};
+    ::setrlimit(RLIMIT_CPU, &cpu);
+  }
+}
+
+[[noreturn]] void child_main(int fd, const std::function<std::string()>& work, const std::string& what,
+                             const ChildLimits& limits) {
   // A crash here is expected on some corrupt files: no core file in the user's folder.
   const rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);
+  apply_limits(limits);
   char tag = 'O';
   std::string payload;
   try {
     payload = work();
+  } catch (const std::bad_alloc&) {
+    tag = 'E';
+    payload = what + ": corrupt file: reading it needs more than " + std::to_string(limits.memory_bytes >> 20) +
+              " MiB of memory";
   } catch (const std::exception& e) {
     tag = 'E';
     payload = e.what();
@@ -48,7 +101,7 @@ bool write_all(int fd, const char* data, size_t n) {
 
 }  // namespace
 
-std::string run_in_child(const std::function<std::string()>& work, const std::string& what) {
+std::string run_in_child(const std::function<std::string()>& work, const std::string& what, const ChildLimits& limits) {
   int fds[2];
   if (::pipe(fds) != 0) return work();
   const pid_t pid = ::fork();
@@ -59,7 +112,7 @@ std::string run_in_child(const std::function<std::string()>& work, const std::st
   }
   if (pid == 0) {
     ::close(fds[0]);
-    child_main(fds[1], work);
+    child_main(fds[1], work, what, limits);
   }
   ::close(fds[1]);
   std::string answer;
@@ -72,10 +125,16 @@ std::string run_in_child(const std::function<std::string()>& work, const std::st
   }
   ::close(fds[0]);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
+  const double cpu_used = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                          1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   // No answer means the child died in the parser: killed by a signal, or ended by a sanitizer's
   // report (exit status 1 under ASan).
+  if (WIFSIGNALED(status) && limits.cpu_seconds > 0 && cpu_used >= limits.cpu_seconds - 0.05 &&
+      (WTERMSIG(status) == SIGXCPU || WTERMSIG(status) == SIGKILL))
+    throw Error(what + ": corrupt file: its reader ran past " + std::to_string(limits.cpu_seconds) + " s of CPU time");
   if (WIFSIGNALED(status) || answer.empty() || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string how = WIFSIGNALED(status) ? std::string(::strsignal(WTERMSIG(status)))
                                                 : "exit status " + std::to_string(WEXITSTATUS(status));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -190,7 +191,16 @@ EventStream deserialize(const std::string& in) {
 }  // namespace
 
 EventStream read_events_h5(const fs::path& path) {
-  return deserialize(run_in_child([&] { return serialize(read_events_h5_in_process(path)); }, path.string()));
+  // The budget is far above what a real file needs (its events at 16x compression, twice over:
+  // HDF5's buffers and the answer) and stops libhdf5's runaway reads
+  // (docs/reliability.md#round-three-the-hdf5-reader-past-106).
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  const std::size_t bytes = ec ? 0 : std::size_t(size);
+  ChildLimits limits;
+  limits.memory_bytes = (std::size_t(512) << 20) + 64 * bytes;
+  limits.cpu_seconds = 30 + int(std::min<std::size_t>(bytes >> 22, 1 << 20));  // + 1 s per 4 MiB
+  return deserialize(run_in_child([&] { return serialize(read_events_h5_in_process(path)); }, path.string(), limits));
 }
 
 EventStream read_events_h5_in_process(const fs::path& path) {

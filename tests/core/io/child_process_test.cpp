@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstring>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "core/common/error.hpp"
 #include "core/io/child_process.hpp"
@@ -50,6 +53,53 @@ TEST(ChildProcess, TheChildsMemoryIsItsOwn) {
       },
       "work");
   EXPECT_EQ(value, 1);  // it ran in another process, not here
+}
+
+TEST(ChildProcess, AChildThatAllocatesWithoutEndStopsAtItsMemoryBudget) {
+  if (!child_memory_limit_supported()) GTEST_SKIP() << "sanitizer build: no address-space limit";
+  ChildLimits limits;
+  limits.memory_bytes = std::size_t(256) << 20;
+  test::expect_error(
+      [&] {
+        run_in_child(
+            []() -> std::string {
+              std::vector<std::unique_ptr<char[]>> blocks;
+              for (int i = 0; i < 4096; ++i) {  // 64 GiB, more than the machine has
+                blocks.emplace_back(new char[16 << 20]);
+                std::memset(blocks.back().get(), 1, 16 << 20);
+              }
+              return "unreachable";
+            },
+            "dir/events.h5", limits);
+      },
+      {"dir/events.h5", "corrupt file", "256 MiB"});
+  // The limit is the child's: this process allocates as before.
+  std::vector<char> here(std::size_t(300) << 20, 1);
+  EXPECT_EQ(here.back(), 1);
+}
+
+TEST(ChildProcess, AChildThatNeverEndsStopsAtItsCpuBudget) {
+  ChildLimits limits;
+  limits.cpu_seconds = 1;
+  test::expect_error(
+      [&] {
+        run_in_child(
+            []() -> std::string {
+              volatile unsigned long spin = 0;
+              while (true) spin = spin + 1;
+            },
+            "dir/events.h5", limits);
+      },
+      {"dir/events.h5", "corrupt file", "1 s of CPU time"});
+}
+
+TEST(EventsH5, AFileOnWhichLibhdf5AllocatesWithoutEndIsAnError) {
+  // libhdf5 1.10.8 grows by about 150 MB/s on this 5 kB file (found by fuzz_events_h5) until the
+  // machine runs out; the child's memory budget ends it.
+  if (!child_memory_limit_supported()) GTEST_SKIP() << "sanitizer build: no address-space limit";
+  const auto path = std::filesystem::path(PRISM3D_TESTS_DIR) / "fuzz/regressions/events_h5_libhdf5_runaway.h5";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  test::expect_error([&] { read_events(path); }, {"events_h5_libhdf5_runaway.h5"});
 }
 
 TEST(EventsH5, FilesThatCrashLibhdf5AreErrorsNamingTheFile) {
