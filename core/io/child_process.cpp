@@ -41,9 +41,13 @@ std::size_t mapped_bytes() {
 // AddressSanitizer and ThreadSanitizer reserve terabytes of shadow memory and map more of it as
 // the program allocates, which an address-space limit would break.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kAddressSpaceLimitWorks = false;
+#define PRISM3D_SHADOW_MEMORY 1
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define PRISM3D_SHADOW_MEMORY 1
+#endif
+#endif
+#ifdef PRISM3D_SHADOW_MEMORY
 constexpr bool kAddressSpaceLimitWorks = false;
 #else
 constexpr bool kAddressSpaceLimitWorks = true;
