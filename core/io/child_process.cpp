@@ -52,9 +52,6 @@ constexpr bool kAddressSpaceLimitWorks = false;
 #else
 constexpr bool kAddressSpaceLimitWorks = true;
 #endif
-#else
-constexpr bool kAddressSpaceLimitWorks = true;
-#endif
 
 }  // namespace
 
